@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Install (scripts/setup.sh), then run the test suite on the CPU with OSMesa rendering.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+export MUJOCO_GL=${MUJOCO_GL:-osmesa}
+exec .venv/bin/python -m pytest -q "$@"

@@ -1,0 +1,166 @@
+"""The ``mjlander`` command.
+
+Exit codes: 0 success, 1 a run that failed (diverged, or a landing that failed), 2 bad input.
+Bad input is reported as one line on stderr, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from mjlander.config import ConfigError, dump_yaml, load_scenario, override
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line, exit 2
+        self.exit(EXIT_BAD_INPUT, f"mjlander: error: {message}\n")
+
+
+def _parse_set(items: list[str]) -> list[tuple[str, object]]:
+    import yaml
+
+    out = []
+    for item in items or []:
+        if "=" not in item:
+            raise ConfigError(f"--set {item!r}: expected KEY=VALUE")
+        k, v = item.split("=", 1)
+        out.append((k.strip(), yaml.safe_load(v)))
+    return out
+
+
+def _load(path: str, sets: list[str], mixer: str | None = None):
+    sc = load_scenario(path)
+    for k, v in _parse_set(sets):
+        sc = override(sc, k, v)
+    if mixer:
+        sc = override(sc, "controller.mixer", mixer)
+    return sc
+
+
+def _atomic_write(path: Path, data: bytes | str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    if isinstance(data, str):
+        tmp.write_text(data)
+    else:
+        tmp.write_bytes(data)
+    os.replace(tmp, path)
+
+
+def _save_npz(path: Path, arrays: dict) -> None:
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez_compressed(tmp, **arrays)
+    os.replace(tmp, path)
+
+
+class _Progress:
+    """A one-line progress bar on stderr (only when stderr is a terminal, or forced)."""
+
+    def __init__(self, label: str, enabled: bool | None = None):
+        self.label = label
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self._last = -1
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        pct = int(100 * done / max(total, 1))
+        if pct == self._last:
+            return
+        self._last = pct
+        bar = "#" * (pct // 4) + "-" * (25 - pct // 4)
+        sys.stderr.write(f"\r{self.label} [{bar}] {pct:3d}%")
+        if done >= total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def cmd_run(args) -> int:
+    from mjlander.metrics import tracking_metrics
+    from mjlander.simulation import run_flight
+
+    sc = _load(args.scenario, args.set, args.mixer)
+    res = run_flight(sc, [args.seed], progress=_Progress(f"run {sc.name}"))
+    status, reason = res.status[0], res.reason[0]
+    rec = res.recording
+    end = int(res.end_step[0])
+    series = rec.select(0, end)
+    out = {"scenario": sc.name, "seed": args.seed, "status": status.name.lower(),
+           "reason": reason, "sim_time": float(rec.t[end]), "wall_time": res.wall_time,
+           "real_time_factor": float(rec.t[end] / max(res.wall_time, 1e-9))}
+    if status.ok:
+        out["metrics"] = tracking_metrics(series["t"], series["pos"], series["pos_ref"], sc.metrics)
+    if args.out:
+        d = Path(args.out)
+        d.mkdir(parents=True, exist_ok=True)
+        _atomic_write(d / "config.yaml", dump_yaml(sc))
+        _atomic_write(d / "results.json", json.dumps(out, indent=2))
+        _save_npz(d / "timeseries.npz", series)
+    print(f"{sc.name}: {status.name.lower()} ({reason}) after {out['sim_time']:.2f} s, "
+          f"seed {args.seed}, {out['real_time_factor']:.0f}x real time")
+    if status.ok:
+        m = out["metrics"]
+        settle = "never" if m["settle_time"] is None else f"{m['settle_time']:.2f} s"
+        print(f"  mean 3D error (t >= {m['window_start']:.0f} s): {m['mean_error']:.4f} m")
+        print(f"  max error: {m['max_error']:.4f} m   RMS error: {m['rms_error']:.4f} m")
+        print(f"  settled within {sc.metrics.settle_tolerance:g} m: {settle}")
+        return EXIT_OK
+    return EXIT_FAILED
+
+
+def cmd_table4(args) -> int:
+    from mjlander.table4 import table4_markdown
+
+    text = table4_markdown(seeds=range(args.seeds), scenario_dir=Path(args.scenarios),
+                           progress=_Progress("table 4"))
+    print(text)
+    if args.out:
+        p = Path(args.out)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        _atomic_write(p, text + "\n")
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="mjlander", description="MuJoCo heavy-lift quadrotor ship-landing simulator")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    r = sub.add_parser("run", help="fly a scenario's reference path; print Table 4 metrics")
+    r.add_argument("scenario", help="scenario YAML")
+    r.add_argument("--out", help="directory for results.json, config.yaml, timeseries.npz")
+    r.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    r.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
+    r.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a config key, e.g. --set wind.max=15")
+    r.set_defaults(func=cmd_run)
+
+    t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
+    t.add_argument("--seeds", type=int, default=3, help="seeds per case (default 3)")
+    t.add_argument("--scenarios", default=str(Path(__file__).resolve().parents[2] / "scenarios"))
+    t.add_argument("--out", help="also write the table to this file")
+    t.set_defaults(func=cmd_table4)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as e:
+        print(f"mjlander: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("mjlander: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,152 @@
+"""Model loader: the one module that reads MJCF.
+
+It loads ``models/scene.xml`` into a :class:`mujoco.MjSpec`, writes the scenario's vehicle
+parameters into it (mass, inertia, arm length, K, K_psi, omega_max, landing gear), removes the deck
+when the scenario has no ship, compiles, and wraps the result with the ids the rest of the package
+needs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from mjlander.config import Vehicle
+
+MODELS = Path(__file__).resolve().parents[2] / "models"
+SCENE = MODELS / "scene.xml"
+
+NROTOR = 4
+# eq. (10): rotor positions in units of L and the sign of each reaction torque
+ROTOR_DIRECTIONS = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+SPIN = np.array([1.0, 1.0, -1.0, -1.0])
+LEG_MASS = 1e-4  # kg, see quadrotor.xml
+
+
+@dataclasses.dataclass(frozen=True)
+class Plant:
+    """A compiled model and the indices into it.
+
+    Attributes:
+      model: the compiled MjModel.
+      vehicle: the vehicle parameters written into it.
+      thrust_ids, rudder_ids: actuator ids, shape (4,).
+      body: the vehicle body id.
+      qpos_adr, qvel_adr: start of the vehicle's free joint in qpos (7) and qvel (6).
+      deck: deck body id, or -1 without a ship.
+      deck_qpos_adr, deck_qvel_adr: start of the deck's 4 joints (x, y, z, yaw), or -1.
+      foot_geoms, deck_geom: geom ids for touchdown analysis (deck_geom -1 without a ship).
+      leg_qpos_adr: qpos address of each leg joint, shape (4,).
+    """
+
+    model: mujoco.MjModel
+    vehicle: Vehicle
+    thrust_ids: np.ndarray
+    rudder_ids: np.ndarray
+    body: int
+    qpos_adr: int
+    qvel_adr: int
+    deck: int
+    deck_qpos_adr: int
+    deck_qvel_adr: int
+    foot_geoms: np.ndarray
+    deck_geom: int
+    leg_qpos_adr: np.ndarray
+
+    @property
+    def has_deck(self) -> bool:
+        return self.deck >= 0
+
+
+def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) -> mujoco.MjSpec:
+    """The scene as an MjSpec with the vehicle's parameters written in."""
+    spec = mujoco.MjSpec.from_file(str(SCENE))
+    spec.option.timestep = timestep
+    L, K, Kpsi = vehicle.arm_length, vehicle.thrust_constant, vehicle.torque_constant
+
+    body = spec.body("quadrotor")
+    legs = [spec.body(f"leg{i}") for i in range(1, 5)]
+    # the hub carries the vehicle's mass and inertia less the legs', so the total is exact
+    leg_mass = 0.0
+    leg_inertia = np.zeros(3)
+    for leg in legs:
+        p = np.asarray(leg.pos) + np.asarray(leg.ipos)
+        leg.mass = LEG_MASS
+        leg_mass += LEG_MASS
+        leg_inertia += LEG_MASS * np.array([p[1] ** 2 + p[2] ** 2, p[0] ** 2 + p[2] ** 2,
+                                            p[0] ** 2 + p[1] ** 2])
+    body.mass = vehicle.mass - leg_mass
+    body.inertia = np.asarray(vehicle.inertia) - leg_inertia
+    body.explicitinertial = True
+
+    for i, (d, s) in enumerate(zip(ROTOR_DIRECTIONS, SPIN), start=1):
+        for name in (f"rotor{i}", f"rudder{i}"):
+            site = spec.site(name)
+            site.pos = [d[0] * L, d[1] * L, site.pos[2]]
+        act = spec.actuator(f"thrust{i}")
+        act.gear = [0, 0, K, 0, 0, s * K * Kpsi]
+        act.ctrlrange = [0.0, vehicle.omega_max]
+        rud = spec.actuator(f"rudder{i}")
+        dmax = math.radians(vehicle.rudder.max_deflection_deg)
+        rud.ctrlrange = [-dmax, dmax]
+        hover_thrust = vehicle.mass * 9.81 / NROTOR
+        rud.gainprm[0] = vehicle.rudder.lateral_force_ratio * hover_thrust / dmax
+
+    gear = vehicle.gear
+    for i in range(1, 5):
+        j = spec.joint(f"leg{i}")
+        j.stiffness[0] = gear.stiffness
+        j.damping[0] = gear.damping
+        j.range = [0.0, gear.stroke]
+        spec.geom(f"foot{i}").friction[0] = gear.friction
+
+    key = spec.key("hover")
+    key.ctrl = [vehicle.mass * 9.81 / NROTOR / K] * NROTOR + [0.0] * NROTOR
+
+    if not with_deck:
+        spec.delete(spec.body("deck"))
+    return spec
+
+
+def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) -> Plant:
+    """Compile the scene for a vehicle; return the model and its indices."""
+    spec = build_spec(vehicle, with_deck=with_deck, timestep=timestep)
+    model = spec.compile()
+    return plant_of(model, vehicle)
+
+
+def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
+    def aid(name: str) -> int:
+        return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "quadrotor")
+    jnt = model.body_jntadr[body]
+    deck = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "deck")
+    if deck >= 0:
+        djnt = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "deck_x")
+        deck_qpos, deck_qvel = int(model.jnt_qposadr[djnt]), int(model.jnt_dofadr[djnt])
+        deck_geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "deck")
+    else:
+        deck_qpos = deck_qvel = deck_geom = -1
+    feet = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"foot{i}") for i in range(1, 5)]
+    legs = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"leg{i}")]
+            for i in range(1, 5)]
+    return Plant(
+        model=model,
+        vehicle=vehicle,
+        thrust_ids=np.array([aid(f"thrust{i}") for i in range(1, 5)]),
+        rudder_ids=np.array([aid(f"rudder{i}") for i in range(1, 5)]),
+        body=body,
+        qpos_adr=int(model.jnt_qposadr[jnt]),
+        qvel_adr=int(model.jnt_dofadr[jnt]),
+        deck=deck,
+        deck_qpos_adr=deck_qpos,
+        deck_qvel_adr=deck_qvel,
+        foot_geoms=np.array(feet),
+        deck_geom=deck_geom,
+        leg_qpos_adr=np.array(legs, dtype=int),
+    )

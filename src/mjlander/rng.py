@@ -1,0 +1,56 @@
+"""Seeded randomness, one independent stream per simulation and purpose.
+
+Simulation i of a batch draws from ``numpy.random.Generator`` objects made from its own seed only,
+in blocks of a fixed size, so it gives the same numbers whether it runs alone or among 10 000
+others, and the same seed gives the same run bit for bit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+# purposes, each its own child of the simulation's SeedSequence
+STREAMS = ("wind", "gust", "position_noise", "angle_noise", "deck_noise", "scenario")
+
+
+def generators(seed: int, purpose: str) -> np.random.Generator:
+    """The generator of one simulation (seed) for one purpose."""
+    idx = STREAMS.index(purpose)
+    return np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(len(STREAMS))[idx])
+
+
+class BlockStream:
+    """Per-simulation random draws served in time order, ``(nsim, dim)`` at a time.
+
+    Each simulation's generator fills a block of ``block`` draws at once; ``next()`` returns the
+    next row of every simulation. The sequence seen by a simulation depends only on its seed.
+
+    Args:
+      seeds: one seed per simulation, shape (nsim,).
+      purpose: one of STREAMS.
+      dim: numbers per draw.
+      kind: "normal" (standard normal) or "uniform" (in [-1, 1)).
+      block: draws per refill.
+    """
+
+    def __init__(self, seeds, purpose: str, dim: int, *, kind: str = "normal", block: int = 1024):
+        self._gens = [generators(s, purpose) for s in np.asarray(seeds).ravel()]
+        self._dim, self._kind, self._block = dim, kind, block
+        self._buf = np.empty((block, len(self._gens), dim))
+        self._i = block
+
+    def _refill(self) -> None:
+        for j, g in enumerate(self._gens):
+            if self._kind == "normal":
+                self._buf[:, j, :] = g.standard_normal((self._block, self._dim))
+            else:
+                self._buf[:, j, :] = g.uniform(-1.0, 1.0, (self._block, self._dim))
+        self._i = 0
+
+    def next(self) -> np.ndarray:
+        """The next draw of every simulation, shape (nsim, dim)."""
+        if self._i >= self._block:
+            self._refill()
+        row = self._buf[self._i]
+        self._i += 1
+        return row

@@ -1,0 +1,322 @@
+"""The simulation loop: nsim simulations of one scenario stepped together with mujoco.batch.
+
+The loop owns time. Every control period (default 10 ms, the paper's sensor sample time) it reads
+MuJoCo's state, runs sensing, reference/task logic, the controller and the allocator in numpy for
+all simulations at once, writes controls, actuator parameters and the wind force, and advances
+the active simulations by ``control_period / timestep`` physics steps with ``Batch.step(nstep=)``.
+Wind force and actuator commands are held over the substeps.
+
+Simulation i of a batch with seed s is bit-identical to a run of that seed alone: every random
+stream is per simulation (mjlander.rng), the numpy maths is row-wise, and mujoco.batch is
+bit-identical to one MjData per simulation.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import os
+from typing import Protocol
+
+import numpy as np
+from mujoco import batch as mjbatch
+
+from mjlander import model as model_mod
+from mjlander.actuation import Allocator
+from mjlander.config import Scenario
+from mjlander.controller import CascadePID
+from mjlander.reference import PathReference, Setpoint
+from mjlander.rotations import tilt
+from mjlander.sensors import SensorSuite
+from mjlander.wind import WindField, drag_coefficient, drag_force
+
+
+class ExitStatus(enum.IntEnum):
+    """How a simulation ended."""
+
+    RUNNING = 0
+    COMPLETED = 1     # ran its full duration
+    LANDED = 2
+    DIVERGED = 3      # non-finite state or error beyond bound
+    UNSTABLE = 4      # MuJoCo raised a warning (e.g. bad qacc) or an error
+    TUMBLED = 5       # tilt beyond the divergence limit in flight
+    CRASHED = 6
+    TIPPED_OVER = 7
+    SLID_OFF = 8
+    TIMED_OUT = 9
+    ABORTED = 10
+
+    @property
+    def ok(self) -> bool:
+        return self in (ExitStatus.COMPLETED, ExitStatus.LANDED)
+
+
+class Task(Protocol):
+    """What a scenario asks of the vehicle: its setpoint, and when it is over."""
+
+    def setpoint(self, t: float, obs: Observation) -> Setpoint: ...
+
+    def before_step(self, t: float, sim: BatchSim) -> None: ...
+
+    def after_step(self, t: float, sim: BatchSim, status: np.ndarray,
+                   reason: np.ndarray) -> None: ...
+
+
+@dataclasses.dataclass
+class Observation:
+    """What the controller knows, all (nsim, ...): filtered sensors."""
+
+    pos: np.ndarray     # m, world
+    euler: np.ndarray   # (theta, phi, psi), rad
+
+
+@dataclasses.dataclass
+class Recording:
+    """Time-major records at the control rate, index k at t = k * control_period.
+
+    State arrays hold the state at t_k; command arrays hold what was applied over [t_k, t_k+1).
+    Rows past a simulation's end repeat its last state.
+    """
+
+    t: np.ndarray            # s, (n,)
+    pos: np.ndarray          # m, (n, nsim, 3)
+    quat: np.ndarray         # (n, nsim, 4)
+    vel: np.ndarray          # m/s, world, (n, nsim, 3)
+    angvel: np.ndarray       # rad/s, body, (n, nsim, 3)
+    pos_meas: np.ndarray     # filtered, m, (n, nsim, 3)
+    euler_meas: np.ndarray   # filtered, rad, (n, nsim, 3)
+    pos_ref: np.ndarray      # m, (n, nsim, 3)
+    psi_ref: np.ndarray      # rad, (n, nsim)
+    u: np.ndarray            # (u_z, u_theta, u_phi, u_psi), (n, nsim, 4)
+    motor: np.ndarray        # rad/s, (n, nsim, 4)
+    rudder: np.ndarray       # rad, (n, nsim)
+    wind: np.ndarray         # air velocity, m/s, (n, nsim, 3)
+    wind_force: np.ndarray   # N, (n, nsim, 3)
+    qpos: np.ndarray         # full MuJoCo qpos, for replay, (n, nsim, nq)
+    extra: dict = dataclasses.field(default_factory=dict)
+
+    @classmethod
+    def allocate(cls, n: int, nsim: int, nq: int) -> Recording:
+        z = np.zeros
+        return cls(t=z(n), pos=z((n, nsim, 3)), quat=z((n, nsim, 4)), vel=z((n, nsim, 3)),
+                   angvel=z((n, nsim, 3)), pos_meas=z((n, nsim, 3)), euler_meas=z((n, nsim, 3)),
+                   pos_ref=z((n, nsim, 3)), psi_ref=z((n, nsim)), u=z((n, nsim, 4)),
+                   motor=z((n, nsim, 4)), rudder=z((n, nsim)), wind=z((n, nsim, 3)),
+                   wind_force=z((n, nsim, 3)), qpos=z((n, nsim, nq)))
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "extra"}
+        out.update(self.extra)
+        return out
+
+    def select(self, i: int, end: int) -> dict[str, np.ndarray]:
+        """Simulation i's records up to step end (inclusive), its axis dropped."""
+        out = {}
+        for k, v in self.arrays().items():
+            out[k] = v[: end + 1] if v.ndim == 1 else v[: end + 1, i]
+        return out
+
+
+@dataclasses.dataclass
+class BatchResult:
+    scenario: Scenario
+    seeds: np.ndarray
+    status: np.ndarray       # ExitStatus per simulation, (nsim,)
+    reason: np.ndarray       # text per simulation, (nsim,)
+    end_step: np.ndarray     # last recorded step per simulation, (nsim,)
+    recording: Recording
+    wall_time: float
+    task: object = None
+
+
+class BatchSim:
+    """nsim simulations of one scenario on one mujoco.batch.Batch.
+
+    Args:
+      scenario: the validated scenario.
+      seeds: one seed per simulation, (nsim,).
+      nthread: batch threads (default: min(nsim, CPUs)).
+      plant: a prebuilt plant (else built from the scenario).
+    """
+
+    def __init__(self, scenario: Scenario, seeds, *, nthread: int | None = None,
+                 plant: model_mod.Plant | None = None, with_deck: bool = False):
+        self.scenario = scenario
+        self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
+        self.nsim = n = len(self.seeds)
+        sim = scenario.simulation
+        self.dt = sim.control_period
+        self.substeps = sim.substeps
+        self.plant = plant or model_mod.load(scenario.vehicle, with_deck=with_deck,
+                                             timestep=sim.timestep)
+        m = self.plant.model
+        if nthread is None:
+            nthread = max(1, min(n, os.cpu_count() or 1))
+        self.batch = mjbatch.Batch(m, n, nthread)
+        b = self.batch
+        self.qpos, self.qvel = b.bind("qpos"), b.bind("qvel")
+        self.ctrl, self.xfrc = b.bind("ctrl"), b.bind("xfrc_applied")
+        self.qfrc_applied = b.bind("qfrc_applied")
+        self.gear = b.expand("actuator_gear")
+        self.gain = b.expand("actuator_gainprm")
+        self.time = b.bind("time")
+        b.reset(keyframe=np.zeros(n, dtype=np.int32))  # hover controls; state at qpos0
+        self.sensors = SensorSuite(scenario.sensors, self.seeds, self.dt)
+        self.wind = WindField(scenario.wind, self.seeds)
+        self.k_d = drag_coefficient(scenario.vehicle, scenario.wind.air_density)
+        self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt)
+        self.allocator = Allocator(scenario.vehicle, scenario.controller.mixer)
+        self.status = np.full(n, ExitStatus.RUNNING, dtype=object)
+        self.reason = np.full(n, "", dtype=object)
+        self.end_step = np.zeros(n, dtype=int)
+        self.active = np.ones(n, dtype=bool)
+        p = self.plant
+        self._pos = slice(p.qpos_adr, p.qpos_adr + 3)
+        self._quat = slice(p.qpos_adr + 3, p.qpos_adr + 7)
+        self._vel = slice(p.qvel_adr, p.qvel_adr + 3)
+        self._angvel = slice(p.qvel_adr + 3, p.qvel_adr + 6)
+
+    # --- state views --------------------------------------------------------------------------
+    @property
+    def pos(self) -> np.ndarray:
+        return self.qpos[:, self._pos]
+
+    @property
+    def quat(self) -> np.ndarray:
+        return self.qpos[:, self._quat]
+
+    @property
+    def vel(self) -> np.ndarray:
+        return self.qvel[:, self._vel]
+
+    @property
+    def angvel(self) -> np.ndarray:
+        return self.qvel[:, self._angvel]
+
+    def finish(self, mask: np.ndarray, status: ExitStatus, reason: str, step: int) -> None:
+        """End the active simulations in mask with a status."""
+        mask = mask & self.active
+        if not mask.any():
+            return
+        self.status[mask] = status
+        self.reason[mask] = reason
+        self.end_step[mask] = step
+        self.active &= ~mask
+
+    def run(self, task: Task, duration: float | None = None, *,
+            progress=None) -> BatchResult:
+        """Run until every simulation has ended or the duration has passed."""
+        import time as _time
+
+        duration = self.scenario.simulation.duration if duration is None else duration
+        nsteps = int(round(duration / self.dt))
+        rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq)
+        self.recording = rec
+        if hasattr(task, "allocate"):
+            task.allocate(self, nsteps + 1)
+        pa = self.plant
+        thrust, rudder = pa.thrust_ids, pa.rudder_ids
+        div = self.scenario.divergence
+        max_tilt = np.radians(div.max_tilt_deg)
+        t0 = _time.perf_counter()
+        for k in range(nsteps + 1):
+            t = k * self.dt
+            pos, quat, vel = self.pos.copy(), self.quat.copy(), self.vel.copy()
+            # divergence checks on the new state
+            if k > 0:
+                bad = ~np.isfinite(self.qpos).all(axis=1) | ~np.isfinite(self.qvel).all(axis=1)
+                self.finish(bad, ExitStatus.DIVERGED, "non-finite MuJoCo state", k - 1)
+                warn = self.batch.warning[:, :, 1].sum(axis=1) > 0
+                self.finish(warn, ExitStatus.UNSTABLE, "MuJoCo instability warning", k - 1)
+                if not self.active.any():
+                    break
+            with np.errstate(invalid="ignore", over="ignore"):
+                pos_f, euler_f = self.sensors.measure(t, np.nan_to_num(pos),
+                                                      np.nan_to_num(quat))
+                obs = Observation(pos=pos_f, euler=euler_f)
+                sp = task.setpoint(t, obs)
+                if k > 0:
+                    err = np.linalg.norm(pos - rec.pos_ref[k - 1], axis=1)
+                    self.finish(~(err < div.max_error), ExitStatus.DIVERGED,
+                                f"position error above {div.max_error:g} m", k - 1)
+                    self.finish(tilt(quat) > max_tilt, ExitStatus.TUMBLED,
+                                f"tilt above {div.max_tilt_deg:g} deg", k - 1)
+                cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi)
+                if hasattr(task, "shape_command"):
+                    task.shape_command(t, self, cmd)
+                alloc = self.allocator.allocate(cmd.u)
+                air = self.wind.velocity(t)
+                fw = drag_force(self.k_d, vel, air)
+            act = self.active
+            # record the state at t_k and the commands held over [t_k, t_k+1)
+            rec.t[k] = t
+            every = k == 0 or act.all()
+            for name, value in (("pos", pos), ("quat", quat), ("vel", vel),
+                                ("angvel", self.angvel), ("pos_meas", pos_f),
+                                ("euler_meas", euler_f), ("pos_ref", sp.pos), ("u", cmd.u),
+                                ("motor", alloc.motor), ("wind", air), ("wind_force", fw),
+                                ("qpos", self.qpos)):
+                arr = getattr(rec, name)
+                if every:
+                    arr[k] = value
+                else:
+                    arr[k] = np.where(act.reshape((-1,) + (1,) * (value.ndim - 1)), value,
+                                      arr[k - 1])
+            rec.psi_ref[k] = sp.psi if k == 0 else np.where(act, sp.psi, rec.psi_ref[k - 1])
+            rec.rudder[k] = alloc.rudder[:, 0] if k == 0 else np.where(act, alloc.rudder[:, 0],
+                                                                        rec.rudder[k - 1])
+            self.end_step[act] = k
+            if k == nsteps:
+                break
+            # write commands into MuJoCo
+            self.ctrl[:, thrust] = alloc.motor
+            self.ctrl[:, rudder] = alloc.rudder
+            self.gear[:, thrust, 2] = alloc.thrust_gear[:, None]
+            self.gain[:, rudder, 0] = alloc.rudder_gain
+            self.xfrc[:, pa.body, :3] = fw
+            task.before_step(t, self)
+            ids = np.flatnonzero(self.active)
+            try:
+                self.batch.step(ids=ids, nstep=self.substeps)
+            except mjbatch.SimulationError as e:
+                failed = np.zeros(self.nsim, dtype=bool)
+                failed[e.ids] = True
+                self.finish(failed, ExitStatus.UNSTABLE,
+                            f"MuJoCo error: {self.batch.error(int(e.ids[0]))}", k)
+            task.after_step(t + self.dt, self, self.status, self.reason)
+            if progress is not None:
+                progress(k + 1, nsteps)
+            if not self.active.any():
+                break
+        still = self.active.copy()
+        self.finish(still, ExitStatus.COMPLETED, "ran the full duration", int(self.end_step.max()))
+        if hasattr(task, "finalize"):
+            task.finalize(self)
+        wall = _time.perf_counter() - t0
+        return BatchResult(scenario=self.scenario, seeds=self.seeds, status=self.status.copy(),
+                           reason=self.reason.copy(), end_step=self.end_step.copy(),
+                           recording=rec, wall_time=wall, task=task)
+
+
+class PathTask:
+    """Follow the scenario's reference path for the whole duration (Table 4 scenarios)."""
+
+    def __init__(self, scenario: Scenario, nsim: int):
+        self.reference = PathReference(scenario.reference, nsim)
+
+    def setpoint(self, t: float, obs: Observation) -> Setpoint:
+        return self.reference(t)
+
+    def before_step(self, t: float, sim: BatchSim) -> None:
+        pass
+
+    def after_step(self, t: float, sim: BatchSim, status, reason) -> None:
+        pass
+
+
+def run_flight(scenario: Scenario, seeds, *, nthread: int | None = None,
+               progress=None) -> BatchResult:
+    """Fly the scenario's reference path with nsim = len(seeds) simulations."""
+    seeds = np.atleast_1d(seeds)
+    sim = BatchSim(scenario, seeds, nthread=nthread)
+    return sim.run(PathTask(scenario, len(seeds)), progress=progress)

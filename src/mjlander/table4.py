@@ -1,0 +1,66 @@
+"""Reproduce the paper's Table 4: mean 3D error over the final 75 % of each scenario."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from mjlander.config import load_scenario, override
+from mjlander.metrics import tracking_metrics
+from mjlander.simulation import run_flight
+
+# Table 4 of the paper, m: (wind, no wind)
+PAPER = {"lissajous": (0.077, 0.022), "spiral": (0.055, 0.053), "hover": (0.048, 0.013)}
+
+
+def case_errors(scenario_path: Path, seeds, mixer: str) -> list[float | str]:
+    """Mean 3D error per seed (m), or the exit status name of a run that failed."""
+    sc = override(load_scenario(scenario_path), "controller.mixer", mixer)
+    res = run_flight(sc, list(seeds))
+    out: list[float | str] = []
+    for i in range(len(res.seeds)):
+        if res.status[i].ok:
+            r = res.recording
+            m = tracking_metrics(r.t, r.pos[:, i], r.pos_ref[:, i], sc.metrics)
+            out.append(m["mean_error"])
+        else:
+            out.append(res.status[i].name.lower())
+    return out
+
+
+def _fmt(values: list[float | str]) -> str:
+    nums = [v for v in values if not isinstance(v, str)]
+    fails = [v for v in values if isinstance(v, str)]
+    if not nums:
+        return f"{fails[0]} ({len(fails)}/{len(values)})"
+    s = f"{np.mean(nums):.3f}"
+    if len(nums) > 1:
+        s += f" ({min(nums):.3f}-{max(nums):.3f})"
+    if fails:
+        s += f", {len(fails)}/{len(values)} {fails[0]}"
+    return s
+
+
+def table4_markdown(seeds=range(3), scenario_dir: Path = Path("scenarios"), progress=None) -> str:
+    seeds = list(seeds)
+    rows = []
+    cases = [(name, wind) for name in PAPER for wind in (True, False)]
+    for n, (name, wind) in enumerate(cases):
+        path = scenario_dir / f"{name}{'_wind' if wind else ''}.yaml"
+        paper = PAPER[name][0 if wind else 1]
+        ours = case_errors(path, seeds, "desaturate")
+        clip = case_errors(path, seeds, "clip")
+        rows.append((name, "10-20 m/s" if wind else "none", paper, _fmt(ours), _fmt(clip)))
+        if progress:
+            progress(n + 1, len(cases))
+    lines = [
+        f"Mean 3D position error over the final 75 % of 120 s, m; mean over seeds "
+        f"{seeds[0]}..{seeds[-1]} (range in brackets). Paper's gains (Table 3), sensor noise on.",
+        "",
+        "| scenario | wind | paper (Table 4) | ours, desaturating mixer | ours, paper's per-motor clip |",
+        "|---|---|---|---|---|",
+    ]
+    for name, wind, paper, ours, clip in rows:
+        lines.append(f"| {name} | {wind} | {paper:.3f} | {ours} | {clip} |")
+    return "\n".join(lines)
