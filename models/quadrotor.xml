@@ -27,7 +27,7 @@
         <geom group="2" contype="0" conaffinity="0"/>
       </default>
       <default class="collision">
-        <geom group="3" contype="1" conaffinity="1" condim="3" friction="0.8 0.02 0.001"/>
+        <geom group="3" contype="1" conaffinity="1" condim="3" friction="0.8 0.02 0.001" solref="0.005 1" solimp="0.95 0.99 0.001"/>
       </default>
       <default class="thrust">
         <!-- ctrl: motor speed, rad/s, 0..omega_max (Table 1) -->
@@ -74,29 +74,33 @@
       <site name="rudder3" pos="0 0.75 -0.15"/>
       <site name="rudder4" pos="0 -0.75 -0.15"/>
       <!-- landing gear: four sprung, damped legs on the diagonals -->
-      <body name="leg1" pos="0.45 0.45 -0.2">
+      <body name="leg1" pos="0.7 0.7 -0.2">
         <joint name="leg1" class="leg"/>
         <inertial pos="0 0 -0.45" mass="0.0001" diaginertia="1e-8 1e-8 1e-8"/>
         <geom name="strut1" class="visual" type="capsule" fromto="0 0 0.15 0 0 -0.45" size="0.025" rgba="0.4 0.4 0.4 1"/>
         <geom name="foot1" class="collision" type="sphere" pos="0 0 -0.45" size="0.06" rgba="0.1 0.1 0.1 1"/>
+        <site name="foot1" pos="0 0 -0.45" size="0.075"/>
       </body>
-      <body name="leg2" pos="-0.45 0.45 -0.2">
+      <body name="leg2" pos="-0.7 0.7 -0.2">
         <joint name="leg2" class="leg"/>
         <inertial pos="0 0 -0.45" mass="0.0001" diaginertia="1e-8 1e-8 1e-8"/>
         <geom name="strut2" class="visual" type="capsule" fromto="0 0 0.15 0 0 -0.45" size="0.025" rgba="0.4 0.4 0.4 1"/>
         <geom name="foot2" class="collision" type="sphere" pos="0 0 -0.45" size="0.06" rgba="0.1 0.1 0.1 1"/>
+        <site name="foot2" pos="0 0 -0.45" size="0.075"/>
       </body>
-      <body name="leg3" pos="-0.45 -0.45 -0.2">
+      <body name="leg3" pos="-0.7 -0.7 -0.2">
         <joint name="leg3" class="leg"/>
         <inertial pos="0 0 -0.45" mass="0.0001" diaginertia="1e-8 1e-8 1e-8"/>
         <geom name="strut3" class="visual" type="capsule" fromto="0 0 0.15 0 0 -0.45" size="0.025" rgba="0.4 0.4 0.4 1"/>
         <geom name="foot3" class="collision" type="sphere" pos="0 0 -0.45" size="0.06" rgba="0.1 0.1 0.1 1"/>
+        <site name="foot3" pos="0 0 -0.45" size="0.075"/>
       </body>
-      <body name="leg4" pos="0.45 -0.45 -0.2">
+      <body name="leg4" pos="0.7 -0.7 -0.2">
         <joint name="leg4" class="leg"/>
         <inertial pos="0 0 -0.45" mass="0.0001" diaginertia="1e-8 1e-8 1e-8"/>
         <geom name="strut4" class="visual" type="capsule" fromto="0 0 0.15 0 0 -0.45" size="0.025" rgba="0.4 0.4 0.4 1"/>
         <geom name="foot4" class="collision" type="sphere" pos="0 0 -0.45" size="0.06" rgba="0.1 0.1 0.1 1"/>
+        <site name="foot4" pos="0 0 -0.45" size="0.075"/>
       </body>
     </body>
   </worldbody>
@@ -113,4 +117,12 @@
     <general name="rudder3" class="rudder" site="rudder3" gear="-1 0 0 0 0 0"/>
     <general name="rudder4" class="rudder" site="rudder4" gear="1 0 0 0 0 0"/>
   </actuator>
+
+  <sensor>
+    <!-- normal contact force on each foot, N (sum over contacts inside the site) -->
+    <touch name="touch1" site="foot1"/>
+    <touch name="touch2" site="foot2"/>
+    <touch name="touch3" site="foot3"/>
+    <touch name="touch4" site="foot4"/>
+  </sensor>
 </mujoco>

@@ -4,7 +4,8 @@
   <include file="deck.xml"/>
 
   <!-- 1 ms physics step; implicitfast integrates the legs' damping implicitly -->
-  <option timestep="0.001" integrator="implicitfast"/>
+  <!-- elliptic friction cones with impratio 10: stiff friction, so a parked vehicle does not creep -->
+  <option timestep="0.001" integrator="implicitfast" cone="elliptic" impratio="10"/>
 
   <statistic center="0 0 0" extent="10"/>
 
@@ -28,6 +29,12 @@
     <geom name="sea" type="plane" pos="0 0 -28" size="3000 3000 1" material="sea" group="2" contype="0" conaffinity="0"/>
     <camera name="wide" pos="0 -60 30" xyaxes="1 0 0 0 0.45 1" mode="fixed"/>
   </worldbody>
+
+  <equality>
+    <!-- deck lock (harpoon grid): off until the landing controller engages it; the loop sets its
+         relative pose to the vehicle's pose on the deck at that moment -->
+    <weld name="deck_lock" body1="deck" body2="quadrotor" active="false" solref="0.02 1"/>
+  </equality>
 
   <keyframe>
     <!-- hover: sum of thrust = m g = 981 N, 245.25 rad/s on each motor (K = 1 N/(rad/s)) -->

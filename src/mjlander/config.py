@@ -174,6 +174,8 @@ class Gains:
 class Controller:
     """The PID cascade of section 3.6.1 and its mixer."""
 
+    feedforward: bool = param(False, "-", doc="reference acceleration into tilt and thrust "
+                              "(not in the paper)")
     mixer: str = param("desaturate", "-", one_of("desaturate", "clip"),
                        doc="desaturate: keep roll/pitch, then thrust, give up yaw first; "
                            "clip: the paper's per-motor clip")
@@ -230,6 +232,72 @@ class Reference:
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
+class DeckNoise:
+    """Noise on the deck measurement the vehicle receives (ship MRU over datalink)."""
+
+    position_std: float = param(0.02, "m", nonnegative)
+    velocity_std: float = param(0.02, "m/s", nonnegative)
+    heading_std_deg: float = param(0.1, "deg", nonnegative)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Ship:
+    """Ship motion (section 3.5), defaults from Table 5."""
+
+    start: tuple[float, float] = param((500.0, 300.0), "m", length(2))
+    heading_deg: float = param(300.0, "deg", doc="nautical, clockwise from north")
+    turn_rate_deg: float = param(2.0, "deg/s", doc="positive turns clockwise (to starboard)")
+    speed: float = param(15.0, "m/s", nonnegative)
+    deck_height: float = param(-20.0, "m", doc="mean height of the deck surface")
+    wave_amplitude: float = param(5.0, "m", nonnegative)
+    wave_frequency: float = param(0.75, "rad/s", positive)
+    wave_phase: float = param(2.2, "rad")
+    changes: tuple[tuple[float, float, float], ...] = param(
+        (), "s, m/s, deg/s", doc="schedule of (time, speed, turn rate) changes during the run")
+    deck_noise: DeckNoise = section(DeckNoise)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Success:
+    """When a landing counts as a success."""
+
+    max_position_error: float = param(0.5, "m", positive)
+    max_vertical_speed: float = param(2.0, "m/s", positive)
+    max_tilt_deg: float = param(30.0, "deg", positive, doc="beyond this the vehicle tipped over")
+    settle_within: float = param(5.0, "s", positive)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Landing:
+    """Landing controller (Figure 9 logic, our design) and touchdown handling."""
+
+    holding_altitude: float = param(20.0, "m", positive, doc="above the deck's mean height")
+    position_tolerance: float = param(1.0, "m", positive)
+    hold_time: float = param(2.0, "s", nonnegative, doc="time within tolerance before planning")
+    approach_speed: float = param(8.0, "m/s", positive, doc="closing speed toward the ship")
+    touchdown_speed: float = param(1.0, "m/s", positive, doc="target relative vertical speed")
+    max_descent_speed: float = param(2.5, "m/s", positive)
+    final_segment: float = param(3.0, "s", nonnegative,
+                                 doc="constant-speed descent at touchdown_speed before contact")
+    abort_error: float = param(2.5, "m", positive, doc="horizontal error that aborts a descent")
+    abort_speed: float = param(2.5, "m/s", positive,
+                               doc="relative sink rate near the deck that aborts a descent")
+    abort_height: float = param(3.0, "m", positive, doc="height above deck where abort_speed applies")
+    climb_rate: float = param(2.0, "m/s", positive, doc="go-around climb rate")
+    max_go_arounds: int = param(3, "-", lambda v: None if v >= 0 else "must be >= 0")
+    contact_compression: float = param(0.01, "m", positive,
+                                       doc="leg compression that signals weight on gear")
+    thrust_cut_time: float = param(1.0, "s", positive, doc="thrust ramp-down after touchdown")
+    settle_speed: float = param(0.15, "m/s", positive,
+                                doc="relative speed under which, on four loaded feet, it settles")
+    settle_time: float = param(0.5, "s", positive)
+    lock: bool = param(True, "-", doc="engage the deck lock (harpoon grid) once settled")
+    lock_delay: float = param(2.0, "s", nonnegative, doc="settled time measured as creep before lock")
+    post_landing_time: float = param(3.0, "s", nonnegative, doc="time simulated after the lock")
+    success: Success = section(Success)
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
 class Metrics:
     window_start_fraction: float = param(0.25, "-", lambda v: None if 0 <= v < 1
                                          else "must be in [0, 1)",
@@ -255,6 +323,8 @@ class Scenario:
     reference: Reference = section(Reference)
     metrics: Metrics = section(Metrics)
     divergence: Divergence = section(Divergence)
+    ship: Ship | None = optional_section(Ship)
+    landing: Landing | None = optional_section(Landing)
 
     def replace(self, **changes: Any) -> Scenario:
         return dataclasses.replace(self, **changes)
@@ -289,6 +359,11 @@ def _coerce(value: Any, tp: Any, key: str, unit: str) -> Any:
         if not isinstance(value, str):
             raise ConfigError(f"{key}{u}: expected a string, got {value!r}")
         return value
+    if origin is tuple and typing.get_args(tp)[-1] is Ellipsis:
+        item = typing.get_args(tp)[0]
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{key}{u}: expected a list, got {value!r}")
+        return tuple(_coerce(v, item, f"{key}[{i}]", unit) for i, v in enumerate(value))
     if origin is tuple:
         args = typing.get_args(tp)
         if not isinstance(value, (list, tuple)):
@@ -349,6 +424,11 @@ def _check_defaults(obj: Any, prefix: str) -> None:
     """Cross-field checks of one section."""
     if isinstance(obj, Wind) and obj.min > obj.max:
         raise ConfigError(f"{prefix}min [m/s]: must be <= {prefix}max ({obj.max!r}), got {obj.min!r}")
+    if isinstance(obj, Ship):
+        for i, c in enumerate(obj.changes):
+            if c[0] < 0 or c[1] < 0:
+                raise ConfigError(f"{prefix}changes[{i}] [s, m/s, deg/s]: time and speed must be "
+                                  f">= 0, got {list(c)!r}")
     if isinstance(obj, Simulation):
         ratio = obj.control_period / obj.timestep
         if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
@@ -366,14 +446,12 @@ def to_dict(obj: Any) -> Any:
     return obj
 
 
-def load_scenario(path: str | Path, cls: type = None) -> Any:
+def load_scenario(path: str | Path) -> Scenario:
     """Load and validate a scenario YAML file.
 
     Raises:
       ConfigError: the file is missing, is not valid YAML, or has a bad value.
     """
-    if cls is None:
-        cls = scenario_class()
     path = Path(path)
     try:
         text = path.read_text()
@@ -386,11 +464,7 @@ def load_scenario(path: str | Path, cls: type = None) -> Any:
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(e, "problem", None) or str(e).splitlines()[0]
         raise ConfigError(f"{path}: malformed YAML{where}: {problem}") from None
-    return from_dict(cls, data)
-
-
-def scenario_class() -> type:
-    return Scenario
+    return from_dict(Scenario, data)
 
 
 def dump_yaml(obj: Any) -> str:

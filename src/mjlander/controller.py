@@ -17,6 +17,7 @@ from mjlander.rotations import wrap
 
 # loop order of the gain arrays
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
+GRAVITY = 9.81  # m/s^2, MuJoCo's default
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,6 +70,7 @@ class CascadePID:
         self.ki = np.array([getattr(g, n).ki for n in LOOPS])
         self.kd = np.array([getattr(g, n).kd for n in LOOPS])
         self.limits = Limits.of(vehicle, cfg.max_tilt_deg)
+        self.mass = vehicle.mass
         self.integral = np.zeros((nsim, 6))
         self.prev = np.zeros((nsim, 6))
         self.started = False
@@ -87,7 +89,7 @@ class CascadePID:
         return self.kp[cols] * e + self.ki[cols] * i + self.kd[cols] * d
 
     def __call__(self, pos: np.ndarray, euler: np.ndarray, pos_d: np.ndarray,
-                 psi_d: np.ndarray) -> Command:
+                 psi_d: np.ndarray, acc_d: np.ndarray | None = None) -> Command:
         """Demands for one control step.
 
         Args:
@@ -95,6 +97,8 @@ class CascadePID:
           euler: measured (theta, phi, psi), rad, (nsim, 3).
           pos_d: desired position, m, (nsim, 3).
           psi_d: desired yaw, rad, (nsim,).
+          acc_d: desired acceleration, m/s^2, (nsim, 3); used when cfg.feedforward is on:
+            m a_z is added to u_zb and a_x / g, a_y / g to u_x, u_y (small-angle tilt).
         """
         lim = self.limits
         theta, phi, psi = euler[:, 0], euler[:, 1], euler[:, 2]
@@ -103,6 +107,10 @@ class CascadePID:
                           pos_d[:, 1] - pos[:, 1]], axis=1)
         out = self._pid(e_pos, slice(0, 3))
         u_zb, u_x, u_y = out[:, 0], out[:, 1], out[:, 2]
+        if self.cfg.feedforward and acc_d is not None:
+            u_zb = u_zb + self.mass * acc_d[:, 2]
+            u_x = u_x + acc_d[:, 0] / GRAVITY
+            u_y = u_y + acc_d[:, 1] / GRAVITY
         # tilt compensation, eq. (25)
         u_z = u_zb / np.maximum(np.cos(theta) * np.cos(phi), 0.1)
         u_z = np.clip(u_z, 0.0, lim.uz_max)

@@ -41,6 +41,8 @@ class Plant:
       deck_qpos_adr, deck_qvel_adr: start of the deck's 4 joints (x, y, z, yaw), or -1.
       foot_geoms, deck_geom: geom ids for touchdown analysis (deck_geom -1 without a ship).
       leg_qpos_adr: qpos address of each leg joint, shape (4,).
+      touch_adr: sensordata address of each foot's touch sensor, shape (4,).
+      lock: id of the deck-lock weld equality, or -1.
     """
 
     model: mujoco.MjModel
@@ -56,6 +58,8 @@ class Plant:
     foot_geoms: np.ndarray
     deck_geom: int
     leg_qpos_adr: np.ndarray
+    touch_adr: np.ndarray
+    lock: int
 
     @property
     def has_deck(self) -> bool:
@@ -108,6 +112,7 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
     key.ctrl = [vehicle.mass * 9.81 / NROTOR / K] * NROTOR + [0.0] * NROTOR
 
     if not with_deck:
+        spec.delete(spec.equality("deck_lock"))
         spec.delete(spec.body("deck"))
     return spec
 
@@ -149,4 +154,7 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
         foot_geoms=np.array(feet),
         deck_geom=deck_geom,
         leg_qpos_adr=np.array(legs, dtype=int),
+        touch_adr=np.array([model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR,
+                                                               f"touch{i}")] for i in range(1, 5)]),
+        lock=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, "deck_lock"),
     )

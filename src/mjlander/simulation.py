@@ -140,14 +140,14 @@ class BatchSim:
     """
 
     def __init__(self, scenario: Scenario, seeds, *, nthread: int | None = None,
-                 plant: model_mod.Plant | None = None, with_deck: bool = False):
+                 plant: model_mod.Plant | None = None):
         self.scenario = scenario
         self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
         self.nsim = n = len(self.seeds)
         sim = scenario.simulation
         self.dt = sim.control_period
         self.substeps = sim.substeps
-        self.plant = plant or model_mod.load(scenario.vehicle, with_deck=with_deck,
+        self.plant = plant or model_mod.load(scenario.vehicle, with_deck=scenario.ship is not None,
                                              timestep=sim.timestep)
         m = self.plant.model
         if nthread is None:
@@ -192,6 +192,18 @@ class BatchSim:
     @property
     def angvel(self) -> np.ndarray:
         return self.qvel[:, self._angvel]
+
+    def step(self, ids: np.ndarray, nstep: int, k: int) -> None:
+        """Advance simulations ids by nstep physics steps; a MuJoCo error ends those that raised."""
+        if len(ids) == 0:
+            return
+        try:
+            self.batch.step(ids=ids, nstep=nstep)
+        except mjbatch.SimulationError as e:
+            failed = np.zeros(self.nsim, dtype=bool)
+            failed[e.ids] = True
+            self.finish(failed, ExitStatus.UNSTABLE,
+                        f"MuJoCo error: {self.batch.error(int(e.ids[0]))}", k)
 
     def finish(self, mask: np.ndarray, status: ExitStatus, reason: str, step: int) -> None:
         """End the active simulations in mask with a status."""
@@ -241,7 +253,7 @@ class BatchSim:
                                 f"position error above {div.max_error:g} m", k - 1)
                     self.finish(tilt(quat) > max_tilt, ExitStatus.TUMBLED,
                                 f"tilt above {div.max_tilt_deg:g} deg", k - 1)
-                cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi)
+                cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc)
                 if hasattr(task, "shape_command"):
                     task.shape_command(t, self, cmd)
                 alloc = self.allocator.allocate(cmd.u)
@@ -275,23 +287,19 @@ class BatchSim:
             self.gain[:, rudder, 0] = alloc.rudder_gain
             self.xfrc[:, pa.body, :3] = fw
             task.before_step(t, self)
-            ids = np.flatnonzero(self.active)
-            try:
-                self.batch.step(ids=ids, nstep=self.substeps)
-            except mjbatch.SimulationError as e:
-                failed = np.zeros(self.nsim, dtype=bool)
-                failed[e.ids] = True
-                self.finish(failed, ExitStatus.UNSTABLE,
-                            f"MuJoCo error: {self.batch.error(int(e.ids[0]))}", k)
+            if hasattr(task, "step"):
+                task.step(t, self, k)
+            else:
+                self.step(np.flatnonzero(self.active), self.substeps, k)
             task.after_step(t + self.dt, self, self.status, self.reason)
             if progress is not None:
                 progress(k + 1, nsteps)
             if not self.active.any():
                 break
-        still = self.active.copy()
-        self.finish(still, ExitStatus.COMPLETED, "ran the full duration", int(self.end_step.max()))
         if hasattr(task, "finalize"):
             task.finalize(self)
+        still = self.active.copy()
+        self.finish(still, ExitStatus.COMPLETED, "ran the full duration", int(self.end_step.max()))
         wall = _time.perf_counter() - t0
         return BatchResult(scenario=self.scenario, seeds=self.seeds, status=self.status.copy(),
                            reason=self.reason.copy(), end_step=self.end_step.copy(),

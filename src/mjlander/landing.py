@@ -1,0 +1,497 @@
+"""Ship landing: the deck driven by the ship model, the landing controller, the deck lock.
+
+Landing controller (the logic of the paper's Figure 9, in our design), per simulation:
+
+  APPROACH   a setpoint ("rabbit") closes from the start point onto the measured landing spot
+             at approach_speed, at the holding altitude above the deck's mean height
+  ALIGN      the setpoint is the spot; wait until the horizontal error is within tolerance
+  HOLD       within tolerance for hold_time: plan a descent that meets the deck at the next
+             reachable wave crest, then wait at the holding altitude until it starts
+  DESCEND    follow the planned height profile: a cubic from rest to touchdown_speed, then a
+             final segment at constant touchdown_speed that reaches the deck at the crest
+  GO_AROUND  (alignment lost, or sinking too fast near the deck) climb back and align again
+  TOUCHDOWN  weight on the gear (leg compression): thrust ramps to zero
+  LANDED     settled on the deck; after lock_delay the deck lock (a weld) engages: LOCKED
+
+The controller sees only its filtered sensors and a noisy measurement of the deck's pose and
+velocity (as from the ship's motion reference unit over a datalink), and knows the deck's mean
+height and the dominant wave frequency; it estimates the heave amplitude and phase itself.
+Touchdown figures come from MuJoCo's contact forces (mjlander.touchdown).
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+
+import numpy as np
+
+from mjlander.config import Scenario
+from mjlander.reference import Setpoint
+from mjlander.rng import BlockStream
+from mjlander.rotations import euler_to_quat, quat_rotate, tilt, wrap
+from mjlander.sensors import LowPass
+from mjlander.ship import Ship
+from mjlander.simulation import BatchSim, ExitStatus, Observation
+from mjlander.touchdown import TouchdownMonitor, deck_frame
+
+NEAR_DECK = 2.5  # m above the deck under which the loop steps one physics step at a time
+
+
+class Phase(enum.IntEnum):
+    APPROACH = 0
+    ALIGN = 1
+    HOLD = 2
+    DESCEND = 3
+    GO_AROUND = 4
+    TOUCHDOWN = 5
+    LANDED = 6
+    LOCKED = 7
+
+
+def ship_from_config(sc: Scenario, nsim: int) -> Ship:
+    s = sc.ship
+    return Ship(start=np.broadcast_to(s.start, (nsim, 2)), heading_deg=s.heading_deg,
+                speed=s.speed, turn_rate_deg=s.turn_rate_deg, deck_height=s.deck_height,
+                wave_amplitude=s.wave_amplitude, wave_frequency=s.wave_frequency,
+                wave_phase=s.wave_phase,
+                changes=[(c[0], c[1], c[2]) for c in s.changes])
+
+
+def hermite(t, T, p0, v0, p1, v1):
+    """Cubic Hermite position, velocity, acceleration at t in [0, T] (arrays broadcast)."""
+    s = np.clip(t / T, 0.0, 1.0)
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, \
+        s**3 - s**2
+    d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
+    a00, a10, a01, a11 = 12 * s - 6, 6 * s - 4, -12 * s + 6, 6 * s - 2
+    p = h00 * p0 + h10 * T * v0 + h01 * p1 + h11 * T * v1
+    v = (d00 * p0 + d10 * T * v0 + d01 * p1 + d11 * T * v1) / T
+    a = (a00 * p0 + a10 * T * v0 + a01 * p1 + a11 * T * v1) / T**2
+    return p, v, a
+
+
+def entry_duration(drop: float, v_end: float, v_max: float, a_max: float = 1.0) -> float:
+    """Shortest cubic from rest over a drop of drop m, ending at v_end m/s, within v_max, a_max."""
+    s = np.linspace(0.0, 1.0, 201)
+    for T in np.arange(1.0, 120.0, 0.25):
+        _, v, a = hermite(s * T, T, drop, 0.0, 0.0, -v_end)
+        if np.abs(v).max() <= v_max and np.abs(a).max() <= a_max:
+            return float(T)
+    return 120.0
+
+
+class ShipLanding:
+    """The landing task for a batch (see module docstring).
+
+    Args:
+      scenario: a scenario with ship and landing sections.
+      seeds: per-simulation seeds, (nsim,).
+    """
+
+    def __init__(self, scenario: Scenario, seeds):
+        if scenario.ship is None or scenario.landing is None:
+            raise ValueError("a landing scenario needs ship and landing sections")
+        self.sc = scenario
+        self.cfg = scenario.landing
+        self.seeds = np.atleast_1d(seeds)
+        n = self.n = len(self.seeds)
+        self.ship = ship_from_config(scenario, n)
+        dn = scenario.ship.deck_noise
+        self._deck_noise = BlockStream(self.seeds, "deck_noise", 7)
+        self._dn = np.array([dn.position_std] * 3 + [dn.velocity_std] * 3
+                            + [math.radians(dn.heading_std_deg)])
+        self.phase = np.full(n, Phase.APPROACH, dtype=int)
+        self.phase_log: list[list[tuple[str, float]]] = [[("approach", 0.0)] for _ in range(n)]
+        self.hold_z = scenario.ship.deck_height + self.cfg.holding_altitude
+        self.offset = None                 # rabbit offset from the spot, m, (n, 2)
+        self.z_ref = np.full(n, self.hold_z)
+        self.within_since = np.full(n, np.nan)
+        self.plan_start = np.full(n, np.nan)     # descent start time, s
+        self.plan_crest = np.full(n, np.nan)     # planned contact time, s
+        self.plan_z = np.full(n, np.nan)         # planned vehicle height at contact, m
+        self.plan_T1 = np.full(n, np.nan)
+        self.plan_crest_height = np.full(n, np.nan)  # predicted deck height at the crest, m
+        self.go_arounds = np.zeros(n, int)
+        self.touchdown_at = np.full(n, np.nan)   # weight on gear detected, s
+        self.locked_at = np.full(n, np.nan)
+        self.creep = np.full(n, np.nan)          # m/s, deck-frame drift before the lock
+        self._settle_xy = np.full((n, 2), np.nan)
+        self._vz_est = np.zeros(n)
+        self._prev_z = None
+        self._prev_euler = None
+        self.monitor = TouchdownMonitor(n, scenario.vehicle.mass * 9.81)
+        wc = scenario.sensors.translation_cutoff
+        self.spot_filter = LowPass(wc, scenario.simulation.control_period)
+        # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
+        # profile is commanded that much late so that the true height follows it on time
+        self.filter_lag = 1.0 / wc
+
+    # --- set-up -------------------------------------------------------------------------------
+    def allocate(self, sim: BatchSim, nrec: int) -> None:
+        p = sim.plant
+        m = p.model
+        self.sim = sim
+        fb = m.geom_bodyid[p.foot_geoms]
+        # foot centres in the vehicle frame (legs extended) and their radius, m
+        self.feet = m.body_pos[fb] + m.geom_pos[p.foot_geoms]
+        self.foot_radius = float(m.geom_size[p.foot_geoms[0], 0])
+        self.clearance = float(-self.feet[:, 2].max() + self.foot_radius)
+        self.entry_T = None
+        rec = sim.recording
+        rec.extra.update(phase=np.zeros((nrec, self.n), np.int8), deck_pos=np.zeros((nrec, self.n, 3)),
+                         deck_vel=np.zeros((nrec, self.n, 3)), deck_yaw=np.zeros((nrec, self.n)),
+                         contact_force=np.zeros((nrec, self.n)))
+        self.sensordata = sim.batch.bind("sensordata")
+        self.eq_active = sim.batch.bind("eq_active")
+        self.eq_data = sim.batch.expand("eq_data")
+        self._drive_deck(sim)
+        sim.batch.forward()
+
+    def _drive_deck(self, sim: BatchSim) -> None:
+        """Write the ship's state into the deck joints and its acceleration as a force."""
+        p = sim.plant
+        st = self.ship.state()
+        a, v = p.deck_qpos_adr, p.deck_qvel_adr
+        act = sim.active
+        q = sim.qpos[:, a:a + 4].copy()
+        q[:, :3], q[:, 3] = st.pos, st.yaw
+        qd = np.concatenate([st.vel, st.yaw_rate[:, None]], axis=1)
+        sim.qpos[act, a:a + 4] = q[act]
+        sim.qvel[act, v:v + 4] = qd[act]
+        mass = sim.plant.model.body_mass[p.deck]
+        f = np.zeros((self.n, 4))
+        f[:, :3] = mass * st.acc
+        sim.qfrc_applied[act, v:v + 4] = f[act]
+        self.truth = st
+
+    # --- Task protocol --------------------------------------------------------------------------
+    def measure_deck(self):
+        """Noisy deck measurement: spot position m, velocity m/s, yaw rad, each (nsim, ...)."""
+        st = self.truth = self.ship.state()
+        noise = self._deck_noise.next() * self._dn
+        return st.pos + noise[:, :3], st.vel + noise[:, 3:6], st.yaw + noise[:, 6], st.acc
+
+    def setpoint(self, t: float, obs: Observation) -> Setpoint:
+        cfg, ship = self.cfg, self.sc.ship
+        dt = self.sim.dt
+        spot, dvel, dyaw, dacc = self.measure_deck()
+        self.meas = (spot, dvel, dyaw)
+        # the same filter as the vehicle's own position: the relative position carries no lag
+        spot_f = self.spot_filter(spot)
+        self._euler = obs.euler
+        z = obs.pos[:, 2]
+        if self._prev_z is not None:
+            a = 1.0 - math.exp(-5.0 * dt)
+            self._vz_est += a * ((z - self._prev_z) / dt - self._vz_est)
+        self._prev_z = z.copy()
+        if self.offset is None:
+            self.offset = obs.pos[:, :2] - spot[:, :2]
+        ph = self.phase
+        # horizontal: the rabbit closes on the spot at approach_speed
+        dist = np.linalg.norm(self.offset, axis=1)
+        shrink = np.where(dist > 0, np.maximum(0.0, 1.0 - cfg.approach_speed * dt
+                                               / np.maximum(dist, 1e-9)), 0.0)
+        self.offset *= shrink[:, None]
+        approach = ph == Phase.APPROACH
+        self._to(approach & (np.linalg.norm(self.offset, axis=1) == 0), Phase.ALIGN, t)
+        herr = np.linalg.norm(obs.pos[:, :2] - spot_f[:, :2], axis=1)
+        within = herr <= cfg.position_tolerance
+        # align -> hold once within tolerance for hold_time; plan the descent then
+        al = self.phase == Phase.ALIGN
+        self.within_since = np.where(al & within, np.where(np.isfinite(self.within_since),
+                                                           self.within_since, t), np.nan)
+        ready = al & within & (t - np.nan_to_num(self.within_since, nan=t) >= cfg.hold_time)
+        if ready.any():
+            self._plan(np.flatnonzero(ready), t, spot, dvel)
+            self._to(ready, Phase.HOLD, t)
+        hold = self.phase == Phase.HOLD
+        self._to(hold & ~within, Phase.ALIGN, t)
+        self._to((self.phase == Phase.HOLD) & (t >= self.plan_start), Phase.DESCEND, t)
+        # vertical reference
+        zr = np.full(self.n, self.hold_z)
+        vr = np.zeros(self.n)
+        ar = np.zeros(self.n)
+        d = self.phase == Phase.DESCEND
+        if d.any():
+            # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
+            q = euler_to_quat(obs.euler[:, 0], obs.euler[:, 1], obs.euler[:, 2])
+            low = np.min([quat_rotate(q, np.broadcast_to(f, (self.n, 3)))[:, 2]
+                          for f in self.feet], axis=0)
+            self.plan_z = np.where(d, self.plan_crest_height + self.foot_radius - low,
+                                   self.plan_z)
+            tau = t - self.plan_start - self.filter_lag
+            T1 = np.nan_to_num(self.plan_T1, nan=1.0)
+            end1 = self.plan_z + cfg.touchdown_speed * cfg.final_segment
+            zc, vc, ac = hermite(tau, T1, self.z_ref_start(), 0.0, end1, -cfg.touchdown_speed)
+            lin = tau > T1
+            zl = end1 - cfg.touchdown_speed * (tau - T1)
+            zr = np.where(d, np.where(lin, zl, zc), zr)
+            vr = np.where(d, np.where(lin, -cfg.touchdown_speed, vc), vr)
+            ar = np.where(d & ~lin, ac, ar)
+            # abort: alignment lost, the profile not followed, or a touchdown predicted too
+            # hard: close to the deck, the vehicle's sink rate against the deck's vertical speed
+            # predicted for the planned contact (still, at the crest)
+            height = z - spot[:, 2] - self.clearance
+            sink = -self._vz_est
+            bad = d & ((herr > cfg.abort_error) | (np.abs(z - zr) > cfg.abort_error)
+                       | ((height < cfg.abort_height) & (sink > cfg.abort_speed)))
+            if bad.any():
+                self.go_arounds[bad] += 1
+                self.z_ref[bad] = zr[bad]
+                self._to(bad, Phase.GO_AROUND, t)
+                over = bad & (self.go_arounds > cfg.max_go_arounds)
+                self.sim.finish(over, ExitStatus.ABORTED,
+                                f"gave up after {cfg.max_go_arounds} go-arounds",
+                                int(round(t / dt)) - 1)
+        g = self.phase == Phase.GO_AROUND
+        if g.any():
+            self.z_ref = np.where(g, np.minimum(self.z_ref + cfg.climb_rate * dt, self.hold_z),
+                                  self.z_ref)
+            zr = np.where(g, self.z_ref, zr)
+            vr = np.where(g & (self.z_ref < self.hold_z), cfg.climb_rate, vr)
+            self._to(g & (self.z_ref >= self.hold_z), Phase.ALIGN, t)
+        td = self.phase >= Phase.TOUCHDOWN
+        if td.any():  # on the gear: no more pull toward the deck
+            zr = np.where(td, z, zr)
+        pos = np.zeros((self.n, 3))
+        pos[:, :2] = spot_f[:, :2] + self.offset * (self.phase == Phase.APPROACH)[:, None]
+        pos[:, 2] = zr
+        vel = np.concatenate([dvel[:, :2], vr[:, None]], axis=1)
+        acc = np.concatenate([dacc[:, :2], ar[:, None]], axis=1)
+        psi = np.asarray(wrap(dyaw), dtype=float)
+        self._z_profile_start = self.hold_z
+        return Setpoint(pos=pos, vel=vel, acc=acc, psi=psi)
+
+    def z_ref_start(self) -> np.ndarray:
+        return np.full(self.n, self.hold_z)
+
+    def _plan(self, ids: np.ndarray, t: float, spot: np.ndarray, dvel: np.ndarray) -> None:
+        """Plan descents for simulations ids to meet the deck at the next reachable crest."""
+        cfg, ship = self.cfg, self.sc.ship
+        w = ship.wave_frequency
+        dz = spot[ids, 2] - ship.deck_height
+        theta = np.arctan2(dz, dvel[ids, 2] / w)            # heave phase now
+        amp = np.hypot(dz, dvel[ids, 2] / w)
+        z_contact = ship.deck_height + amp + self.clearance
+        self.plan_crest_height[ids] = ship.deck_height + amp
+        for j, i in enumerate(ids):
+            drop = self.hold_z - (z_contact[j] + cfg.touchdown_speed * cfg.final_segment)
+            T1 = entry_duration(max(drop, 0.1), cfg.touchdown_speed, cfg.max_descent_speed)
+            total = T1 + cfg.final_segment
+            first = ((np.pi / 2 - theta[j]) % (2 * np.pi)) / w
+            period = 2 * np.pi / w
+            n_wait = max(0, math.ceil((total - first) / period - 1e-9))
+            crest = t + first + n_wait * period
+            self.plan_T1[i] = T1
+            self.plan_crest[i] = crest
+            self.plan_start[i] = crest - total
+            self.plan_z[i] = z_contact[j]
+
+    def _to(self, mask: np.ndarray, phase: Phase, t: float) -> None:
+        mask = mask & (self.phase != phase) & self.sim.active
+        for i in np.flatnonzero(mask):
+            self.phase_log[i].append((phase.name.lower(), round(t, 3)))
+        self.phase[mask] = phase
+
+    def shape_command(self, t: float, sim: BatchSim, cmd) -> None:
+        """After touchdown: level the vehicle on its gear while thrust ramps to zero, yaw off."""
+        euler = self._euler
+        rate = (euler - self._prev_euler) / sim.dt if self._prev_euler is not None else 0 * euler
+        self._prev_euler = euler.copy()
+        td = self.phase >= Phase.TOUCHDOWN
+        if not td.any():
+            return
+        s = np.clip((t - np.nan_to_num(self.touchdown_at, nan=t)) / self.cfg.thrust_cut_time,
+                    0.0, 1.0)
+        g = sim.scenario.controller.gains
+        lim = sim.controller.limits.u_rp_max
+        level = np.stack([-g.theta.kp * euler[:, 0] - g.theta.kd * rate[:, 0],
+                          -g.phi.kp * euler[:, 1] - g.phi.kd * rate[:, 1]], axis=1)
+        keep = (1.0 - s)[td, None]
+        cmd.u[td, 0] *= keep[:, 0]
+        cmd.u[td, 1:3] = np.clip(level[td], -lim, lim) * keep
+        cmd.u[td, 3] = 0.0
+
+    def before_step(self, t: float, sim: BatchSim) -> None:
+        self._drive_deck(sim)
+
+    def step(self, t: float, sim: BatchSim, k: int) -> None:
+        """Coarse steps in flight; one physics step at a time near the deck for contact figures."""
+        p = sim.plant
+        st = self.truth
+        height = sim.pos[:, 2] - st.pos[:, 2]
+        near = sim.active & ((height < NEAR_DECK + self.clearance) | self.monitor.touched)
+        sim.step(np.flatnonzero(sim.active & ~near), sim.substeps, k)
+        ids = np.flatnonzero(near)
+        if len(ids) == 0:
+            self.sim.recording.extra["contact_force"][k] = 0.0
+            return
+        h = sim.batch.model.opt.timestep
+        peak = np.zeros(self.n)
+        a, v = p.deck_qpos_adr, p.deck_qvel_adr
+        cfg = self.cfg
+        for j in range(sim.substeps):
+            sim.step(ids, 1, k)
+            ids = ids[sim.active[ids]]
+            if len(ids) == 0:
+                break
+            f = self.sensordata[ids][:, p.touch_adr]
+            peak[ids] = np.maximum(peak[ids], f.sum(axis=1))
+            q, qd = sim.qpos[ids], sim.qvel[ids]
+            self.monitor.update(ids, t + (j + 1) * h, h, f, q[:, p.qpos_adr:p.qpos_adr + 3],
+                                qd[:, p.qvel_adr:p.qvel_adr + 3],
+                                q[:, p.qpos_adr + 3:p.qpos_adr + 7], q[:, a:a + 3],
+                                qd[:, v:v + 3], q[:, a + 3], qd[:, v + 3], cfg.settle_speed,
+                                cfg.settle_time)
+        self.sim.recording.extra["contact_force"][k] = peak
+
+    def after_step(self, t: float, sim: BatchSim, status, reason) -> None:
+        cfg = self.cfg
+        self.ship.advance(sim.dt)
+        kk = int(round(t / sim.dt)) - 1    # the control step just taken
+        k = kk
+        rec = sim.recording.extra
+        st = self.truth
+        rec["phase"][kk] = self.phase
+        rec["deck_pos"][kk] = st.pos
+        rec["deck_vel"][kk] = st.vel
+        rec["deck_yaw"][kk] = st.yaw
+        p = sim.plant
+        # weight on gear, from the legs' own compression sensors
+        comp = sim.qpos[:, p.leg_qpos_adr].max(axis=1)
+        wog = sim.active & (comp > cfg.contact_compression) & (self.phase < Phase.TOUCHDOWN)
+        self.touchdown_at[wog] = t
+        self._to(wog, Phase.TOUCHDOWN, t)
+        mon = self.monitor
+        # failures after contact
+        dead = sim.active & mon.touched
+        tipped = dead & (mon.max_tilt > math.radians(cfg.success.max_tilt_deg))
+        sim.finish(tipped, ExitStatus.TIPPED_OVER,
+                   f"tipped over: tilt above {cfg.success.max_tilt_deg:g} deg", k)
+        sim.finish(dead & mon.off_deck, ExitStatus.SLID_OFF, "slid off the deck", k)
+        late = dead & ~np.isfinite(mon.settled_at) & \
+            (t - mon.first_contact > cfg.success.settle_within)
+        sim.finish(late, ExitStatus.CRASHED,
+                   f"did not settle within {cfg.success.settle_within:g} s of first contact", k)
+        # settled -> landed; measure creep, then lock
+        settled = sim.active & np.isfinite(mon.settled_at) & (self.phase < Phase.LANDED)
+        if settled.any():
+            self._to(settled, Phase.LANDED, t)
+            self._settle_xy[settled] = deck_frame(sim.pos, st.pos, st.yaw)[settled]
+        lock_now = sim.active & (self.phase == Phase.LANDED) & \
+            (t - np.nan_to_num(mon.settled_at, nan=t) >= cfg.lock_delay)
+        if lock_now.any():
+            xy = deck_frame(sim.pos, st.pos, st.yaw)
+            self.creep[lock_now] = (np.linalg.norm(xy - self._settle_xy, axis=1)
+                                    / max(cfg.lock_delay, 1e-9))[lock_now]
+            if cfg.lock:
+                self._engage_lock(np.flatnonzero(lock_now))
+                self.locked_at[lock_now] = t
+                self._to(lock_now, Phase.LOCKED, t)
+            else:
+                self.locked_at[lock_now] = t
+        done_at = self.locked_at + cfg.post_landing_time
+        done = sim.active & np.isfinite(self.locked_at) & (t >= done_at - 1e-9)
+        if done.any():
+            for i in np.flatnonzero(done):
+                ok, why = self.judge(i)
+                sim.finish(np.arange(self.n) == i, ExitStatus.LANDED if ok else ExitStatus.CRASHED,
+                           why, k)
+
+    def _engage_lock(self, ids: np.ndarray) -> None:
+        """Weld the vehicle to the deck where it stands now."""
+        import mujoco
+
+        p = self.sim.plant
+        for i in ids:
+            d = self.sim.batch.get_data(i)
+            m = self.sim.batch.get_model(i)
+            mujoco.mj_kinematics(m, d)
+            # the weld holds the vehicle (body2) at this pose in the deck's (body1) frame
+            x1, q1 = d.xpos[p.deck], d.xquat[p.deck]
+            x2, q2 = d.xpos[p.body], d.xquat[p.body]
+            q1inv = np.array([q1[0], -q1[1], -q1[2], -q1[3]])
+            relpos = np.zeros(3)
+            mujoco.mju_rotVecQuat(relpos, x2 - x1, q1inv)
+            relq = np.zeros(4)
+            mujoco.mju_mulQuat(relq, q1inv, q2)
+            self.eq_data[i, p.lock, 0:3] = 0.0
+            self.eq_data[i, p.lock, 3:6] = relpos
+            self.eq_data[i, p.lock, 6:10] = relq
+        self.eq_active[ids, p.lock] = 1.0
+
+    def finalize(self, sim: BatchSim) -> None:
+        sim.finish(sim.active.copy(), ExitStatus.TIMED_OUT,
+                   f"never landed within {self.sc.simulation.duration:g} s",
+                   int(sim.end_step.max()))
+
+    # --- report -----------------------------------------------------------------------------------
+    def judge(self, i: int) -> tuple[bool, str]:
+        s = self.cfg.success
+        mon = self.monitor
+        problems = []
+        err = float(np.linalg.norm(mon.error_deck[i]))
+        vz = float(-mon.rel_vel[i, 2])
+        if err > s.max_position_error:
+            problems.append(f"position error {err:.3f} m > {s.max_position_error:g} m")
+        if vz > s.max_vertical_speed:
+            problems.append(f"touchdown too hard: {vz:.2f} m/s > {s.max_vertical_speed:g} m/s")
+        if not np.isfinite(mon.settled_at[i]) or \
+                mon.settled_at[i] - mon.first_contact[i] > s.settle_within:
+            problems.append(f"did not settle within {s.settle_within:g} s")
+        if mon.max_tilt[i] > math.radians(s.max_tilt_deg):
+            problems.append("tipped over")
+        if mon.off_deck[i]:
+            problems.append("slid off the deck")
+        if problems:
+            return False, "; ".join(problems)
+        return True, "landed within the success criteria"
+
+    def report(self, i: int, status, reason) -> dict:
+        mon = self.monitor
+
+        def f(x):
+            x = float(x)
+            return None if not math.isfinite(x) else x
+
+        return {
+            "status": status.name.lower(),
+            "success": status == ExitStatus.LANDED,
+            "reason": reason,
+            "phases": [{"phase": p, "t": t} for p, t in self.phase_log[i]],
+            "go_arounds": int(self.go_arounds[i]),
+            "planned_contact_time": f(self.plan_crest[i]),
+            "first_contact_time": f(mon.first_contact[i]),
+            "position_error": f(np.linalg.norm(mon.error_deck[i])),
+            "position_error_deck_xy": [f(v) for v in mon.error_deck[i]],
+            "relative_velocity": [f(v) for v in mon.rel_vel[i]],
+            "relative_vertical_speed": f(-mon.rel_vel[i, 2]),
+            "relative_horizontal_speed": f(np.linalg.norm(mon.rel_vel[i, :2])),
+            "deck_vertical_speed": f(mon.deck_vz[i]),
+            "peak_normal_force": f(mon.peak_force[i]),
+            "first_impact_peak_force": f(mon.first_peak[i]),
+            "load_factor": f(mon.peak_force[i] / mon.weight),
+            "first_impact_impulse": f(mon.impulse[i]),
+            "bounces": int(mon.bounces[i]),
+            "bounce_height": f(mon.bounce_height[i]),
+            "tilt_at_touchdown_deg": f(np.degrees(mon.tilt[i])),
+            "max_tilt_deg": f(np.degrees(mon.max_tilt[i])),
+            "tipped_over": bool(mon.max_tilt[i] > math.radians(self.cfg.success.max_tilt_deg)),
+            "slid_off": bool(mon.off_deck[i]),
+            "settled": bool(np.isfinite(mon.settled_at[i])),
+            "settle_time_after_contact": f(mon.settled_at[i] - mon.first_contact[i]),
+            "creep_before_lock": f(self.creep[i]),
+            "lock_time": f(self.locked_at[i]),
+        }
+
+
+def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None):
+    seeds = np.atleast_1d(seeds)
+    sim = BatchSim(scenario, seeds, nthread=nthread)
+    task = ShipLanding(scenario, seeds)
+    res = sim.run(task, progress=progress)
+    return res, task
+
+
+__all__ = ["Phase", "ShipLanding", "run_landing", "tilt"]
