@@ -141,6 +141,14 @@ class Allocator:
         tau_rudder = frac * self.side * self.rudder_arm.mean() * gross
         demand = np.stack([gross, u[:, 1] / keep, u[:, 2] / keep, tau - tau_rudder], axis=1)
         motor = self.mix(demand)
+        # the mixer may have moved the collective (desaturation): re-aim the rudders at the
+        # planned torque with the thrust the rotors really give
+        actual = K * motor.sum(axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            refit = np.where(actual > 0, tau_rudder / (self.side * self.rudder_arm.mean() * actual),
+                             0.0)
+        frac = np.clip(np.nan_to_num(refit), -1.0, 1.0)
+        keep = 1.0 - self.loss * frac * frac
         delta = np.repeat((frac * self.delta_max)[:, None], 4, axis=1)
         gain = (self.side * K / self.delta_max) * motor if self.delta_max > 0 else 0 * motor
         return Allocation(motor=motor, rudder=delta, thrust_gear=K * keep, rudder_gain=gain)

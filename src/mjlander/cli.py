@@ -115,6 +115,56 @@ def cmd_run(args) -> int:
     return EXIT_FAILED
 
 
+def print_landing_report(name: str, seed: int, rep: dict) -> None:
+    def g(key, fmt, unit=""):
+        v = rep.get(key)
+        return "n/a" if v is None else f"{v:{fmt}}{unit}"
+
+    print(f"{name}, seed {seed}: {'SUCCESS' if rep['success'] else 'FAILED'} - {rep['reason']}")
+    print("  phases: " + ", ".join(f"{p['phase']} {p['t']:.2f} s" for p in rep["phases"]))
+    if rep["first_contact_time"] is None:
+        return
+    print(f"  first contact {g('first_contact_time', '.3f', ' s')} "
+          f"(planned crest {g('planned_contact_time', '.3f', ' s')}), "
+          f"go-arounds {rep['go_arounds']}")
+    ex, ey = rep["position_error_deck_xy"]
+    print(f"  position error to the spot {g('position_error', '.3f', ' m')} "
+          f"(deck frame x {ex:+.3f}, y {ey:+.3f} m)")
+    print(f"  relative velocity: vertical {g('relative_vertical_speed', '.3f', ' m/s')}, "
+          f"horizontal {g('relative_horizontal_speed', '.3f', ' m/s')}; "
+          f"deck vertical speed {g('deck_vertical_speed', '+.3f', ' m/s')}")
+    print(f"  peak normal force {g('peak_normal_force', '.0f', ' N')} "
+          f"(load factor {g('load_factor', '.2f', ' g')}), first impact impulse "
+          f"{g('first_impact_impulse', '.1f', ' N s')}")
+    print(f"  bounces {rep['bounces']} (max rise {g('bounce_height', '.3f', ' m')}), tilt at "
+          f"touchdown {g('tilt_at_touchdown_deg', '.1f', ' deg')}, tipped over "
+          f"{rep['tipped_over']}, slid off {rep['slid_off']}")
+    print(f"  settled {rep['settled']} after {g('settle_time_after_contact', '.2f', ' s')}, "
+          f"creep before lock {g('creep_before_lock', '.4f', ' m/s')}, "
+          f"locked at {g('lock_time', '.2f', ' s')}")
+
+
+def cmd_land(args) -> int:
+    from mjlander.landing import run_landing
+
+    sc = _load(args.scenario, args.set, args.mixer)
+    if sc.ship is None or sc.landing is None:
+        raise ConfigError(f"{args.scenario}: a landing scenario needs 'ship' and 'landing' "
+                          "sections")
+    res, task = run_landing(sc, [args.seed], progress=_Progress(f"land {sc.name}"))
+    rep = task.report(0, res.status[0], res.reason[0])
+    rep.update(scenario=sc.name, seed=args.seed, wall_time=res.wall_time,
+               sim_time=float(res.recording.t[res.end_step[0]]))
+    if args.out:
+        d = Path(args.out)
+        d.mkdir(parents=True, exist_ok=True)
+        _atomic_write(d / "config.yaml", dump_yaml(sc))
+        _atomic_write(d / "touchdown.json", json.dumps(rep, indent=2))
+        _save_npz(d / "timeseries.npz", res.recording.select(0, int(res.end_step[0])))
+    print_landing_report(sc.name, args.seed, rep)
+    return EXIT_OK if rep["success"] else EXIT_FAILED
+
+
 def cmd_table4(args) -> int:
     from mjlander.table4 import table4_markdown
 
@@ -140,6 +190,14 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a config key, e.g. --set wind.max=15")
     r.set_defaults(func=cmd_run)
+
+    ld = sub.add_parser("land", help="land on the ship; print the touchdown report")
+    ld.add_argument("scenario", help="landing scenario YAML")
+    ld.add_argument("--out", help="directory for touchdown.json, config.yaml, timeseries.npz")
+    ld.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    ld.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
+    ld.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config key")
+    ld.set_defaults(func=cmd_land)
 
     t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
     t.add_argument("--seeds", type=int, default=3, help="seeds per case (default 3)")

@@ -35,6 +35,7 @@ from mjlander.ship import Ship
 from mjlander.simulation import BatchSim, ExitStatus, Observation
 from mjlander.touchdown import TouchdownMonitor, deck_frame
 
+RABBIT_ACCEL = 1.0  # m/s^2, the approach setpoint's acceleration limit
 NEAR_DECK = 2.5  # m above the deck under which the loop steps one physics step at a time
 
 
@@ -104,7 +105,7 @@ class ShipLanding:
         self.phase = np.full(n, Phase.APPROACH, dtype=int)
         self.phase_log: list[list[tuple[str, float]]] = [[("approach", 0.0)] for _ in range(n)]
         self.hold_z = scenario.ship.deck_height + self.cfg.holding_altitude
-        self.offset = None                 # rabbit offset from the spot, m, (n, 2)
+        self.rabbit = None                 # approach setpoint, m, (n, 2)
         self.z_ref = np.full(n, self.hold_z)
         self.within_since = np.full(n, np.nan)
         self.plan_start = np.full(n, np.nan)     # descent start time, s
@@ -185,16 +186,28 @@ class ShipLanding:
             a = 1.0 - math.exp(-5.0 * dt)
             self._vz_est += a * ((z - self._prev_z) / dt - self._vz_est)
         self._prev_z = z.copy()
-        if self.offset is None:
-            self.offset = obs.pos[:, :2] - spot[:, :2]
-        ph = self.phase
-        # horizontal: the rabbit closes on the spot at approach_speed
-        dist = np.linalg.norm(self.offset, axis=1)
-        shrink = np.where(dist > 0, np.maximum(0.0, 1.0 - cfg.approach_speed * dt
-                                               / np.maximum(dist, 1e-9)), 0.0)
-        self.offset *= shrink[:, None]
-        approach = ph == Phase.APPROACH
-        self._to(approach & (np.linalg.norm(self.offset, axis=1) == 0), Phase.ALIGN, t)
+        # horizontal: a setpoint ("rabbit") that starts at rest on the vehicle and accelerates
+        # (at most rabbit_accel) to close on the spot at approach_speed, then rides on it
+        if self.rabbit is None:
+            self.rabbit = obs.pos[:, :2].copy()
+            self.rabbit_vel = np.zeros((self.n, 2))
+        app = self.phase == Phase.APPROACH
+        rel = spot_f[:, :2] - self.rabbit
+        dist = np.linalg.norm(rel, axis=1)
+        closing = np.minimum(cfg.approach_speed, np.sqrt(2.0 * RABBIT_ACCEL * dist))
+        want = dvel[:, :2] + rel / np.maximum(dist, 1e-9)[:, None] * closing[:, None]
+        dv = want - self.rabbit_vel
+        dvn = np.linalg.norm(dv, axis=1)
+        dv *= np.minimum(1.0, RABBIT_ACCEL * dt / np.maximum(dvn, 1e-12))[:, None]
+        self.rabbit_acc = dv / dt
+        self.rabbit_vel += dv
+        self.rabbit += self.rabbit_vel * dt
+        arrived = app & (dist < 0.05) & (np.linalg.norm(self.rabbit_vel - dvel[:, :2], axis=1)
+                                         < 0.2)
+        self._to(arrived, Phase.ALIGN, t)
+        on = self.phase != Phase.APPROACH
+        self.rabbit[on] = spot_f[on, :2]
+        self.rabbit_vel[on] = dvel[on, :2]
         herr = np.linalg.norm(obs.pos[:, :2] - spot_f[:, :2], axis=1)
         within = herr <= cfg.position_tolerance
         # align -> hold once within tolerance for hold_time; plan the descent then
@@ -255,10 +268,11 @@ class ShipLanding:
         if td.any():  # on the gear: no more pull toward the deck
             zr = np.where(td, z, zr)
         pos = np.zeros((self.n, 3))
-        pos[:, :2] = spot_f[:, :2] + self.offset * (self.phase == Phase.APPROACH)[:, None]
+        pos[:, :2] = self.rabbit
         pos[:, 2] = zr
         vel = np.concatenate([dvel[:, :2], vr[:, None]], axis=1)
-        acc = np.concatenate([dacc[:, :2], ar[:, None]], axis=1)
+        app = (self.phase == Phase.APPROACH)[:, None]
+        acc = np.concatenate([np.where(app, self.rabbit_acc, dacc[:, :2]), ar[:, None]], axis=1)
         psi = np.asarray(wrap(dyaw), dtype=float)
         self._z_profile_start = self.hold_z
         return Setpoint(pos=pos, vel=vel, acc=acc, psi=psi)

@@ -1,0 +1,133 @@
+"""Ship landing: deck motion carries the vehicle, contact forces, touchdown report vs the paper."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from mjlander import cli, config, landing, simulation
+from mjlander.rotations import euler_to_quat, tilt
+from mjlander.touchdown import deck_frame
+
+
+@pytest.fixture(scope="module")
+def table5():
+    from tests.conftest import SCENARIOS
+
+    return config.load_scenario(SCENARIOS / "ship_landing.yaml")
+
+
+class Parked(landing.ShipLanding):
+    """Vehicle standing on the landing spot, motors off; lock at lock_at (s) if given."""
+
+    def __init__(self, sc, seeds, lock_at=None):
+        super().__init__(sc, seeds)
+        self.lock_at = lock_at
+        self.spot_xy = []
+
+    def allocate(self, sim, nrec):
+        super().allocate(sim, nrec)
+        st = self.ship.state()
+        p = sim.plant
+        a = p.qpos_adr
+        sim.qpos[:, a:a + 3] = st.pos + [0.0, 0.0, self.clearance - 0.06]
+        sim.qpos[:, a + 3:a + 7] = euler_to_quat(0.0, 0.0, st.yaw)
+        sim.qvel[:, p.qvel_adr:p.qvel_adr + 3] = st.vel
+        sim.qvel[:, p.qvel_adr + 5] = st.yaw_rate
+        sim.batch.forward()
+
+    def setpoint(self, t, obs):
+        sp = super().setpoint(t, obs)
+        self.phase[:] = landing.Phase.LANDED
+        return sp
+
+    def shape_command(self, t, sim, cmd):
+        cmd.u[:] = 0.0
+
+    def after_step(self, t, sim, status, reason):
+        self.ship.advance(sim.dt)
+        st = self.ship.state()
+        self.spot_xy.append(deck_frame(sim.pos, st.pos, st.yaw).copy())
+        if self.lock_at is not None and abs(t - self.lock_at) < 1e-9:
+            self._engage_lock(np.arange(self.n))
+
+    def finalize(self, sim):
+        pass
+
+
+def parked_run(sc, duration, lock_at=None):
+    sc = sc.replace(simulation=config.Simulation(duration=duration),
+                    wind=config.Wind(enabled=False))
+    sim = simulation.BatchSim(sc, [0])
+    task = Parked(sc, [0], lock_at)
+    res = sim.run(task)
+    return res, task, np.array(task.spot_xy)[:, 0]
+
+
+def test_parked_vehicle_moves_with_the_turning_heaving_deck_and_the_lock_holds_it(table5):
+    res, task, xy = parked_run(table5, 70.0, lock_at=10.0)
+    assert res.status[0] == simulation.ExitStatus.COMPLETED, res.reason[0]
+    assert np.isfinite(xy).all()
+    before = xy[: int(10.0 / 0.01)]
+    after = xy[int(10.0 / 0.01):]
+    # the deck moves 15 m/s, turns 2 deg/s and heaves +-5 m: the vehicle stays on its spot
+    assert np.abs(before - before[0]).max() < 0.1
+    assert np.abs(after - after[0]).max() < 0.01
+    assert tilt(res.recording.quat[-1, 0]) < math.radians(5)
+
+
+def test_contact_force_on_a_still_deck_equals_weight(table5):
+    still = table5.replace(ship=config.Ship(speed=0.0, turn_rate_deg=0.0, wave_amplitude=0.0))
+    res, task, xy = parked_run(still, 3.0)
+    sim = task.sim
+    touch = task.sensordata[0, sim.plant.touch_adr].sum()
+    weight = table5.vehicle.mass * 9.81
+    assert touch == pytest.approx(weight, rel=0.01)
+    # the same force from mj_contactForce over the gear-deck contacts
+    m, d = sim.batch.get_model(0), sim.batch.get_data(0)
+    mujoco.mj_forward(m, d)
+    f6 = np.zeros(6)
+    total = 0.0
+    for i in range(d.ncon):
+        c = d.contact[i]
+        if sim.plant.deck_geom in (c.geom1, c.geom2):
+            mujoco.mj_contactForce(m, d, i, f6)
+            total += f6[0]
+    assert total == pytest.approx(weight, rel=0.01)
+
+
+@pytest.fixture(scope="module")
+def gentle(table5):
+    res, task = landing.run_landing(table5, [3])
+    return task.report(0, res.status[0], res.reason[0])
+
+
+def test_table5_landing_beats_the_papers_touchdown(gentle):
+    # paper: 0.110 m position error, 0.963 m/s for a 1 m/s target
+    assert gentle["success"], gentle["reason"]
+    assert gentle["position_error"] < 0.110
+    assert abs(gentle["relative_vertical_speed"] - 1.0) <= 0.037
+    assert abs(gentle["deck_vertical_speed"]) < 0.5          # at a crest
+    assert gentle["load_factor"] < 3.0
+    assert gentle["bounces"] == 0 and not gentle["tipped_over"] and not gentle["slid_off"]
+    assert gentle["settled"] and gentle["settle_time_after_contact"] <= 5.0
+    phases = [p["phase"] for p in gentle["phases"]]
+    assert phases == ["approach", "align", "hold", "descend", "touchdown", "landed", "locked"]
+
+
+def test_hard_descent_is_reported_as_failed_with_a_higher_peak_force(table5, gentle):
+    hard = config.override(table5, "landing.touchdown_speed", 4.0)
+    hard = config.override(hard, "landing.max_descent_speed", 5.0)
+    hard = config.override(hard, "landing.abort_speed", 10.0)
+    res, task = landing.run_landing(hard, [3])
+    rep = task.report(0, res.status[0], res.reason[0])
+    assert not rep["success"]
+    assert "touchdown too hard" in rep["reason"]
+    assert rep["relative_vertical_speed"] > 2.0
+    assert rep["peak_normal_force"] > gentle["peak_normal_force"]
+
+
+def test_land_cli_rejects_a_scenario_without_a_ship(scenario_dir, capsys):
+    assert cli.main(["land", str(scenario_dir / "hover.yaml")]) == 2
+    assert "needs 'ship' and 'landing'" in capsys.readouterr().err
