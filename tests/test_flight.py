@@ -87,7 +87,8 @@ def test_cli_run_writes_metrics_config_and_timeseries(tmp_path, scenario_dir, ca
     assert resolved.simulation.duration == 4.0
 
 
-def test_nan_state_is_reported_as_diverged(scenario_dir):
+def test_nan_state_is_reported_as_diverged(scenario_dir, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working directory
     sc = short(config.load_scenario(scenario_dir / "hover.yaml"), 1.0)
     sim = simulation.BatchSim(sc, [0, 1])
 

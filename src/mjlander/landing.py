@@ -29,7 +29,7 @@ import numpy as np
 from mjlander.config import Scenario
 from mjlander.reference import Setpoint
 from mjlander.rng import BlockStream
-from mjlander.rotations import euler_to_quat, quat_rotate, tilt, wrap
+from mjlander.rotations import euler_to_quat, quat_rotate, wrap
 from mjlander.sensors import LowPass
 from mjlander.ship import Ship
 from mjlander.simulation import BatchSim, ExitStatus, Observation
@@ -174,7 +174,7 @@ class ShipLanding:
         return st.pos + noise[:, :3], st.vel + noise[:, 3:6], st.yaw + noise[:, 6], st.acc
 
     def setpoint(self, t: float, obs: Observation) -> Setpoint:
-        cfg, ship = self.cfg, self.sc.ship
+        cfg = self.cfg
         dt = self.sim.dt
         spot, dvel, dyaw, dacc = self.measure_deck()
         self.meas = (spot, dvel, dyaw)
@@ -236,7 +236,7 @@ class ShipLanding:
             tau = t - self.plan_start - self.filter_lag
             T1 = np.nan_to_num(self.plan_T1, nan=1.0)
             end1 = self.plan_z + cfg.touchdown_speed * cfg.final_segment
-            zc, vc, ac = hermite(tau, T1, self.z_ref_start(), 0.0, end1, -cfg.touchdown_speed)
+            zc, vc, ac = hermite(tau, T1, self.hold_z, 0.0, end1, -cfg.touchdown_speed)
             lin = tau > T1
             zl = end1 - cfg.touchdown_speed * (tau - T1)
             zr = np.where(d, np.where(lin, zl, zc), zr)
@@ -274,11 +274,7 @@ class ShipLanding:
         app = (self.phase == Phase.APPROACH)[:, None]
         acc = np.concatenate([np.where(app, self.rabbit_acc, dacc[:, :2]), ar[:, None]], axis=1)
         psi = np.asarray(wrap(dyaw), dtype=float)
-        self._z_profile_start = self.hold_z
         return Setpoint(pos=pos, vel=vel, acc=acc, psi=psi)
-
-    def z_ref_start(self) -> np.ndarray:
-        return np.full(self.n, self.hold_z)
 
     def _plan(self, ids: np.ndarray, t: float, spot: np.ndarray, dvel: np.ndarray) -> None:
         """Plan descents for simulations ids to meet the deck at the next reachable crest."""
@@ -508,4 +504,3 @@ def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None):
     return res, task
 
 
-__all__ = ["Phase", "ShipLanding", "run_landing", "tilt"]

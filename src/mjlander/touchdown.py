@@ -12,7 +12,7 @@ import dataclasses
 
 import numpy as np
 
-from mjlander.rotations import quat_rotate, tilt
+from mjlander.rotations import tilt
 
 DECK_HALF = np.array([12.0, 8.0])     # m, deck box half extents (models/deck.xml)
 DECK_CENTER = np.array([-2.0, 0.0])   # m, deck box centre relative to the landing spot
@@ -145,12 +145,3 @@ class TouchdownMonitor:
             ok = calm & (t - np.nan_to_num(cs, nan=t) >= settle_time) & \
                 ~np.isfinite(self.settled_at[ids])
             self.settled_at[ids[ok]] = t
-
-
-def spot_offset_in_deck(pos, quat, deck_pos, deck_yaw):
-    """Vehicle position relative to the spot in the deck frame, 3D, (nsim, 3)."""
-    xy = deck_frame(pos, deck_pos, deck_yaw)
-    return np.concatenate([xy, (pos[:, 2] - deck_pos[:, 2])[:, None]], axis=1)
-
-
-__all__ = ["TouchdownMonitor", "deck_frame", "spot_offset_in_deck", "quat_rotate"]
