@@ -131,3 +131,13 @@ def test_hard_descent_is_reported_as_failed_with_a_higher_peak_force(table5, gen
 def test_land_cli_rejects_a_scenario_without_a_ship(scenario_dir, capsys):
     assert cli.main(["land", str(scenario_dir / "hover.yaml")]) == 2
     assert "needs 'ship' and 'landing'" in capsys.readouterr().err
+
+
+def test_default_gear_keeps_a_2_m_s_touchdown_under_3_g(table5):
+    fast = config.override(table5, "landing.touchdown_speed", 2.0)
+    fast = config.override(fast, "landing.abort_speed", 5.0)
+    res, task = landing.run_landing(fast, [3])
+    rep = task.report(0, res.status[0], res.reason[0])
+    assert rep["relative_vertical_speed"] == pytest.approx(2.0, abs=0.1)
+    assert rep["load_factor"] < 3.0
+    assert rep["success"], rep["reason"]
