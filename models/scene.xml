@@ -13,7 +13,7 @@
     <headlight diffuse="0.6 0.6 0.6" ambient="0.35 0.35 0.35" specular="0 0 0"/>
     <rgba haze="0.6 0.7 0.8 1"/>
     <global azimuth="-130" elevation="-20" offwidth="1920" offheight="1080"/>
-    <quality shadowsize="4096"/>
+    <quality shadowsize="1024"/>
     <map znear="0.05" zfar="5000"/>
   </visual>
 

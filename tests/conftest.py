@@ -2,6 +2,10 @@ from pathlib import Path
 
 import pytest
 
+from mjlander.render import choose_backend
+
+choose_backend()  # MUJOCO_GL must be set before the first import of mujoco
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
 

@@ -82,6 +82,44 @@ class _Progress:
         sys.stderr.flush()
 
 
+def _add_output_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--video", metavar="MP4", help="write an H.264 video of the run")
+    p.add_argument("--plots", metavar="DIR", help="write the paper's figures (PNG) into DIR")
+    _add_video_options(p)
+
+
+def _add_video_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--width", type=int, default=640, help="video width, px (default 640)")
+    p.add_argument("--height", type=int, default=360, help="video height, px (default 360)")
+    p.add_argument("--fps", type=float, default=30.0, help="video frame rate (default 30)")
+    p.add_argument("--speedup", type=float, default=1.0,
+                   help="simulated seconds per video second (default 1)")
+    p.add_argument("--camera", choices=["chase", "wide"], default="chase")
+    p.add_argument("--start", type=float, help="video start, simulated s (default: run start)")
+    p.add_argument("--end", type=float, help="video end, simulated s (default: run end)")
+
+
+def _write_video(args, sc, series: dict) -> None:
+    from mjlander import model as model_mod
+    from mjlander.render import render_video
+
+    if args.width <= 0 or args.height <= 0 or args.fps <= 0 or args.speedup <= 0:
+        raise ConfigError("--width, --height, --fps and --speedup must be > 0")
+    t = series["t"]
+    lo = t[0] if args.start is None else args.start
+    hi = t[-1] if args.end is None else args.end
+    keep = (t >= lo - 1e-9) & (t <= hi + 1e-9)
+    if keep.sum() < 2:
+        raise ConfigError(f"--start/--end: no recorded time in [{lo}, {hi}] s")
+    clip = {k: v[keep] for k, v in series.items()}
+    plant = model_mod.load(sc.vehicle, with_deck=sc.ship is not None,
+                           timestep=sc.simulation.timestep)
+    n = render_video(plant, clip, args.video, width=args.width, height=args.height,
+                     fps=args.fps, speedup=args.speedup, camera=args.camera,
+                     progress=_Progress(f"render {Path(args.video).name}"))
+    print(f"  video: {args.video} ({n} frames, {args.width}x{args.height}, {args.fps:g} fps)")
+
+
 def cmd_run(args) -> int:
     from mjlander.metrics import tracking_metrics
     from mjlander.simulation import run_flight
@@ -111,8 +149,15 @@ def cmd_run(args) -> int:
         print(f"  mean 3D error (t >= {m['window_start']:.0f} s): {m['mean_error']:.4f} m")
         print(f"  max error: {m['max_error']:.4f} m   RMS error: {m['rms_error']:.4f} m")
         print(f"  settled within {sc.metrics.settle_tolerance:g} m: {settle}")
-        return EXIT_OK
-    return EXIT_FAILED
+    if args.plots:
+        from mjlander.plots import write_flight_plots
+
+        ws = out.get("metrics", {}).get("window_start")
+        for p in write_flight_plots(Path(args.plots), series, sc.name, ws):
+            print(f"  plot: {p}")
+    if args.video:
+        _write_video(args, sc, series)
+    return EXIT_OK if status.ok else EXIT_FAILED
 
 
 def print_landing_report(name: str, seed: int, rep: dict) -> None:
@@ -162,7 +207,36 @@ def cmd_land(args) -> int:
         _atomic_write(d / "touchdown.json", json.dumps(rep, indent=2))
         _save_npz(d / "timeseries.npz", res.recording.select(0, int(res.end_step[0])))
     print_landing_report(sc.name, args.seed, rep)
+    series = res.recording.select(0, int(res.end_step[0]))
+    if args.plots:
+        from mjlander.plots import write_landing_plots
+
+        for p in write_landing_plots(Path(args.plots), series, sc.name, rep,
+                                     sc.vehicle.mass * 9.81):
+            print(f"  plot: {p}")
+    if args.video:
+        _write_video(args, sc, series)
     return EXIT_OK if rep["success"] else EXIT_FAILED
+
+
+def cmd_render(args) -> int:
+    d = Path(args.run_dir)
+    try:
+        sc = load_scenario(d / "config.yaml")
+        series = dict(np.load(d / "timeseries.npz"))
+    except OSError as e:
+        raise ConfigError(f"{d}: not a finished run directory ({e})") from None
+    _write_video(args, sc, series)
+    return EXIT_OK
+
+
+def cmd_reproduce(args) -> int:
+    from mjlander.reproduce import reproduce
+
+    reproduce(Path(args.out), seeds=range(args.seeds), landing_seed=args.landing_seed,
+              scenario_dir=Path(args.scenarios), video=not args.no_video)
+    print(f"report: {Path(args.out) / 'README.md'}")
+    return EXIT_OK
 
 
 def cmd_table4(args) -> int:
@@ -189,6 +263,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a config key, e.g. --set wind.max=15")
+    _add_output_options(r)
     r.set_defaults(func=cmd_run)
 
     ld = sub.add_parser("land", help="land on the ship; print the touchdown report")
@@ -197,7 +272,22 @@ def build_parser() -> argparse.ArgumentParser:
     ld.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     ld.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
     ld.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config key")
+    _add_output_options(ld)
     ld.set_defaults(func=cmd_land)
+
+    rd = sub.add_parser("render", help="video of a finished run (its --out directory)")
+    rd.add_argument("run_dir", help="directory with config.yaml and timeseries.npz")
+    rd.add_argument("--video", metavar="MP4", required=True)
+    _add_video_options(rd)
+    rd.set_defaults(func=cmd_render)
+
+    rp = sub.add_parser("reproduce", help="the paper's scenarios: tables, figures, landing video")
+    rp.add_argument("--out", default="renders/report")
+    rp.add_argument("--seeds", type=int, default=3, help="seeds per Table 4 case (default 3)")
+    rp.add_argument("--landing-seed", type=int, default=3)
+    rp.add_argument("--no-video", action="store_true")
+    rp.add_argument("--scenarios", default=str(Path(__file__).resolve().parents[2] / "scenarios"))
+    rp.set_defaults(func=cmd_reproduce)
 
     t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
     t.add_argument("--seeds", type=int, default=3, help="seeds per case (default 3)")
@@ -208,11 +298,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from mjlander.render import RenderError, choose_backend
+
+    choose_backend()  # before anything imports mujoco
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except ConfigError as e:
+    except (ConfigError, RenderError) as e:
         print(f"mjlander: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

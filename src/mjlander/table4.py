@@ -14,10 +14,15 @@ from mjlander.simulation import run_flight
 PAPER = {"lissajous": (0.077, 0.022), "spiral": (0.055, 0.053), "hover": (0.048, 0.013)}
 
 
-def case_errors(scenario_path: Path, seeds, mixer: str) -> list[float | str]:
-    """Mean 3D error per seed (m), or the exit status name of a run that failed."""
+def case_errors(scenario_path: Path, seeds, mixer: str, on_result=None) -> list[float | str]:
+    """Mean 3D error per seed (m), or the exit status name of a run that failed.
+
+    on_result(scenario, result), if given, sees every batch result (for plots).
+    """
     sc = override(load_scenario(scenario_path), "controller.mixer", mixer)
     res = run_flight(sc, list(seeds))
+    if on_result is not None:
+        on_result(sc, res)
     out: list[float | str] = []
     for i in range(len(res.seeds)):
         if res.status[i].ok:
@@ -42,14 +47,15 @@ def _fmt(values: list[float | str]) -> str:
     return s
 
 
-def table4_markdown(seeds=range(3), scenario_dir: Path = Path("scenarios"), progress=None) -> str:
+def table4_markdown(seeds=range(3), scenario_dir: Path = Path("scenarios"), progress=None,
+                    on_result=None) -> str:
     seeds = list(seeds)
     rows = []
     cases = [(name, wind) for name in PAPER for wind in (True, False)]
     for n, (name, wind) in enumerate(cases):
         path = scenario_dir / f"{name}{'_wind' if wind else ''}.yaml"
         paper = PAPER[name][0 if wind else 1]
-        ours = case_errors(path, seeds, "desaturate")
+        ours = case_errors(path, seeds, "desaturate", on_result)
         clip = case_errors(path, seeds, "clip")
         rows.append((name, "10-20 m/s" if wind else "none", paper, _fmt(ours), _fmt(clip)))
         if progress:

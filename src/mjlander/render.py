@@ -1,0 +1,204 @@
+"""Headless MP4 of a finished run: replays the recorded states with mj_forward.
+
+Rendering never changes the physics: it reads the recorded ``qpos`` rows and the recorded
+channels (phase, deck, wind) of a run and draws them. The OpenGL backend is chosen before MuJoCo
+is imported: ``MUJOCO_GL`` if set, else EGL where a GPU is present, else OSMesa.
+"""
+
+from __future__ import annotations
+
+import ctypes.util
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+PHASES = ("approach", "align", "hold", "descend", "go-around", "touchdown", "landed", "locked")
+
+
+class RenderError(RuntimeError):
+    """No OpenGL backend could render (the message says what to install)."""
+
+
+def choose_backend() -> str:
+    """Set MUJOCO_GL (if unset) to egl on a machine with a GPU, else osmesa; return it.
+
+    Must run before the first ``import mujoco``.
+    """
+    if os.environ.get("MUJOCO_GL"):
+        return os.environ["MUJOCO_GL"]
+    gpu = any(os.path.exists(p) for p in ("/dev/nvidia0", "/dev/dri/renderD128"))
+    backend = "egl" if gpu and ctypes.util.find_library("EGL") else "osmesa"
+    os.environ["MUJOCO_GL"] = backend
+    if backend == "osmesa":
+        os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
+    return backend
+
+
+def _renderer(model, height: int, width: int):
+    import mujoco
+
+    try:
+        r = mujoco.Renderer(model, height, width)
+    except Exception as e:  # noqa: BLE001 - any GL failure becomes one clear line
+        backend = os.environ.get("MUJOCO_GL", "?")
+        hint = ("apt-get install -y libosmesa6" if backend == "osmesa"
+                else "apt-get install -y libegl1 (and a GPU driver)")
+        raise RenderError(f"cannot render with MUJOCO_GL={backend}: {e}; try: {hint}, "
+                          "or set MUJOCO_GL=osmesa") from None
+    r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+    r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
+    return r
+
+
+def frame_indices(t: np.ndarray, fps: float, speedup: float) -> np.ndarray:
+    """Recording rows to show: one frame every speedup / fps simulated seconds."""
+    n = int(math.floor((t[-1] - t[0]) / speedup * fps + 1e-9))
+    n = max(n, 1)
+    want = t[0] + np.arange(n) * speedup / fps
+    return np.clip(np.searchsorted(t, want - 1e-9), 0, len(t) - 1)
+
+
+class Camera:
+    """Chase (keeps vehicle and deck in view) or wide (fixed orientation, far) free camera."""
+
+    def __init__(self, kind: str):
+        import mujoco
+
+        if kind not in ("chase", "wide"):
+            raise ValueError(f"camera must be 'chase' or 'wide', got {kind!r}")
+        self.kind = kind
+        self.cam = mujoco.MjvCamera()
+        self.cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+        self._az = None
+        self._look = None
+
+    def update(self, vehicle: np.ndarray, deck: np.ndarray | None, deck_yaw: float | None):
+        c = self.cam
+        if deck is None:
+            look, sep, az = vehicle, 0.0, 135.0
+        else:
+            sep = float(np.linalg.norm(vehicle - deck))
+            w = 0.5 if sep < 60 else 0.8
+            look = w * vehicle + (1 - w) * deck
+            az = math.degrees(deck_yaw) + 150.0
+        if self.kind == "wide":
+            c.azimuth, c.elevation = 135.0, -25.0
+            c.distance = max(60.0, 1.3 * sep)
+        else:
+            # smooth the azimuth, so the shot follows the ship's turn without jitter
+            self._az = az if self._az is None else self._az + 0.05 * (
+                (az - self._az + 180) % 360 - 180)
+            c.azimuth, c.elevation = self._az, -18.0
+            c.distance = max(9.0, 1.2 * sep + 6.0)
+        self._look = look if self._look is None else 0.7 * self._look + 0.3 * look
+        c.lookat[:] = self._look
+
+
+def _add_arrow(scene, start: np.ndarray, end: np.ndarray, rgba) -> None:
+    import mujoco
+
+    if scene.ngeom >= scene.maxgeom or np.linalg.norm(end - start) < 1e-6:
+        return
+    g = scene.geoms[scene.ngeom]
+    mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.zeros(9),
+                        np.asarray(rgba, dtype=np.float32))
+    mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_ARROW, 0.08, start, end)
+    scene.ngeom += 1
+
+
+def _add_marker(scene, pos: np.ndarray, rgba, size: float = 0.12) -> None:
+    import mujoco
+
+    if scene.ngeom >= scene.maxgeom:
+        return
+    mujoco.mjv_initGeom(scene.geoms[scene.ngeom], mujoco.mjtGeom.mjGEOM_SPHERE,
+                        np.array([size, 0, 0]), np.asarray(pos, dtype=float),
+                        np.eye(3).ravel(), np.asarray(rgba, dtype=np.float32))
+    scene.ngeom += 1
+
+
+def _overlay(img: np.ndarray, lines: list[str]) -> np.ndarray:
+    from PIL import Image, ImageDraw
+
+    im = Image.fromarray(img)
+    draw = ImageDraw.Draw(im)
+    h = 14
+    draw.rectangle([4, 4, 8 + 7 * max(len(s) for s in lines), 8 + h * len(lines)],
+                   fill=(0, 0, 0))
+    for j, s in enumerate(lines):
+        draw.text((8, 6 + h * j), s, fill=(255, 255, 255))
+    return np.asarray(im)
+
+
+def render_video(plant, series: dict, path: str | Path, *, width: int = 640, height: int = 360,
+                 fps: float = 30.0, speedup: float = 1.0, camera: str = "chase",
+                 progress=None) -> int:
+    """Write an H.264 MP4 of one recorded run; return the number of frames.
+
+    Args:
+      plant: the mjlander.model.Plant the run used (rebuilt from its resolved config).
+      series: one simulation's recording (``Recording.select``): t, qpos, wind, ... and, for a
+        landing, phase, deck_pos, deck_vel, deck_yaw.
+      path: output .mp4.
+      width, height: pixels. fps: frames per second of the video. speedup: simulated seconds per
+        video second.
+      camera: "chase" or "wide".
+    """
+    import imageio.v2 as imageio
+    import mujoco
+
+    if width % 16 or height % 8:
+        raise ValueError(f"width must be a multiple of 16 and height of 8, got {width}x{height}")
+    m = plant.model
+    d = mujoco.MjData(m)
+    t = series["t"]
+    idx = frame_indices(t, fps, speedup)
+    r = _renderer(m, height, width)
+    cam = Camera(camera)
+    landing = "deck_pos" in series
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + ".tmp" + path.suffix)
+    writer = imageio.get_writer(tmp, fps=fps, codec="libx264", quality=7,
+                                pixelformat="yuv420p", macro_block_size=8)
+    try:
+        for n, k in enumerate(idx):
+            d.qpos[:] = series["qpos"][k]
+            mujoco.mj_forward(m, d)
+            veh = d.xpos[plant.body].copy()
+            deck = series["deck_pos"][k] if landing else None
+            dyaw = float(series["deck_yaw"][k]) if landing else None
+            cam.update(veh, deck, dyaw)
+            r.update_scene(d, cam.cam)
+            wind = series["wind"][k]
+            speed = float(np.linalg.norm(wind))
+            if speed > 0:
+                tip = veh + np.array([0.0, 0.0, 1.5])
+                _add_arrow(r.scene, tip, tip + wind * (2.5 / max(speed, 1.0)) * min(speed, 30) / 10,
+                           (0.1, 0.8, 1.0, 1.0))
+            _add_marker(r.scene, series["pos_ref"][k], (1.0, 0.2, 0.2, 0.8))   # setpoint
+            img = r.render()
+            lines = [f"t = {t[k]:7.2f} s"]
+            if landing:
+                ph = PHASES[int(series["phase"][k])]
+                hgt = veh[2] - deck[2]
+                rel = series["vel"][k][2] - series["deck_vel"][k][2]
+                lines[0] += f"   phase: {ph}"
+                lines.append(f"height above deck {hgt:6.2f} m   rel. vz {rel:+5.2f} m/s")
+            else:
+                err = float(np.linalg.norm(series["pos"][k] - series["pos_ref"][k]))
+                lines.append(f"position error {err:6.3f} m")
+            if speed > 0:
+                # nautical direction the wind blows from (world x north, y west)
+                frm = math.degrees(math.atan2(wind[1], -wind[0])) % 360
+                lines.append(f"wind {speed:5.1f} m/s from {frm:03.0f} deg (arrow: toward)")
+            writer.append_data(_overlay(img, lines))
+            if progress:
+                progress(n + 1, len(idx))
+    finally:
+        writer.close()
+        r.close()
+    os.replace(tmp, path)
+    return len(idx)
