@@ -36,7 +36,9 @@ from mjlander.simulation import BatchSim, ExitStatus, Observation
 from mjlander.touchdown import TouchdownMonitor, deck_frame
 
 RABBIT_ACCEL = 1.0  # m/s^2, the approach setpoint's acceleration limit
-NEAR_DECK = 2.5  # m above the deck under which the loop steps one physics step at a time
+# m between the legs' feet (extended) and the deck under which the loop steps one physics step at
+# a time: covers a 20 deg tilt of the 1 m foot circle and 10 ms of closing at 6 m/s
+NEAR_DECK = 1.0
 
 
 class Phase(enum.IntEnum):
@@ -48,6 +50,10 @@ class Phase(enum.IntEnum):
     TOUCHDOWN = 5
     LANDED = 6
     LOCKED = 7
+
+
+# plain ints for the hot path (IntEnum attribute lookups are slow)
+APPROACH, ALIGN, HOLD, DESCEND, GO_AROUND, TOUCHDOWN, LANDED, LOCKED = (int(p) for p in Phase)
 
 
 def ship_from_config(sc: Scenario, nsim: int) -> Ship:
@@ -102,7 +108,7 @@ class ShipLanding:
         self._deck_noise = BlockStream(self.seeds, "deck_noise", 7)
         self._dn = np.array([dn.position_std] * 3 + [dn.velocity_std] * 3
                             + [math.radians(dn.heading_std_deg)])
-        self.phase = np.full(n, Phase.APPROACH, dtype=int)
+        self.phase = np.full(n, APPROACH, dtype=int)
         self.phase_log: list[list[tuple[str, float]]] = [[("approach", 0.0)] for _ in range(n)]
         self.hold_z = scenario.ship.deck_height + self.cfg.holding_altitude
         self.rabbit = None                 # approach setpoint, m, (n, 2)
@@ -121,6 +127,7 @@ class ShipLanding:
         self._vz_est = np.zeros(n)
         self._prev_z = None
         self._prev_euler = None
+        self._truth_t = None
         self.monitor = TouchdownMonitor(n, scenario.vehicle.mass * 9.81)
         wc = scenario.sensors.translation_cutoff
         self.spot_filter = LowPass(wc, scenario.simulation.control_period)
@@ -152,7 +159,7 @@ class ShipLanding:
     def _drive_deck(self, sim: BatchSim) -> None:
         """Write the ship's state into the deck joints and its acceleration as a force."""
         p = sim.plant
-        st = self.ship.state()
+        st = self.truth if self._truth_t == self.ship.t else self.ship.state()
         a, v = p.deck_qpos_adr, p.deck_qvel_adr
         act = sim.active
         q = sim.qpos[:, a:a + 4].copy()
@@ -170,6 +177,7 @@ class ShipLanding:
     def measure_deck(self):
         """Noisy deck measurement: spot position m, velocity m/s, yaw rad, each (nsim, ...)."""
         st = self.truth = self.ship.state()
+        self._truth_t = self.ship.t
         noise = self._deck_noise.next() * self._dn
         return st.pos + noise[:, :3], st.vel + noise[:, 3:6], st.yaw + noise[:, 6], st.acc
 
@@ -191,7 +199,7 @@ class ShipLanding:
         if self.rabbit is None:
             self.rabbit = obs.pos[:, :2].copy()
             self.rabbit_vel = np.zeros((self.n, 2))
-        app = self.phase == Phase.APPROACH
+        app = self.phase == APPROACH
         rel = spot_f[:, :2] - self.rabbit
         dist = np.linalg.norm(rel, axis=1)
         closing = np.minimum(cfg.approach_speed, np.sqrt(2.0 * RABBIT_ACCEL * dist))
@@ -204,28 +212,28 @@ class ShipLanding:
         self.rabbit += self.rabbit_vel * dt
         arrived = app & (dist < 0.05) & (np.linalg.norm(self.rabbit_vel - dvel[:, :2], axis=1)
                                          < 0.2)
-        self._to(arrived, Phase.ALIGN, t)
-        on = self.phase != Phase.APPROACH
+        self._to(arrived, ALIGN, t)
+        on = self.phase != APPROACH
         self.rabbit[on] = spot_f[on, :2]
         self.rabbit_vel[on] = dvel[on, :2]
         herr = np.linalg.norm(obs.pos[:, :2] - spot_f[:, :2], axis=1)
         within = herr <= cfg.position_tolerance
         # align -> hold once within tolerance for hold_time; plan the descent then
-        al = self.phase == Phase.ALIGN
+        al = self.phase == ALIGN
         self.within_since = np.where(al & within, np.where(np.isfinite(self.within_since),
                                                            self.within_since, t), np.nan)
         ready = al & within & (t - np.nan_to_num(self.within_since, nan=t) >= cfg.hold_time)
         if ready.any():
             self._plan(np.flatnonzero(ready), t, spot, dvel)
-            self._to(ready, Phase.HOLD, t)
-        hold = self.phase == Phase.HOLD
-        self._to(hold & ~within, Phase.ALIGN, t)
-        self._to((self.phase == Phase.HOLD) & (t >= self.plan_start), Phase.DESCEND, t)
+            self._to(ready, HOLD, t)
+        hold = self.phase == HOLD
+        self._to(hold & ~within, ALIGN, t)
+        self._to((self.phase == HOLD) & (t >= self.plan_start), DESCEND, t)
         # vertical reference
         zr = np.full(self.n, self.hold_z)
         vr = np.zeros(self.n)
         ar = np.zeros(self.n)
-        d = self.phase == Phase.DESCEND
+        d = self.phase == DESCEND
         if d.any():
             # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
             q = euler_to_quat(obs.euler[:, 0], obs.euler[:, 1], obs.euler[:, 2])
@@ -252,26 +260,26 @@ class ShipLanding:
             if bad.any():
                 self.go_arounds[bad] += 1
                 self.z_ref[bad] = zr[bad]
-                self._to(bad, Phase.GO_AROUND, t)
+                self._to(bad, GO_AROUND, t)
                 over = bad & (self.go_arounds > cfg.max_go_arounds)
                 self.sim.finish(over, ExitStatus.ABORTED,
                                 f"gave up after {cfg.max_go_arounds} go-arounds",
                                 int(round(t / dt)) - 1)
-        g = self.phase == Phase.GO_AROUND
+        g = self.phase == GO_AROUND
         if g.any():
             self.z_ref = np.where(g, np.minimum(self.z_ref + cfg.climb_rate * dt, self.hold_z),
                                   self.z_ref)
             zr = np.where(g, self.z_ref, zr)
             vr = np.where(g & (self.z_ref < self.hold_z), cfg.climb_rate, vr)
-            self._to(g & (self.z_ref >= self.hold_z), Phase.ALIGN, t)
-        td = self.phase >= Phase.TOUCHDOWN
+            self._to(g & (self.z_ref >= self.hold_z), ALIGN, t)
+        td = self.phase >= TOUCHDOWN
         if td.any():  # on the gear: no more pull toward the deck
             zr = np.where(td, z, zr)
         pos = np.zeros((self.n, 3))
         pos[:, :2] = self.rabbit
         pos[:, 2] = zr
         vel = np.concatenate([dvel[:, :2], vr[:, None]], axis=1)
-        app = (self.phase == Phase.APPROACH)[:, None]
+        app = (self.phase == APPROACH)[:, None]
         acc = np.concatenate([np.where(app, self.rabbit_acc, dacc[:, :2]), ar[:, None]], axis=1)
         psi = np.asarray(wrap(dyaw), dtype=float)
         return Setpoint(pos=pos, vel=vel, acc=acc, psi=psi)
@@ -298,10 +306,13 @@ class ShipLanding:
             self.plan_start[i] = crest - total
             self.plan_z[i] = z_contact[j]
 
-    def _to(self, mask: np.ndarray, phase: Phase, t: float) -> None:
+    def _to(self, mask: np.ndarray, phase: int, t: float) -> None:
+        if not mask.any():
+            return
         mask = mask & (self.phase != phase) & self.sim.active
+        name = Phase(phase).name.lower()
         for i in np.flatnonzero(mask):
-            self.phase_log[i].append((phase.name.lower(), round(t, 3)))
+            self.phase_log[i].append((name, round(t, 3)))
         self.phase[mask] = phase
 
     def shape_command(self, t: float, sim: BatchSim, cmd) -> None:
@@ -309,7 +320,7 @@ class ShipLanding:
         euler = self._euler
         rate = (euler - self._prev_euler) / sim.dt if self._prev_euler is not None else 0 * euler
         self._prev_euler = euler.copy()
-        td = self.phase >= Phase.TOUCHDOWN
+        td = self.phase >= TOUCHDOWN
         if not td.any():
             return
         s = np.clip((t - np.nan_to_num(self.touchdown_at, nan=t)) / self.cfg.thrust_cut_time,
@@ -327,34 +338,40 @@ class ShipLanding:
         self._drive_deck(sim)
 
     def step(self, t: float, sim: BatchSim, k: int) -> None:
-        """Coarse steps in flight; one physics step at a time near the deck for contact figures."""
+        """Coarse steps in flight and once settled; one physics step at a time from just above
+        the deck until settled, so that contact figures are resolved at the physics rate."""
         p = sim.plant
-        st = self.truth
-        height = sim.pos[:, 2] - st.pos[:, 2]
-        near = sim.active & ((height < NEAR_DECK + self.clearance) | self.monitor.touched)
-        sim.step(np.flatnonzero(sim.active & ~near), sim.substeps, k)
-        ids = np.flatnonzero(near)
-        if len(ids) == 0:
-            self.sim.recording.extra["contact_force"][k] = 0.0
-            return
-        h = sim.batch.model.opt.timestep
-        peak = np.zeros(self.n)
-        a, v = p.deck_qpos_adr, p.deck_qvel_adr
         cfg = self.cfg
-        for j in range(sim.substeps):
+        mon = self.monitor
+        height = sim.pos[:, 2] - self.truth.pos[:, 2] - self.clearance
+        landed = self.phase >= LANDED
+        near = sim.active & ~landed & ((height < NEAR_DECK) | mon.touched)
+        coarse = np.flatnonzero(sim.active & ~near)
+        sim.step(coarse, sim.substeps, k)
+        force = self.sim.recording.extra["contact_force"]
+        force[k] = 0.0
+        a, v = p.deck_qpos_adr, p.deck_qvel_adr
+
+        def feed(ids, tt, dt):
+            f = self.sensordata[ids][:, p.touch_adr]
+            force[k, ids] = np.maximum(force[k, ids], f.sum(axis=1))
+            q, qd = sim.qpos[ids], sim.qvel[ids]
+            mon.update(ids, tt, dt, f, q[:, p.qpos_adr:p.qpos_adr + 3],
+                       qd[:, p.qvel_adr:p.qvel_adr + 3], q[:, p.qpos_adr + 3:p.qpos_adr + 7],
+                       q[:, a:a + 3], qd[:, v:v + 3], q[:, a + 3], qd[:, v + 3],
+                       cfg.settle_speed, cfg.settle_time)
+
+        on_deck = coarse[landed[coarse] & sim.active[coarse]]
+        if len(on_deck):
+            feed(on_deck, t + sim.dt, sim.dt)
+        ids = np.flatnonzero(near)
+        h = sim.batch.model.opt.timestep
+        for j in range(sim.substeps if len(ids) else 0):
             sim.step(ids, 1, k)
             ids = ids[sim.active[ids]]
             if len(ids) == 0:
                 break
-            f = self.sensordata[ids][:, p.touch_adr]
-            peak[ids] = np.maximum(peak[ids], f.sum(axis=1))
-            q, qd = sim.qpos[ids], sim.qvel[ids]
-            self.monitor.update(ids, t + (j + 1) * h, h, f, q[:, p.qpos_adr:p.qpos_adr + 3],
-                                qd[:, p.qvel_adr:p.qvel_adr + 3],
-                                q[:, p.qpos_adr + 3:p.qpos_adr + 7], q[:, a:a + 3],
-                                qd[:, v:v + 3], q[:, a + 3], qd[:, v + 3], cfg.settle_speed,
-                                cfg.settle_time)
-        self.sim.recording.extra["contact_force"][k] = peak
+            feed(ids, t + (j + 1) * h, h)
 
     def after_step(self, t: float, sim: BatchSim, status, reason) -> None:
         cfg = self.cfg
@@ -370,9 +387,9 @@ class ShipLanding:
         p = sim.plant
         # weight on gear, from the legs' own compression sensors
         comp = sim.qpos[:, p.leg_qpos_adr].max(axis=1)
-        wog = sim.active & (comp > cfg.contact_compression) & (self.phase < Phase.TOUCHDOWN)
+        wog = sim.active & (comp > cfg.contact_compression) & (self.phase < TOUCHDOWN)
         self.touchdown_at[wog] = t
-        self._to(wog, Phase.TOUCHDOWN, t)
+        self._to(wog, TOUCHDOWN, t)
         mon = self.monitor
         # failures after contact
         dead = sim.active & mon.touched
@@ -385,11 +402,11 @@ class ShipLanding:
         sim.finish(late, ExitStatus.CRASHED,
                    f"did not settle within {cfg.success.settle_within:g} s of first contact", k)
         # settled -> landed; measure creep, then lock
-        settled = sim.active & np.isfinite(mon.settled_at) & (self.phase < Phase.LANDED)
+        settled = sim.active & np.isfinite(mon.settled_at) & (self.phase < LANDED)
         if settled.any():
-            self._to(settled, Phase.LANDED, t)
+            self._to(settled, LANDED, t)
             self._settle_xy[settled] = deck_frame(sim.pos, st.pos, st.yaw)[settled]
-        lock_now = sim.active & (self.phase == Phase.LANDED) & \
+        lock_now = sim.active & (self.phase == LANDED) & \
             (t - np.nan_to_num(mon.settled_at, nan=t) >= cfg.lock_delay)
         if lock_now.any():
             xy = deck_frame(sim.pos, st.pos, st.yaw)
@@ -398,7 +415,7 @@ class ShipLanding:
             if cfg.lock:
                 self._engage_lock(np.flatnonzero(lock_now))
                 self.locked_at[lock_now] = t
-                self._to(lock_now, Phase.LOCKED, t)
+                self._to(lock_now, LOCKED, t)
             else:
                 self.locked_at[lock_now] = t
         done_at = self.locked_at + cfg.post_landing_time

@@ -26,7 +26,6 @@ from mjlander.actuation import Allocator
 from mjlander.config import Scenario
 from mjlander.controller import CascadePID
 from mjlander.reference import PathReference, Setpoint
-from mjlander.rotations import tilt
 from mjlander.sensors import SensorSuite
 from mjlander.wind import WindField, drag_coefficient, drag_force
 
@@ -93,16 +92,17 @@ class Recording:
     wind: np.ndarray         # air velocity, m/s, (n, nsim, 3)
     wind_force: np.ndarray   # N, (n, nsim, 3)
     qpos: np.ndarray         # full MuJoCo qpos, for replay, (n, nsim, nq)
+    qvel: np.ndarray         # full MuJoCo qvel, (n, nsim, nv)
     extra: dict = dataclasses.field(default_factory=dict)
 
     @classmethod
-    def allocate(cls, n: int, nsim: int, nq: int) -> Recording:
+    def allocate(cls, n: int, nsim: int, nq: int, nv: int) -> Recording:
         z = np.zeros
         return cls(t=z(n), pos=z((n, nsim, 3)), quat=z((n, nsim, 4)), vel=z((n, nsim, 3)),
                    angvel=z((n, nsim, 3)), pos_meas=z((n, nsim, 3)), euler_meas=z((n, nsim, 3)),
                    pos_ref=z((n, nsim, 3)), psi_ref=z((n, nsim)), u=z((n, nsim, 4)),
                    motor=z((n, nsim, 4)), rudder=z((n, nsim)), wind=z((n, nsim, 3)),
-                   wind_force=z((n, nsim, 3)), qpos=z((n, nsim, nq)))
+                   wind_force=z((n, nsim, 3)), qpos=z((n, nsim, nq)), qvel=z((n, nsim, nv)))
 
     def arrays(self) -> dict[str, np.ndarray]:
         out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "extra"}
@@ -222,7 +222,8 @@ class BatchSim:
 
         duration = self.scenario.simulation.duration if duration is None else duration
         nsteps = int(round(duration / self.dt))
-        rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq)
+        rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq,
+                                 self.plant.model.nv)
         self.recording = rec
         if hasattr(task, "allocate"):
             task.allocate(self, nsteps + 1)
@@ -231,31 +232,43 @@ class BatchSim:
         div = self.scenario.divergence
         max_tilt = np.radians(div.max_tilt_deg)
         t0 = _time.perf_counter()
+        cos_tilt = np.cos(max_tilt)
+        shape = getattr(task, "shape_command", None)
+        task_step = getattr(task, "step", None)
+        qp, qv = self._pos, self._vel
         for k in range(nsteps + 1):
             t = k * self.dt
-            pos, quat, vel = self.pos.copy(), self.quat.copy(), self.vel.copy()
+            qpos, qvel = self.qpos.copy(), self.qvel.copy()
             # divergence checks on the new state
             if k > 0:
-                bad = ~np.isfinite(self.qpos).all(axis=1) | ~np.isfinite(self.qvel).all(axis=1)
-                self.finish(bad, ExitStatus.DIVERGED, "non-finite MuJoCo state", k - 1)
-                warn = self.batch.warning[:, :, 1].sum(axis=1) > 0
-                self.finish(warn, ExitStatus.UNSTABLE, "MuJoCo instability warning", k - 1)
+                fin = np.isfinite(qpos).all(axis=1) & np.isfinite(qvel).all(axis=1)
+                if not fin.all():
+                    self.finish(~fin, ExitStatus.DIVERGED, "non-finite MuJoCo state", k - 1)
+                    qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
+                if self.batch.warning[:, :, 1].any():
+                    warn = self.batch.warning[:, :, 1].sum(axis=1) > 0
+                    self.finish(warn, ExitStatus.UNSTABLE, "MuJoCo instability warning", k - 1)
                 if not self.active.any():
                     break
+            pos, quat, vel = qpos[:, qp], qpos[:, self._quat], qvel[:, qv]
             with np.errstate(invalid="ignore", over="ignore"):
-                pos_f, euler_f = self.sensors.measure(t, np.nan_to_num(pos),
-                                                      np.nan_to_num(quat))
+                pos_f, euler_f = self.sensors.measure(t, pos, quat)
                 obs = Observation(pos=pos_f, euler=euler_f)
                 sp = task.setpoint(t, obs)
                 if k > 0:
                     err = np.linalg.norm(pos - rec.pos_ref[k - 1], axis=1)
-                    self.finish(~(err < div.max_error), ExitStatus.DIVERGED,
-                                f"position error above {div.max_error:g} m", k - 1)
-                    self.finish(tilt(quat) > max_tilt, ExitStatus.TUMBLED,
-                                f"tilt above {div.max_tilt_deg:g} deg", k - 1)
+                    far = ~(err < div.max_error)
+                    if far.any():
+                        self.finish(far, ExitStatus.DIVERGED,
+                                    f"position error above {div.max_error:g} m", k - 1)
+                    zz = 1.0 - 2.0 * (quat[:, 1] ** 2 + quat[:, 2] ** 2)
+                    over = zz < cos_tilt
+                    if over.any():
+                        self.finish(over, ExitStatus.TUMBLED,
+                                    f"tilt above {div.max_tilt_deg:g} deg", k - 1)
                 cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc)
-                if hasattr(task, "shape_command"):
-                    task.shape_command(t, self, cmd)
+                if shape is not None:
+                    shape(t, self, cmd)
                 alloc = self.allocator.allocate(cmd.u)
                 air = self.wind.velocity(t)
                 fw = drag_force(self.k_d, vel, air)
@@ -263,20 +276,16 @@ class BatchSim:
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
             every = k == 0 or act.all()
-            for name, value in (("pos", pos), ("quat", quat), ("vel", vel),
-                                ("angvel", self.angvel), ("pos_meas", pos_f),
-                                ("euler_meas", euler_f), ("pos_ref", sp.pos), ("u", cmd.u),
-                                ("motor", alloc.motor), ("wind", air), ("wind_force", fw),
-                                ("qpos", self.qpos)):
-                arr = getattr(rec, name)
+            for arr, value in ((rec.qpos, qpos), (rec.qvel, qvel), (rec.pos_meas, pos_f),
+                               (rec.euler_meas, euler_f), (rec.pos_ref, sp.pos),
+                               (rec.u, cmd.u), (rec.motor, alloc.motor), (rec.wind, air),
+                               (rec.wind_force, fw), (rec.psi_ref, sp.psi),
+                               (rec.rudder, alloc.rudder[:, 0])):
                 if every:
                     arr[k] = value
                 else:
                     arr[k] = np.where(act.reshape((-1,) + (1,) * (value.ndim - 1)), value,
                                       arr[k - 1])
-            rec.psi_ref[k] = sp.psi if k == 0 else np.where(act, sp.psi, rec.psi_ref[k - 1])
-            rec.rudder[k] = alloc.rudder[:, 0] if k == 0 else np.where(act, alloc.rudder[:, 0],
-                                                                        rec.rudder[k - 1])
             self.end_step[act] = k
             if k == nsteps:
                 break
@@ -287,8 +296,8 @@ class BatchSim:
             self.gain[:, rudder, 0] = alloc.rudder_gain
             self.xfrc[:, pa.body, :3] = fw
             task.before_step(t, self)
-            if hasattr(task, "step"):
-                task.step(t, self, k)
+            if task_step is not None:
+                task_step(t, self, k)
             else:
                 self.step(np.flatnonzero(self.active), self.substeps, k)
             task.after_step(t + self.dt, self, self.status, self.reason)
@@ -296,6 +305,11 @@ class BatchSim:
                 progress(k + 1, nsteps)
             if not self.active.any():
                 break
+        # the vehicle's pose and velocity, from the recorded MuJoCo state
+        rec.pos[:] = rec.qpos[:, :, qp]
+        rec.quat[:] = rec.qpos[:, :, self._quat]
+        rec.vel[:] = rec.qvel[:, :, qv]
+        rec.angvel[:] = rec.qvel[:, :, self._angvel]
         if hasattr(task, "finalize"):
             task.finalize(self)
         still = self.active.copy()
