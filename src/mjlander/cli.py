@@ -239,6 +239,59 @@ def cmd_reproduce(args) -> int:
     return EXIT_OK
 
 
+def _executor(args):
+    from mjlander.executor import DaskExecutor, LocalExecutor
+
+    if args.scheduler:
+        return DaskExecutor(args.scheduler)
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers: must be >= 1, got {args.workers}")
+    return LocalExecutor(args.workers)
+
+
+def cmd_montecarlo(args) -> int:
+    from mjlander.montecarlo import MC_FIELDS, monte_carlo
+
+    sc = _load(args.scenario, args.set, args.mixer)
+    if args.n < 1 or args.chunk < 1:
+        raise ConfigError("--n and --chunk must be >= 1")
+    out = Path(args.out or f"renders/montecarlo_{sc.name}")
+    s = monte_carlo(sc, args.n, args.seed, out, executor=_executor(args), chunk=args.chunk)
+    lo, hi = s["ci95"]
+    print(f"{sc.name}: {s['successes']}/{s['runs']} succeeded = {100 * s['success_rate']:.1f} % "
+          f"(95 % CI {100 * lo:.1f}-{100 * hi:.1f} %)"
+          + ("  [interrupted: partial results]" if s["interrupted"] else ""))
+    print(f"  {'':34s} {'median':>9s} {'p5':>9s} {'p95':>9s} {'max':>9s}")
+    for key, label in MC_FIELDS:
+        d = s["distributions"][key]
+        if d:
+            print(f"  {label:34s} {d['median']:9.3f} {d['p5']:9.3f} {d['p95']:9.3f} "
+                  f"{d['max']:9.3f}")
+    for f in s["failures"]:
+        print(f"  failed seed {f['seed']}: {f['status']} - {f['reason']}\n"
+              f"    rerun: mjlander land {args.scenario} --seed {f['seed']} "
+              f"--video renders/seed{f['seed']}.mp4")
+    print(f"  wrote {out}/runs.csv, summary.json, histograms.png")
+    return 130 if s["interrupted"] else EXIT_OK
+
+
+def cmd_sweep(args) -> int:
+    from mjlander.montecarlo import parse_grid, sweep
+
+    sc = _load(args.scenario, args.set, args.mixer)
+    grids = [parse_grid(g) for g in args.grid]
+    if args.seeds < 1 or args.chunk < 1:
+        raise ConfigError("--seeds and --chunk must be >= 1")
+    out = Path(args.out or f"renders/sweep_{sc.name}")
+    r = sweep(sc, grids, args.seeds, args.seed, out, executor=_executor(args), chunk=args.chunk)
+    b = r["best"]
+    where = ", ".join(f"{k} = {b[k]:g}" for k in r["keys"])
+    print(f"{sc.name}: {r['runs']} runs over {r['cells']} cells; best cell {where}: mean 3D error "
+          f"(final 10 %) {b['mean_error_final10']:.4f} m, time to land {b['time_to_land']:.1f} s")
+    print(f"  wrote {out}/runs.csv, sweep.json, sweep.png")
+    return 130 if r["interrupted"] else EXIT_OK
+
+
 def cmd_table4(args) -> int:
     from mjlander.table4 import table4_markdown
 
@@ -288,6 +341,28 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--no-video", action="store_true")
     rp.add_argument("--scenarios", default=str(Path(__file__).resolve().parents[2] / "scenarios"))
     rp.set_defaults(func=cmd_reproduce)
+
+    def batch_options(p):
+        p.add_argument("--out", help="output directory")
+        p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
+        p.add_argument("--chunk", type=int, default=32, help="simulations per batch (default 32)")
+        p.add_argument("--workers", type=int, help="local worker processes (default: cores)")
+        p.add_argument("--scheduler", help="Dask scheduler address: run the chunks there")
+        p.add_argument("--mixer", choices=["desaturate", "clip"])
+        p.add_argument("--set", action="append", metavar="KEY=VALUE")
+
+    mc = sub.add_parser("montecarlo", help="many landings: success rate and distributions")
+    mc.add_argument("scenario")
+    mc.add_argument("--n", type=int, default=100, help="runs (default 100)")
+    batch_options(mc)
+    mc.set_defaults(func=cmd_montecarlo)
+
+    sw = sub.add_parser("sweep", help="sweep one or two config keys (Figure 12)")
+    sw.add_argument("scenario")
+    sw.add_argument("--grid", action="append", required=True, metavar="KEY=LO:HI:STEP")
+    sw.add_argument("--seeds", type=int, default=1, help="seeds per cell (default 1)")
+    batch_options(sw)
+    sw.set_defaults(func=cmd_sweep)
 
     t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
     t.add_argument("--seeds", type=int, default=3, help="seeds per case (default 3)")

@@ -297,6 +297,31 @@ class Landing:
     success: Success = section(Success)
 
 
+def _range(v: tuple) -> str | None:
+    return None if v[0] <= v[1] else "must be [low, high] with low <= high"
+
+
+def rng_field(unit: str) -> Any:
+    return dataclasses.field(default=None, metadata={"unit": unit, "checks": (_range,)})
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Randomize:
+    """Per-run ranges [low, high] drawn uniformly from each run's seed (Monte Carlo).
+
+    A run with seed s draws the same values alone (mjlander land --seed s) as in a batch.
+    """
+
+    ship_speed: tuple[float, float] | None = rng_field("m/s")
+    ship_heading_deg: tuple[float, float] | None = rng_field("deg")
+    ship_turn_rate_deg: tuple[float, float] | None = rng_field("deg/s")
+    wave_amplitude: tuple[float, float] | None = rng_field("m")
+    wave_frequency: tuple[float, float] | None = rng_field("rad/s")
+    wave_phase: tuple[float, float] | None = rng_field("rad")
+    wind_min: tuple[float, float] | None = rng_field("m/s")
+    wind_max: tuple[float, float] | None = rng_field("m/s")
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Metrics:
     window_start_fraction: float = param(0.25, "-", lambda v: None if 0 <= v < 1
@@ -325,6 +350,7 @@ class Scenario:
     divergence: Divergence = section(Divergence)
     ship: Ship | None = optional_section(Ship)
     landing: Landing | None = optional_section(Landing)
+    randomize: Randomize | None = optional_section(Randomize)
 
     def replace(self, **changes: Any) -> Scenario:
         return dataclasses.replace(self, **changes)
@@ -409,7 +435,7 @@ def from_dict(cls: type, data: Any, prefix: str = "") -> Any:
             continue
         unit = f.metadata.get("unit", "")
         value = _coerce(value, tp, key, unit)
-        for check in f.metadata.get("checks", ()):
+        for check in f.metadata.get("checks", ()) if value is not None else ():
             msg = check(value)
             if msg:
                 u = f" [{unit}]" if unit and unit != "-" else ""

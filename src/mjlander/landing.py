@@ -34,6 +34,7 @@ from mjlander.sensors import LowPass
 from mjlander.ship import Ship
 from mjlander.simulation import BatchSim, ExitStatus, Observation
 from mjlander.touchdown import TouchdownMonitor, deck_frame
+from mjlander.variation import parameters
 
 RABBIT_ACCEL = 1.0  # m/s^2, the approach setpoint's acceleration limit
 # m between the legs' feet (extended) and the deck under which the loop steps one physics step at
@@ -56,12 +57,14 @@ class Phase(enum.IntEnum):
 APPROACH, ALIGN, HOLD, DESCEND, GO_AROUND, TOUCHDOWN, LANDED, LOCKED = (int(p) for p in Phase)
 
 
-def ship_from_config(sc: Scenario, nsim: int) -> Ship:
+def ship_from_config(sc: Scenario, params: dict) -> Ship:
+    """The batch's ship, with the per-simulation values of mjlander.variation."""
     s = sc.ship
-    return Ship(start=np.broadcast_to(s.start, (nsim, 2)), heading_deg=s.heading_deg,
-                speed=s.speed, turn_rate_deg=s.turn_rate_deg, deck_height=s.deck_height,
-                wave_amplitude=s.wave_amplitude, wave_frequency=s.wave_frequency,
-                wave_phase=s.wave_phase,
+    n = len(params["ship.speed"])
+    return Ship(start=np.broadcast_to(s.start, (n, 2)), heading_deg=params["ship.heading_deg"],
+                speed=params["ship.speed"], turn_rate_deg=params["ship.turn_rate_deg"],
+                deck_height=s.deck_height, wave_amplitude=params["ship.wave_amplitude"],
+                wave_frequency=params["ship.wave_frequency"], wave_phase=params["ship.wave_phase"],
                 changes=[(c[0], c[1], c[2]) for c in s.changes])
 
 
@@ -96,14 +99,15 @@ class ShipLanding:
       seeds: per-simulation seeds, (nsim,).
     """
 
-    def __init__(self, scenario: Scenario, seeds):
+    def __init__(self, scenario: Scenario, seeds, params: dict | None = None):
         if scenario.ship is None or scenario.landing is None:
             raise ValueError("a landing scenario needs ship and landing sections")
         self.sc = scenario
         self.cfg = scenario.landing
         self.seeds = np.atleast_1d(seeds)
         n = self.n = len(self.seeds)
-        self.ship = ship_from_config(scenario, n)
+        params = parameters(scenario, self.seeds) if params is None else params
+        self.ship = ship_from_config(scenario, params)
         dn = scenario.ship.deck_noise
         self._deck_noise = BlockStream(self.seeds, "deck_noise", 7)
         self._dn = np.array([dn.position_std] * 3 + [dn.velocity_std] * 3
@@ -129,8 +133,8 @@ class ShipLanding:
         self._prev_euler = None
         self._truth_t = None
         self.monitor = TouchdownMonitor(n, scenario.vehicle.mass * 9.81)
-        wc = scenario.sensors.translation_cutoff
-        self.spot_filter = LowPass(wc, scenario.simulation.control_period)
+        wc = params["sensors.translation_cutoff"]
+        self.spot_filter = LowPass(wc[:, None], scenario.simulation.control_period)
         # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
         # profile is commanded that much late so that the true height follows it on time
         self.filter_lag = 1.0 / wc
@@ -287,7 +291,7 @@ class ShipLanding:
     def _plan(self, ids: np.ndarray, t: float, spot: np.ndarray, dvel: np.ndarray) -> None:
         """Plan descents for simulations ids to meet the deck at the next reachable crest."""
         cfg, ship = self.cfg, self.sc.ship
-        w = ship.wave_frequency
+        w = self.ship.freq[ids]
         dz = spot[ids, 2] - ship.deck_height
         theta = np.arctan2(dz, dvel[ids, 2] / w)            # heave phase now
         amp = np.hypot(dz, dvel[ids, 2] / w)
@@ -297,8 +301,8 @@ class ShipLanding:
             drop = self.hold_z - (z_contact[j] + cfg.touchdown_speed * cfg.final_segment)
             T1 = entry_duration(max(drop, 0.1), cfg.touchdown_speed, cfg.max_descent_speed)
             total = T1 + cfg.final_segment
-            first = ((np.pi / 2 - theta[j]) % (2 * np.pi)) / w
-            period = 2 * np.pi / w
+            first = ((np.pi / 2 - theta[j]) % (2 * np.pi)) / w[j]
+            period = 2 * np.pi / w[j]
             n_wait = max(0, math.ceil((total - first) / period - 1e-9))
             crest = t + first + n_wait * period
             self.plan_T1[i] = T1
@@ -513,10 +517,12 @@ class ShipLanding:
         }
 
 
-def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None):
+def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None,
+                overrides: dict | None = None):
+    """Land nsim = len(seeds) simulations; return the BatchResult and the task (its reports)."""
     seeds = np.atleast_1d(seeds)
-    sim = BatchSim(scenario, seeds, nthread=nthread)
-    task = ShipLanding(scenario, seeds)
+    sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides)
+    task = ShipLanding(scenario, seeds, sim.params)
     res = sim.run(task, progress=progress)
     return res, task
 

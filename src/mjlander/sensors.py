@@ -85,16 +85,20 @@ class SensorSuite:
       cfg: sensor settings.
       seeds: per-simulation seeds, (nsim,).
       dt: control period, s (the filters' sample time).
+      translation_cutoff, rotation_cutoff: per-simulation omega_c, rad/s, (nsim, 1); default cfg's.
     """
 
-    def __init__(self, cfg: Sensors, seeds, dt: float):
+    def __init__(self, cfg: Sensors, seeds, dt: float, *, translation_cutoff=None,
+                 rotation_cutoff=None):
         self.cfg = cfg
         self.pos_noise = HeldNoise(seeds, "position_noise", 3, cfg.position_variance,
                                    cfg.position_sample_time)
         self.ang_noise = HeldNoise(seeds, "angle_noise", 3, cfg.angle_variance,
                                    cfg.angle_sample_time)
-        self.pos_filter = LowPass(cfg.translation_cutoff, dt)
-        self.ang_filter = LowPass(cfg.rotation_cutoff, dt, angular=[2])
+        wt = cfg.translation_cutoff if translation_cutoff is None else translation_cutoff
+        wr = cfg.rotation_cutoff if rotation_cutoff is None else rotation_cutoff
+        self.pos_filter = LowPass(wt, dt)
+        self.ang_filter = LowPass(wr, dt, angular=[2])
 
     def measure(self, t: float, pos: np.ndarray, quat: np.ndarray):
         """Filtered measurements.

@@ -27,6 +27,7 @@ from mjlander.config import Scenario
 from mjlander.controller import CascadePID
 from mjlander.reference import PathReference, Setpoint
 from mjlander.sensors import SensorSuite
+from mjlander.variation import parameters
 from mjlander.wind import WindField, drag_coefficient, drag_force
 
 
@@ -127,6 +128,7 @@ class BatchResult:
     recording: Recording
     wall_time: float
     task: object = None
+    params: dict = dataclasses.field(default_factory=dict)  # per-simulation values, (nsim,)
 
 
 class BatchSim:
@@ -137,10 +139,11 @@ class BatchSim:
       seeds: one seed per simulation, (nsim,).
       nthread: batch threads (default: min(nsim, CPUs)).
       plant: a prebuilt plant (else built from the scenario).
+      overrides: per-simulation values of mjlander.variation.VECTOR_KEYS, {key: (nsim,)}.
     """
 
     def __init__(self, scenario: Scenario, seeds, *, nthread: int | None = None,
-                 plant: model_mod.Plant | None = None):
+                 plant: model_mod.Plant | None = None, overrides: dict | None = None):
         self.scenario = scenario
         self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
         self.nsim = n = len(self.seeds)
@@ -161,8 +164,13 @@ class BatchSim:
         self.gain = b.expand("actuator_gainprm")
         self.time = b.bind("time")
         b.reset(keyframe=np.zeros(n, dtype=np.int32))  # hover controls; state at qpos0
-        self.sensors = SensorSuite(scenario.sensors, self.seeds, self.dt)
-        self.wind = WindField(scenario.wind, self.seeds)
+        # per-simulation values of the keys that may vary within a batch
+        self.params = parameters(scenario, self.seeds, overrides)
+        prm = self.params
+        self.sensors = SensorSuite(scenario.sensors, self.seeds, self.dt,
+                                   translation_cutoff=prm["sensors.translation_cutoff"][:, None],
+                                   rotation_cutoff=prm["sensors.rotation_cutoff"][:, None])
+        self.wind = WindField(scenario.wind, self.seeds, low=prm["wind.min"], high=prm["wind.max"])
         self.k_d = drag_coefficient(scenario.vehicle, scenario.wind.air_density)
         self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt)
         self.allocator = Allocator(scenario.vehicle, scenario.controller.mixer)
@@ -317,7 +325,7 @@ class BatchSim:
         wall = _time.perf_counter() - t0
         return BatchResult(scenario=self.scenario, seeds=self.seeds, status=self.status.copy(),
                            reason=self.reason.copy(), end_step=self.end_step.copy(),
-                           recording=rec, wall_time=wall, task=task)
+                           recording=rec, wall_time=wall, task=task, params=self.params)
 
 
 class PathTask:
@@ -337,8 +345,8 @@ class PathTask:
 
 
 def run_flight(scenario: Scenario, seeds, *, nthread: int | None = None,
-               progress=None) -> BatchResult:
+               progress=None, overrides: dict | None = None) -> BatchResult:
     """Fly the scenario's reference path with nsim = len(seeds) simulations."""
     seeds = np.atleast_1d(seeds)
-    sim = BatchSim(scenario, seeds, nthread=nthread)
+    sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides)
     return sim.run(PathTask(scenario, len(seeds)), progress=progress)

@@ -31,17 +31,20 @@ class WindField:
     Args:
       cfg: wind settings.
       seeds: per-simulation seeds, (nsim,).
+      low, high: per-simulation steady wind range, m/s, (nsim,); default cfg.min, cfg.max.
     """
 
-    def __init__(self, cfg: Wind, seeds):
+    def __init__(self, cfg: Wind, seeds, *, low=None, high=None):
         seeds = np.atleast_1d(seeds)
         self.cfg = cfg
         n = len(seeds)
+        low = np.broadcast_to(cfg.min if low is None else low, (n,))
+        high = np.broadcast_to(cfg.max if high is None else high, (n,))
         self.steady = np.zeros((n, 3))
         if cfg.enabled:
             for i, s in enumerate(seeds):
                 g = generators(s, "wind")
-                mag = g.uniform(cfg.min, cfg.max, 3)
+                mag = g.uniform(float(low[i]), float(high[i]), 3)
                 sign = np.where(g.uniform(-1.0, 1.0, 3) < 0.0, -1.0, 1.0)
                 self.steady[i] = mag * sign * np.asarray(cfg.axes, dtype=float)
         self._gusts = BlockStream(seeds, "gust", 3, kind="uniform")

@@ -1,0 +1,248 @@
+"""Monte Carlo landing envelopes and parameter sweeps (the filter sweep of Figure 12).
+
+Both split their simulations into chunks (batches) and hand them to an executor (local
+processes, or a Dask cluster); records come back per simulation and are written atomically as
+they arrive, so an interrupted run leaves a valid CSV of what finished.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from mjlander.config import ConfigError, Scenario, override
+from mjlander.executor import LocalExecutor, chunk_payloads, run_chunk
+from mjlander.variation import VECTOR_KEYS
+
+
+def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """95 % Wilson score interval of a success rate k / n."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+class Progress:
+    """runs done, success so far, ETA, on stderr."""
+
+    def __init__(self, total: int, label: str, enabled: bool | None = None):
+        self.total, self.label = total, label
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self.t0 = time.perf_counter()
+
+    def __call__(self, done: int, ok: int) -> None:
+        if not self.enabled:
+            return
+        el = time.perf_counter() - self.t0
+        eta = el / max(done, 1) * (self.total - done)
+        pct = 100 * done / max(self.total, 1)
+        bar = "#" * int(pct // 4) + "-" * (25 - int(pct // 4))
+        sys.stderr.write(f"\r{self.label} [{bar}] {done}/{self.total} runs, "
+                         f"success {ok}/{done}, ETA {eta:5.0f} s ")
+        if done >= self.total:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def write_csv(path: Path, records: list[dict]) -> None:
+    keys: list[str] = []
+    for r in records:
+        keys += [k for k in r if k not in keys]
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in sorted(records, key=lambda r: r["index"]):
+            w.writerow(r)
+    os.replace(tmp, path)
+
+
+def _collect(executor, payloads, total, out: Path, label: str, progress=True) -> tuple[list, bool]:
+    records: list[dict] = []
+    bar = Progress(total, label, None if progress else False)
+    interrupted = False
+    try:
+        for recs in executor.map(run_chunk, payloads):
+            records += recs
+            write_csv(out / "runs.csv", records)
+            bar(len(records), sum(bool(r["success"]) for r in records))
+    except KeyboardInterrupt:
+        interrupted = True
+    return records, interrupted
+
+
+def _dist(values) -> dict | None:
+    v = np.array([x for x in values if x is not None and np.isfinite(x)], dtype=float)
+    if len(v) == 0:
+        return None
+    return {"n": int(len(v)), "mean": float(v.mean()), "median": float(np.median(v)),
+            "p5": float(np.percentile(v, 5)), "p95": float(np.percentile(v, 95)),
+            "min": float(v.min()), "max": float(v.max())}
+
+
+MC_FIELDS = (("position_error", "touchdown position error, m"),
+             ("relative_vertical_speed", "relative vertical speed, m/s"),
+             ("peak_normal_force", "peak normal force, N"),
+             ("time_to_land", "time to land, s"))
+
+
+def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None, chunk: int = 32,
+                progress: bool = True) -> dict:
+    """n landings with seeds seed .. seed + n - 1; writes runs.csv, summary.json, histograms."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    executor = executor or LocalExecutor()
+    seeds = np.arange(seed, seed + n)
+    payloads = chunk_payloads(sc, seeds, None, chunk)
+    records, interrupted = _collect(executor, payloads, n, out, f"montecarlo {sc.name}",
+                                    progress)
+    ok = sum(bool(r["success"]) for r in records)
+    lo, hi = wilson(ok, len(records))
+    summary = {
+        "scenario": sc.name, "runs": len(records), "requested": n, "interrupted": interrupted,
+        "successes": ok, "success_rate": ok / max(len(records), 1), "ci95": [lo, hi],
+        "distributions": {k: _dist(r.get(k) for r in records) for k, _ in MC_FIELDS},
+        "failures": [{"seed": r["seed"], "status": r["status"], "reason": r["reason"]}
+                     for r in sorted(records, key=lambda r: r["seed"]) if not r["success"]],
+    }
+    tmp = out / "summary.json.tmp"
+    tmp.write_text(json.dumps(summary, indent=2))
+    os.replace(tmp, out / "summary.json")
+    if records:
+        histograms(records, out / "histograms.png", sc.name)
+    return summary
+
+
+def histograms(records: list[dict], path: Path, name: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(MC_FIELDS), figsize=(4 * len(MC_FIELDS), 3.2))
+    for ax, (key, label) in zip(axes, MC_FIELDS):
+        v = [r.get(key) for r in records if r.get(key) is not None]
+        ax.hist(v, bins=30)
+        ax.set_xlabel(label)
+    axes[0].set_ylabel("runs")
+    fig.suptitle(f"{name}: {len(records)} runs")
+    fig.tight_layout()
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def parse_grid(spec: str) -> tuple[str, np.ndarray]:
+    """'key=lo:hi:step' (inclusive of hi when it falls on the grid) or 'key=a,b,c'."""
+    if "=" not in spec:
+        raise ConfigError(f"--grid {spec!r}: expected KEY=LO:HI:STEP or KEY=A,B,C")
+    key, rng = spec.split("=", 1)
+    try:
+        if ":" in rng:
+            lo, hi, step = (float(x) for x in rng.split(":"))
+            if step <= 0 or hi < lo:
+                raise ValueError
+            values = lo + step * np.arange(int(math.floor((hi - lo) / step + 1e-9)) + 1)
+        else:
+            values = np.array([float(x) for x in rng.split(",")])
+    except ValueError:
+        raise ConfigError(f"--grid {spec!r}: bad range (LO:HI:STEP with STEP > 0, HI >= LO, "
+                          "or A,B,C)") from None
+    return key.strip(), values
+
+
+def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: int, out: Path,
+          *, executor=None, chunk: int = 32, progress: bool = True) -> dict:
+    """Every cell of a 1D or 2D grid, `seeds` runs each; runs.csv, heatmaps, best cell."""
+    if not 1 <= len(grids) <= 2:
+        raise ConfigError("--grid: give one or two keys")
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    executor = executor or LocalExecutor()
+    axes = [v for _, v in grids]
+    cells = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(grids), -1).T
+    for k, _ in grids:   # validate every key on the scenario once
+        override(sc, k, float(axes[0][0]) if k == grids[0][0] else float(axes[1][0]))
+    run_seeds = np.tile(np.arange(seed, seed + seeds), len(cells))
+    cell_of = np.repeat(np.arange(len(cells)), seeds)
+    keys = [k for k, _ in grids]
+    if all(k in VECTOR_KEYS for k in keys):
+        ov = {k: cells[cell_of, j] for j, k in enumerate(keys)}
+        payloads = chunk_payloads(sc, run_seeds, ov, chunk)
+    else:   # keys that cannot vary within a batch: one batch per cell
+        payloads = []
+        for c, values in enumerate(cells):
+            s = sc
+            for k, v in zip(keys, values):
+                s = override(s, k, float(v))
+            idx = np.flatnonzero(cell_of == c)
+            for p in chunk_payloads(s, run_seeds[idx], None, chunk):
+                p["index"] = idx[p["index"]].tolist()
+                payloads.append(p)
+    records, interrupted = _collect(executor, payloads, len(run_seeds), out,
+                                    f"sweep {sc.name}", progress)
+    for r in records:
+        for j, k in enumerate(keys):
+            r[k] = float(cells[cell_of[r["index"]], j])
+    write_csv(out / "runs.csv", records) if records else None
+    err = np.full(len(cells), np.nan)
+    ttl = np.full(len(cells), np.nan)
+    duration = sc.simulation.duration
+    for c in range(len(cells)):
+        rs = [r for r in records if cell_of[r["index"]] == c]
+        if not rs:
+            continue
+        err[c] = np.mean([r["mean_error_final10"] for r in rs])
+        ttl[c] = np.mean([r["time_to_land"] if r.get("time_to_land") is not None else duration
+                          for r in rs])
+    score = np.where(np.isfinite(err), err, np.inf)
+    best = int(np.argmin(score))
+    result = {"keys": keys, "cells": len(cells), "runs": len(records),
+              "interrupted": interrupted,
+              "best": {**{k: float(cells[best, j]) for j, k in enumerate(keys)},
+                       "mean_error_final10": float(err[best]),
+                       "time_to_land": float(ttl[best])}}
+    tmp = out / "sweep.json.tmp"
+    tmp.write_text(json.dumps(result, indent=2))
+    os.replace(tmp, out / "sweep.json")
+    heatmaps(grids, err, ttl, out / "sweep.png", sc.name)
+    return result
+
+
+def heatmaps(grids, err, ttl, path: Path, name: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, v, label in ((axs[0], np.minimum(err, 3.0), "mean 3D error, final 10 %, m (cap 3)"),
+                         (axs[1], ttl, "time to land, s")):
+        if len(grids) == 1:
+            ax.plot(grids[0][1], v, "o-")
+            ax.set_xlabel(grids[0][0])
+            ax.set_ylabel(label)
+        else:
+            (k0, v0), (k1, v1) = grids
+            im = ax.pcolormesh(v1, v0, v.reshape(len(v0), len(v1)), shading="nearest")
+            fig.colorbar(im, ax=ax, label=label)
+            ax.set_xlabel(k1)
+            ax.set_ylabel(k0)
+    fig.suptitle(f"{name}: sweep")
+    fig.tight_layout()
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    os.replace(tmp, path)

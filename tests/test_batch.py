@@ -1,0 +1,92 @@
+"""Batched runs: randomised scenarios, Monte Carlo, sweeps, the Dask executor."""
+
+import numpy as np
+import pytest
+
+from mjlander import config, montecarlo
+from mjlander.executor import DaskExecutor, LocalExecutor, chunk_payloads, run_chunk
+from mjlander.landing import run_landing
+from mjlander.variation import parameters
+
+
+@pytest.fixture(scope="module")
+def near_ship():
+    """The Table 5 landing with the ship starting close by, so a landing takes ~40 s."""
+    from tests.conftest import SCENARIOS
+
+    sc = config.load_scenario(SCENARIOS / "ship_landing.yaml")
+    sc = config.override(sc, "ship.start", [30.0, 10.0])
+    return config.override(sc, "simulation.duration", 120.0)
+
+
+def test_randomised_parameters_depend_only_on_each_seed(scenario_dir):
+    sc = config.load_scenario(scenario_dir / "ship_landing_random.yaml")
+    alone = parameters(sc, [5])
+    batch = parameters(sc, [1, 5, 9])
+    for k, v in alone.items():
+        assert v[0] == batch[k][1], k
+    assert 10.0 <= batch["ship.speed"].min() and batch["ship.speed"].max() <= 18.0
+    assert len(set(batch["ship.heading_deg"])) == 3
+    assert np.all(batch["wind.min"] <= batch["wind.max"])
+
+
+def test_wilson_interval():
+    lo, hi = montecarlo.wilson(990, 1000)
+    assert lo == pytest.approx(0.9817, abs=1e-3) and hi == pytest.approx(0.9946, abs=1e-3)
+    assert montecarlo.wilson(0, 0) == (0.0, 1.0)
+
+
+def test_monte_carlo_run_equals_the_same_seed_alone(tmp_path, near_ship):
+    s = montecarlo.monte_carlo(near_ship, 3, 7, tmp_path, executor=LocalExecutor(1), chunk=2,
+                               progress=False)
+    assert s["runs"] == 3 and s["successes"] == 3
+    res, task = run_landing(near_ship, [8])
+    alone = task.report(0, res.status[0], res.reason[0])
+    rows = list(__import__("csv").DictReader(open(tmp_path / "runs.csv")))
+    row = next(r for r in rows if r["seed"] == "8")
+    assert float(row["position_error"]) == alone["position_error"]
+    assert float(row["relative_vertical_speed"]) == alone["relative_vertical_speed"]
+    assert (tmp_path / "histograms.png").stat().st_size > 5000
+
+
+def test_dask_local_cluster_gives_the_local_results(near_ship):
+    from dask.distributed import Client, LocalCluster
+
+    payloads = chunk_payloads(near_ship, [3, 4], None, 1)
+    local = sorted((r for recs in LocalExecutor(1).map(run_chunk, payloads) for r in recs),
+                   key=lambda r: r["seed"])
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        remote = sorted((r for recs in DaskExecutor(client).map(run_chunk, payloads)
+                         for r in recs), key=lambda r: r["seed"])
+    for a, b in zip(local, remote):
+        a.pop("chunk_wall_time"), b.pop("chunk_wall_time")
+        assert a == b
+
+
+def test_sweep_over_filter_cutoffs_batched_equals_per_cell(tmp_path, scenario_dir):
+    sc = config.load_scenario(scenario_dir / "hover_wind.yaml")
+    sc = config.override(sc, "simulation.duration", 5.0)
+    grid = [("sensors.translation_cutoff", np.array([5.0, 13.0])),
+            ("sensors.rotation_cutoff", np.array([31.0]))]
+    r = montecarlo.sweep(sc, grid, 2, 0, tmp_path / "a", executor=LocalExecutor(1), chunk=8,
+                         progress=False)
+    assert r["cells"] == 2 and r["runs"] == 4
+    assert (tmp_path / "a" / "sweep.png").stat().st_size > 5000
+    # the same cells flown one scenario at a time
+    for v in (5.0, 13.0):
+        one = config.override(sc, "sensors.translation_cutoff", v)
+        recs = run_chunk(chunk_payloads(one, [0, 1], None, 2)[0])
+        rows = list(__import__("csv").DictReader(open(tmp_path / "a" / "runs.csv")))
+        mine = [float(x["mean_error_final10"]) for x in rows
+                if float(x["sensors.translation_cutoff"]) == v]
+        assert mine == [x["mean_error_final10"] for x in recs]
+
+
+def test_grid_parsing_and_errors():
+    k, v = montecarlo.parse_grid("sensors.translation_cutoff=1:90:2")
+    assert k == "sensors.translation_cutoff" and len(v) == 45 and v[-1] == 89.0
+    with pytest.raises(config.ConfigError, match="bad range"):
+        montecarlo.parse_grid("x=5:1:1")
+    with pytest.raises(config.ConfigError, match="must be > 0"):
+        parameters(config.Scenario(), [0], {"sensors.rotation_cutoff": [0.0]})
