@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from mjlander.rotations import clip, rownorm
+
 from mjlander.config import Vehicle
 from mjlander.model import ROTOR_DIRECTIONS, SPIN
 
@@ -90,13 +92,13 @@ class Allocator:
         self.side = r.lateral_force_ratio
         self.loss = r.thrust_loss
         # radial arm of each rudder's tangential force, m
-        self.rudder_arm = vehicle.arm_length * np.linalg.norm(ROTOR_DIRECTIONS, axis=1)
+        self.rudder_arm = vehicle.arm_length * rownorm(ROTOR_DIRECTIONS)
         assert np.allclose(np.abs(SPIN), 1.0)
 
     def mix(self, u: np.ndarray) -> np.ndarray:
         """Motor speeds (rad/s, (nsim, 4)) for demands u = (u_z, u_theta, u_phi, u_psi), (nsim, 4)."""
         if self.mixer == "clip":
-            return np.clip(rowwise_matvec(self.Binv, u), 0.0, self.omega_max)
+            return clip(rowwise_matvec(self.Binv, u), 0.0, self.omega_max)
         return self._desaturate(u)
 
     def _desaturate(self, u: np.ndarray) -> np.ndarray:
@@ -112,13 +114,13 @@ class Allocator:
         c = collective[:, :1]
         lo = -rp.min(axis=1, keepdims=True)
         hi = wmax - rp.max(axis=1, keepdims=True)
-        c = np.clip(c, lo, hi)
+        c = clip(c, lo, hi)
         base = c + rp
         # 3. add as much of the yaw as the headroom allows
         with np.errstate(divide="ignore", invalid="ignore"):
             room = np.where(yaw > 0, (wmax - base) / yaw, np.where(yaw < 0, -base / yaw, np.inf))
-        alpha = np.clip(room.min(axis=1, keepdims=True), 0.0, 1.0)
-        return np.clip(base + alpha * yaw, 0.0, wmax)
+        alpha = clip(room.min(axis=1, keepdims=True), 0.0, 1.0)
+        return clip(base + alpha * yaw, 0.0, wmax)
 
     def allocate(self, u: np.ndarray) -> Allocation:
         """Split demands between rotors and rudders.
@@ -135,7 +137,7 @@ class Allocator:
         full = self.side * self.rudder_arm.mean() * uz        # yaw torque at full deflection, N m
         with np.errstate(divide="ignore", invalid="ignore"):
             frac = np.where(full > 0, (self.k_r - 1.0) * u[:, 3] / full, 0.0)
-        frac = np.clip(frac, -1.0, 1.0)
+        frac = clip(frac, -1.0, 1.0)
         keep = 1.0 - self.loss * frac * frac                  # net / gross thrust
         gross = u[:, 0] / keep
         tau_rudder = frac * self.side * self.rudder_arm.mean() * gross
@@ -147,7 +149,7 @@ class Allocator:
         with np.errstate(divide="ignore", invalid="ignore"):
             refit = np.where(actual > 0, tau_rudder / (self.side * self.rudder_arm.mean() * actual),
                              0.0)
-        frac = np.clip(np.nan_to_num(refit), -1.0, 1.0)
+        frac = clip(np.nan_to_num(refit), -1.0, 1.0)
         keep = 1.0 - self.loss * frac * frac
         delta = np.repeat((frac * self.delta_max)[:, None], 4, axis=1)
         gain = (self.side * K / self.delta_max) * motor if self.delta_max > 0 else 0 * motor

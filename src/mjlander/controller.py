@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from mjlander.config import Controller, Vehicle
-from mjlander.rotations import wrap
+from mjlander.rotations import clip, wrap
 
 # loop order of the gain arrays
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
@@ -113,18 +113,18 @@ class CascadePID:
             u_y = u_y + acc_d[:, 1] / GRAVITY
         # tilt compensation, eq. (25)
         u_z = u_zb / np.maximum(np.cos(theta) * np.cos(phi), 0.1)
-        u_z = np.clip(u_z, 0.0, lim.uz_max)
+        u_z = clip(u_z, 0.0, lim.uz_max)
         # desired angles, eqs. (28)-(29), saturated at +-pi/4 (Table 2)
         c, s = np.cos(psi), np.sin(psi)
-        theta_d = np.clip(u_x * c + u_y * s, -lim.max_tilt, lim.max_tilt)
-        phi_d = np.clip(u_x * s - u_y * c, -lim.max_tilt, lim.max_tilt)
+        theta_d = clip(u_x * c + u_y * s, -lim.max_tilt, lim.max_tilt)
+        phi_d = clip(u_x * s - u_y * c, -lim.max_tilt, lim.max_tilt)
         # attitude loops, eqs. (30)-(34)
         e_att = np.stack([theta_d - theta, phi_d - phi, wrap(psi_d - psi)], axis=1)
         att = self._pid(e_att, slice(3, 6))
         self.started = True
-        u_theta = np.clip(att[:, 0], -lim.u_rp_max, lim.u_rp_max)
-        u_phi = np.clip(att[:, 1], -lim.u_rp_max, lim.u_rp_max)
-        u_psi = np.clip(att[:, 2], -lim.u_psi_max, lim.u_psi_max)
+        u_theta = clip(att[:, 0], -lim.u_rp_max, lim.u_rp_max)
+        u_phi = clip(att[:, 1], -lim.u_rp_max, lim.u_rp_max)
+        u_psi = clip(att[:, 2], -lim.u_psi_max, lim.u_psi_max)
         u = np.stack([u_z, u_theta, u_phi, u_psi], axis=1)
         return Command(u=u, angle_d=np.stack([theta_d, phi_d], axis=1),
                        error=np.concatenate([e_pos, e_att], axis=1))

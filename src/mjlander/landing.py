@@ -29,7 +29,7 @@ import numpy as np
 from mjlander.config import Scenario
 from mjlander.reference import Setpoint
 from mjlander.rng import BlockStream
-from mjlander.rotations import euler_to_quat, quat_rotate, wrap
+from mjlander.rotations import clip, euler_to_quat, quat_rotate, rownorm, wrap
 from mjlander.sensors import LowPass
 from mjlander.ship import Ship
 from mjlander.simulation import BatchSim, ExitStatus, Observation
@@ -70,7 +70,7 @@ def ship_from_config(sc: Scenario, params: dict) -> Ship:
 
 def hermite(t, T, p0, v0, p1, v1):
     """Cubic Hermite position, velocity, acceleration at t in [0, T] (arrays broadcast)."""
-    s = np.clip(t / T, 0.0, 1.0)
+    s = clip(t / T, 0.0, 1.0)
     h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, \
         s**3 - s**2
     d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
@@ -205,22 +205,22 @@ class ShipLanding:
             self.rabbit_vel = np.zeros((self.n, 2))
         app = self.phase == APPROACH
         rel = spot_f[:, :2] - self.rabbit
-        dist = np.linalg.norm(rel, axis=1)
+        dist = rownorm(rel)
         closing = np.minimum(cfg.approach_speed, np.sqrt(2.0 * RABBIT_ACCEL * dist))
         want = dvel[:, :2] + rel / np.maximum(dist, 1e-9)[:, None] * closing[:, None]
         dv = want - self.rabbit_vel
-        dvn = np.linalg.norm(dv, axis=1)
+        dvn = rownorm(dv)
         dv *= np.minimum(1.0, RABBIT_ACCEL * dt / np.maximum(dvn, 1e-12))[:, None]
         self.rabbit_acc = dv / dt
         self.rabbit_vel += dv
         self.rabbit += self.rabbit_vel * dt
-        arrived = app & (dist < 0.05) & (np.linalg.norm(self.rabbit_vel - dvel[:, :2], axis=1)
+        arrived = app & (dist < 0.05) & (rownorm(self.rabbit_vel - dvel[:, :2])
                                          < 0.2)
         self._to(arrived, ALIGN, t)
         on = self.phase != APPROACH
         self.rabbit[on] = spot_f[on, :2]
         self.rabbit_vel[on] = dvel[on, :2]
-        herr = np.linalg.norm(obs.pos[:, :2] - spot_f[:, :2], axis=1)
+        herr = rownorm(obs.pos[:, :2] - spot_f[:, :2])
         within = herr <= cfg.position_tolerance
         # align -> hold once within tolerance for hold_time; plan the descent then
         al = self.phase == ALIGN
@@ -327,7 +327,7 @@ class ShipLanding:
         td = self.phase >= TOUCHDOWN
         if not td.any():
             return
-        s = np.clip((t - np.nan_to_num(self.touchdown_at, nan=t)) / self.cfg.thrust_cut_time,
+        s = clip((t - np.nan_to_num(self.touchdown_at, nan=t)) / self.cfg.thrust_cut_time,
                     0.0, 1.0)
         g = sim.scenario.controller.gains
         lim = sim.controller.limits.u_rp_max
@@ -335,7 +335,7 @@ class ShipLanding:
                           -g.phi.kp * euler[:, 1] - g.phi.kd * rate[:, 1]], axis=1)
         keep = (1.0 - s)[td, None]
         cmd.u[td, 0] *= keep[:, 0]
-        cmd.u[td, 1:3] = np.clip(level[td], -lim, lim) * keep
+        cmd.u[td, 1:3] = clip(level[td], -lim, lim) * keep
         cmd.u[td, 3] = 0.0
 
     def before_step(self, t: float, sim: BatchSim) -> None:
@@ -395,6 +395,8 @@ class ShipLanding:
         self.touchdown_at[wog] = t
         self._to(wog, TOUCHDOWN, t)
         mon = self.monitor
+        if not (mon.touched & sim.active).any():
+            return   # everything below concerns simulations that have touched the deck
         # failures after contact
         dead = sim.active & mon.touched
         tipped = dead & (mon.max_tilt > math.radians(cfg.success.max_tilt_deg))
@@ -414,7 +416,7 @@ class ShipLanding:
             (t - np.nan_to_num(mon.settled_at, nan=t) >= cfg.lock_delay)
         if lock_now.any():
             xy = deck_frame(sim.pos, st.pos, st.yaw)
-            self.creep[lock_now] = (np.linalg.norm(xy - self._settle_xy, axis=1)
+            self.creep[lock_now] = (rownorm(xy - self._settle_xy)
                                     / max(cfg.lock_delay, 1e-9))[lock_now]
             if cfg.lock:
                 self._engage_lock(np.flatnonzero(lock_now))

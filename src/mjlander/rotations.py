@@ -63,3 +63,13 @@ def nautical_to_yaw(heading_deg):
 def yaw_to_nautical(psi):
     """Nautical heading in deg [0, 360) of a yaw angle in rad."""
     return np.degrees(-np.asarray(psi)) % 360.0
+
+
+def clip(x, lo, hi):
+    """np.clip(x, lo, hi) for lo <= hi, with less call overhead (same values, bit for bit)."""
+    return np.minimum(np.maximum(x, lo), hi)
+
+
+def rownorm(x):
+    """np.linalg.norm(x, axis=1), computed the same way (same values, bit for bit)."""
+    return np.sqrt(np.add.reduce(x * x, axis=1))

@@ -12,7 +12,7 @@ import dataclasses
 
 import numpy as np
 
-from mjlander.rotations import tilt
+from mjlander.rotations import rownorm, tilt
 
 DECK_HALF = np.array([12.0, 8.0])     # m, deck box half extents (models/deck.xml)
 DECK_CENTER = np.array([-2.0, 0.0])   # m, deck box centre relative to the landing spot
@@ -138,7 +138,7 @@ class TouchdownMonitor:
             off = (np.abs(xy) > DECK_HALF).any(axis=1) | (height < -1.0)
             self.off_deck[ids[touched & off]] = True
             # settled: all four feet loaded and slow relative to the deck for settle_time
-            calm = touched & (feet == 4) & (np.linalg.norm(rel, axis=1) < settle_speed)
+            calm = touched & (feet == 4) & (rownorm(rel) < settle_speed)
             cs = self._calm_since[ids]
             cs = np.where(calm, np.where(np.isfinite(cs), cs, t), np.nan)
             self._calm_since[ids] = cs

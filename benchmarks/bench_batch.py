@@ -1,0 +1,58 @@
+"""Benchmark (not a test): batched closed-loop throughput of the Table 5 landing.
+
+  .venv/bin/python benchmarks/bench_batch.py [--seconds 5] [--sizes 1 64 1024] [--full]
+
+For each nsim, simulated seconds per wall second of the closed loop (sensing, landing logic,
+controller, mixer, wind in numpy between Batch.step calls) beside Batch.step alone on the same
+model with fixed controls (the physics limit), and their ratio. --full also times one complete
+landing (real-time factor).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+from mujoco import batch as mjbatch
+
+from mjlander import config, landing, model
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seconds", type=float, default=5.0, help="simulated seconds per batch")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[1, 64, 1024])
+    ap.add_argument("--full", action="store_true", help="also time one full landing")
+    args = ap.parse_args()
+    sc = config.load_scenario(ROOT / "scenarios" / "ship_landing.yaml")
+    short = config.override(sc, "simulation.duration", args.seconds)
+    cores = os.cpu_count()
+    print(f"Table 5 landing, first {args.seconds:g} s, {cores} cores")
+    print(f"{'nsim':>6s} {'closed loop sim-s/s':>20s} {'Batch.step sim-s/s':>20s} {'ratio':>7s}")
+    for n in args.sizes:
+        seeds = np.arange(n)
+        res, _ = landing.run_landing(short, seeds)
+        loop = n * args.seconds / res.wall_time
+        plant = model.load(sc.vehicle, with_deck=True)
+        b = mjbatch.Batch(plant.model, n, min(n, cores))
+        b.reset(keyframe=np.zeros(n, np.int32))
+        nctrl = int(round(args.seconds / sc.simulation.control_period))
+        t0 = time.perf_counter()
+        for _ in range(nctrl):
+            b.step(nstep=sc.simulation.substeps)
+        raw = n * args.seconds / (time.perf_counter() - t0)
+        print(f"{n:6d} {loop:20.1f} {raw:20.1f} {loop / raw:7.2f}")
+    if args.full:
+        res, task = landing.run_landing(sc, [3])
+        t = res.recording.t[res.end_step[0]]
+        print(f"one full landing: {t:.1f} s simulated in {res.wall_time:.1f} s = "
+              f"{t / res.wall_time:.1f}x real time ({res.status[0].name.lower()})")
+
+
+if __name__ == "__main__":
+    main()
