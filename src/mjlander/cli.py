@@ -292,6 +292,48 @@ def cmd_sweep(args) -> int:
     return 130 if r["interrupted"] else EXIT_OK
 
 
+def cmd_tune(args) -> int:
+    from mjlander.config import MJLANDER_PROFILE
+    from mjlander.tune import gains_yaml, tune
+
+    base = _load(args.scenario, args.set)
+    sc = base
+    if args.profile == "mjlander":
+        for k, v in MJLANDER_PROFILE.items():
+            sc = override(sc, f"controller.{k}", v)
+    if min(args.candidates, args.rounds, args.seeds) < 1 or args.duration <= 0:
+        raise ConfigError("--candidates, --rounds, --seeds must be >= 1 and --duration > 0")
+    bw = {}
+    for item in args.bandwidth or []:
+        k, _, v = item.partition("=")
+        if k not in ("z", "theta", "phi", "psi"):
+            raise ConfigError(f"--bandwidth {item!r}: loop must be z, theta, phi or psi")
+        try:
+            bw[k] = float(v)
+        except ValueError:
+            raise ConfigError(f"--bandwidth {item!r}: expected LOOP=RAD_PER_S") from None
+    r = tune(sc, seed=args.seed, seeds_per_candidate=args.seeds, candidates=args.candidates,
+             rounds=args.rounds, duration=args.duration, bandwidth=bw, baseline=base,
+             progress=_Progress("tune"))
+    print("inner loops (MuJoCo linearisation about hover, sensor filter and ZOH delay included):")
+    for d in r["inner"]:
+        print(f"  {d.loop:5s} kp {d.gains.kp:10.4g} ki {d.gains.ki:10.4g} kd {d.gains.kd:10.4g}"
+              f"   crossover {d.bandwidth:5.2f} rad/s, phase margin {d.phase_margin:5.1f} deg, "
+              f"gain margin {d.gain_margin:5.1f} dB")
+    print(f"cost before {r['cost_before']:.4f} m, after {r['cost_after']:.4f} m")
+    header = (f"gains from: mjlander tune {args.scenario} --profile {args.profile} "
+              f"--seed {args.seed} --seeds {args.seeds} --candidates {args.candidates} "
+              f"--rounds {args.rounds} --duration {args.duration:g}\n"
+              f"cost (geometric mean 3D error, hover and Lissajous, calm and windy): own gains "
+              f"{r['cost_before']:.4f} m -> tuned {r['cost_after']:.4f} m")
+    if args.out:
+        p = Path(args.out)
+        p.parent.mkdir(parents=True, exist_ok=True)
+        _atomic_write(p, gains_yaml(r["gains"], header))
+        print(f"wrote {p} (a scenario can `include:` it)")
+    return EXIT_OK
+
+
 def cmd_table4(args) -> int:
     from mjlander.table4 import table4_markdown
 
@@ -336,7 +378,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("reproduce", help="the paper's scenarios: tables, figures, landing video")
     rp.add_argument("--out", default="renders/report")
-    rp.add_argument("--seeds", type=int, default=3, help="seeds per Table 4 case (default 3)")
+    rp.add_argument("--seeds", type=int, default=10, help="seeds per Table 4 case (default 10)")
     rp.add_argument("--landing-seed", type=int, default=3)
     rp.add_argument("--no-video", action="store_true")
     rp.add_argument("--scenarios", default=str(Path(__file__).resolve().parents[2] / "scenarios"))
@@ -363,6 +405,21 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--seeds", type=int, default=1, help="seeds per cell (default 1)")
     batch_options(sw)
     sw.set_defaults(func=cmd_sweep)
+
+    tu = sub.add_parser("tune", help="tune the six loops for a scenario's vehicle")
+    tu.add_argument("scenario")
+    tu.add_argument("--out", help="write the gains as YAML here")
+    tu.add_argument("--profile", choices=["paper", "mjlander"], default="mjlander",
+                    help="controller options to tune for (default mjlander)")
+    tu.add_argument("--seed", type=int, default=0)
+    tu.add_argument("--seeds", type=int, default=3, help="seeds per candidate (default 3)")
+    tu.add_argument("--candidates", type=int, default=16, help="candidates per round")
+    tu.add_argument("--rounds", type=int, default=3)
+    tu.add_argument("--duration", type=float, default=40.0, help="s per scoring flight")
+    tu.add_argument("--bandwidth", action="append", metavar="LOOP=RAD_PER_S",
+                    help="inner-loop crossover targets (default z=3 theta=8 phi=8 psi=6)")
+    tu.add_argument("--set", action="append", metavar="KEY=VALUE")
+    tu.set_defaults(func=cmd_tune)
 
     t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
     t.add_argument("--seeds", type=int, default=3, help="seeds per case (default 3)")

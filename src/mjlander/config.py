@@ -131,6 +131,9 @@ class Vehicle:
     omega_max: float = param(500.0, "rad/s", positive)
     area: float = param(1.0, "m^2", positive)
     drag_coefficient: float = param(0.5, "-", nonnegative)
+    motor_time_constant: float = param(0.0, "s", nonnegative,
+                                       doc="first-order lag of each rotor's thrust (0: none, "
+                                           "as in the paper)")
     rudder: Rudder = section(Rudder)
     gear: Gear = section(Gear)
 
@@ -174,8 +177,17 @@ class Gains:
 class Controller:
     """The PID cascade of section 3.6.1 and its mixer."""
 
-    feedforward: bool = param(False, "-", doc="reference acceleration into tilt and thrust "
-                              "(not in the paper)")
+    profile: str = param("paper", "-", one_of("paper", "mjlander"),
+                         doc="paper: eqs. (22)-(34) with Table 3 gains; mjlander: the options "
+                             "below on and tuned gains (keys given explicitly still win)")
+    feedforward: bool = param(False, "-", doc="reference acceleration (and, with derivative on "
+                              "measurement, velocity) into tilt and thrust (not in the paper)")
+    gravity_feedforward: bool = param(False, "-", doc="m g added to u_zb")
+    derivative_on_measurement: bool = param(False, "-")
+    derivative_filter: float = param(0.0, "rad/s", nonnegative, doc="0: off")
+    anti_windup: bool = param(False, "-")
+    filter_reference: bool = param(False, "-", doc="the reference through the position filter, "
+                                   "so its lag cancels")
     mixer: str = param("desaturate", "-", one_of("desaturate", "clip"),
                        doc="desaturate: keep roll/pitch, then thrust, give up yaw first; "
                            "clip: the paper's per-motor clip")
@@ -285,14 +297,15 @@ class Landing:
     abort_height: float = param(3.0, "m", positive, doc="height above deck where abort_speed applies")
     climb_rate: float = param(2.0, "m/s", positive, doc="go-around climb rate")
     max_go_arounds: int = param(3, "-", lambda v: None if v >= 0 else "must be >= 0")
-    contact_compression: float = param(0.01, "m", positive,
+    contact_compression: float = param(0.003, "m", positive,
                                        doc="leg compression that signals weight on gear")
-    thrust_cut_time: float = param(1.0, "s", positive, doc="thrust ramp-down after touchdown")
-    settle_speed: float = param(0.15, "m/s", positive,
+    thrust_cut_time: float = param(0.5, "s", positive, doc="thrust ramp-down after touchdown")
+    settle_speed: float = param(0.05, "m/s", positive,
                                 doc="relative speed under which, on four loaded feet, it settles")
     settle_time: float = param(0.5, "s", positive)
     lock: bool = param(True, "-", doc="engage the deck lock (harpoon grid) once settled")
-    lock_delay: float = param(2.0, "s", nonnegative, doc="settled time measured as creep before lock")
+    lock_delay: float = param(0.3, "s", nonnegative,
+                              doc="time on four feet before the lock engages (creep measured)")
     post_landing_time: float = param(3.0, "s", nonnegative, doc="time simulated after the lock")
     success: Success = section(Success)
 
@@ -472,13 +485,22 @@ def to_dict(obj: Any) -> Any:
     return obj
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    """Load and validate a scenario YAML file.
+def _merge(base: dict, top: dict) -> dict:
+    out = dict(base)
+    for k, v in top.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
 
-    Raises:
-      ConfigError: the file is missing, is not valid YAML, or has a bad value.
-    """
-    path = Path(path)
+
+GAINS_DIR = Path(__file__).resolve().parents[2] / "scenarios" / "gains"
+# what `controller.profile: mjlander` turns on (keys given explicitly still win)
+MJLANDER_PROFILE = {"feedforward": True, "gravity_feedforward": True,
+                    "derivative_on_measurement": True, "anti_windup": True,
+                    "filter_reference": True, "mixer": "desaturate"}
+
+
+def _read_yaml(path: Path, seen: tuple = ()) -> Any:
+    """A YAML file with its `include:` files merged underneath (paths relative to it)."""
     try:
         text = path.read_text()
     except OSError as e:
@@ -490,7 +512,58 @@ def load_scenario(path: str | Path) -> Scenario:
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(e, "problem", None) or str(e).splitlines()[0]
         raise ConfigError(f"{path}: malformed YAML{where}: {problem}") from None
-    return from_dict(Scenario, data)
+    if isinstance(data, dict) and "include" in data:
+        inc = data.pop("include")
+        inc = [inc] if isinstance(inc, str) else inc
+        if not isinstance(inc, list) or not all(isinstance(i, str) for i in inc):
+            raise ConfigError(f"{path}: include: expected a file name or a list of them, "
+                              f"got {inc!r}")
+        base: dict = {}
+        for name in inc:
+            p = (path.parent / name).resolve()
+            if p in seen:
+                raise ConfigError(f"{path}: include: {name} includes itself")
+            sub = _read_yaml(p, seen + (p,))
+            if not isinstance(sub, dict):
+                raise ConfigError(f"{p}: expected a mapping of keys, got {sub!r}")
+            base = _merge(base, sub)
+        data = _merge(base, data)
+    return data
+
+
+def apply_profile(data: Any) -> Any:
+    """Expand `controller.profile: mjlander` into its options and tuned gains."""
+    if not isinstance(data, dict) or not isinstance(data.get("controller"), dict):
+        return data
+    ctrl = data["controller"]
+    if ctrl.get("profile") != "mjlander":
+        return data
+    preset = dict(MJLANDER_PROFILE)
+    tuned = GAINS_DIR / "mjlander.yaml"
+    if tuned.exists():
+        gains = (_read_yaml(tuned) or {}).get("controller", {}).get("gains", {})
+        preset["gains"] = gains
+    out = dict(data)
+    out["controller"] = _merge(preset, ctrl)
+    return out
+
+
+def load_scenario(path: str | Path, *, profile: str | None = None) -> Scenario:
+    """Load and validate a scenario YAML file (with its includes and profile).
+
+    Args:
+      path: the YAML file.
+      profile: force controller.profile ("paper" or "mjlander") before expanding it.
+
+    Raises:
+      ConfigError: the file is missing, is not valid YAML, or has a bad value.
+    """
+    path = Path(path)
+    data = _read_yaml(path)
+    if profile is not None and isinstance(data, dict):
+        ctrl = data.get("controller") if isinstance(data.get("controller"), dict) else {}
+        data = dict(data, controller=dict(ctrl, profile=profile))
+    return from_dict(Scenario, apply_profile(data))
 
 
 def dump_yaml(obj: Any) -> str:

@@ -53,43 +53,97 @@ class Command:
 
 
 class CascadePID:
-    """Position/attitude PID cascade of the paper.
+    """Position/attitude PID cascade of the paper, with optional improvements.
+
+    With every option off (the ``paper`` profile) this is eqs. (22)-(34): derivative on the error,
+    no feed-forward, free integrators. Options (Controller config):
+      gravity_feedforward: m g added to u_zb, so the integrator need not hold the weight.
+      feedforward: the reference's acceleration into the tilt (a / g) and thrust (m a_z), and,
+        with derivative_on_measurement, its velocity into the derivative term.
+      derivative_on_measurement: D acts on -dy/dt (plus the reference velocity), not de/dt: no
+        kick when the reference jumps.
+      derivative_filter: omega_f of a first-order filter on the derivative, rad/s (0: off).
+      anti_windup: an integrator stops while its loop's output is saturated the same way.
+      filter_reference: the position reference (and its velocity) passes through the same
+        first-order filter as the position measurement, so that the filter's lag (1 / omega_c,
+        77 ms at 13 rad/s) cancels instead of leaving the vehicle v / omega_c behind its path.
 
     Args:
-      cfg: controller settings (gains of Table 3, tilt limit).
+      cfg: controller settings (gains of Table 3, tilt limit, options).
       vehicle: vehicle, for the Table 2 limits.
       nsim: number of simulations.
       dt: control period, s.
+      gains: optional per-simulation gains, {"kp"|"ki"|"kd": (nsim, 6)} in LOOPS order.
+      translation_cutoff: the position filter's omega_c, rad/s, scalar or (nsim, 1), for
+        filter_reference.
     """
 
-    def __init__(self, cfg: Controller, vehicle: Vehicle, nsim: int, dt: float):
+    def __init__(self, cfg: Controller, vehicle: Vehicle, nsim: int, dt: float,
+                 gains: dict | None = None, translation_cutoff=None):
         self.cfg = cfg
         self.dt = dt
         g = cfg.gains
         self.kp = np.array([getattr(g, n).kp for n in LOOPS])
         self.ki = np.array([getattr(g, n).ki for n in LOOPS])
         self.kd = np.array([getattr(g, n).kd for n in LOOPS])
+        if gains:
+            self.kp = np.asarray(gains.get("kp", self.kp))
+            self.ki = np.asarray(gains.get("ki", self.ki))
+            self.kd = np.asarray(gains.get("kd", self.kd))
         self.limits = Limits.of(vehicle, cfg.max_tilt_deg)
         self.mass = vehicle.mass
         self.integral = np.zeros((nsim, 6))
         self.prev = np.zeros((nsim, 6))
+        self.prev_y = np.zeros((nsim, 6))
+        self.dfilt = np.zeros((nsim, 6))
         self.started = False
+        self.dom = cfg.derivative_on_measurement
+        self.ref_filter = None
+        if cfg.filter_reference:
+            from mjlander.sensors import LowPass
 
-    def _pid(self, e: np.ndarray, cols: slice) -> np.ndarray:
+            wc = 13.0 if translation_cutoff is None else translation_cutoff
+            self.ref_filter = LowPass(wc, dt)
+            self.vel_filter = LowPass(wc, dt)
+        self.a_d = 1.0 - np.exp(-cfg.derivative_filter * dt) if cfg.derivative_filter > 0 else None
+
+    def _gain(self, k: np.ndarray, cols: slice) -> np.ndarray:
+        return k[..., cols]
+
+    def _pid(self, e: np.ndarray, y: np.ndarray, cols: slice,
+             vref: np.ndarray | None = None) -> np.ndarray:
         i = self.integral[:, cols]
         i += e * self.dt
-        if self.started:
+        if not self.started:
+            d = np.zeros_like(e)
+        elif self.dom:
+            d = y - self.prev_y[:, cols]
+            if cols.stop == 6:
+                d[:, -1] = wrap(d[:, -1])
+            d /= -self.dt
+            if vref is not None:
+                d += vref
+        else:
             d = e - self.prev[:, cols]
             if cols.stop == 6:  # psi: the difference of wrapped errors, wrapped
                 d[:, -1] = wrap(d[:, -1])
             d /= self.dt
-        else:
-            d = np.zeros_like(e)
         self.prev[:, cols] = e
-        return self.kp[cols] * e + self.ki[cols] * i + self.kd[cols] * d
+        self.prev_y[:, cols] = y
+        if self.a_d is not None:
+            f = self.dfilt[:, cols]
+            f += self.a_d * (d - f) if self.started else d - f
+            d = f.copy()
+        return (self._gain(self.kp, cols) * e + self._gain(self.ki, cols) * i
+                + self._gain(self.kd, cols) * d)
+
+    def _unwind(self, col: int, e: np.ndarray, saturated: np.ndarray) -> None:
+        """Undo this step's integration where the loop's output is saturated by its error."""
+        self.integral[:, col] -= np.where(saturated, e * self.dt, 0.0)
 
     def __call__(self, pos: np.ndarray, euler: np.ndarray, pos_d: np.ndarray,
-                 psi_d: np.ndarray, acc_d: np.ndarray | None = None) -> Command:
+                 psi_d: np.ndarray, acc_d: np.ndarray | None = None,
+                 vel_d: np.ndarray | None = None) -> Command:
         """Demands for one control step.
 
         Args:
@@ -97,34 +151,64 @@ class CascadePID:
           euler: measured (theta, phi, psi), rad, (nsim, 3).
           pos_d: desired position, m, (nsim, 3).
           psi_d: desired yaw, rad, (nsim,).
-          acc_d: desired acceleration, m/s^2, (nsim, 3); used when cfg.feedforward is on:
-            m a_z is added to u_zb and a_x / g, a_y / g to u_x, u_y (small-angle tilt).
+          acc_d: desired acceleration, m/s^2, (nsim, 3), for cfg.feedforward.
+          vel_d: desired velocity, m/s, (nsim, 3), for cfg.feedforward with
+            derivative_on_measurement.
         """
+        cfg = self.cfg
         lim = self.limits
+        if self.ref_filter is not None:
+            pos_d = self.ref_filter(pos_d)
+            if vel_d is not None:
+                vel_d = self.vel_filter(vel_d)
         theta, phi, psi = euler[:, 0], euler[:, 1], euler[:, 2]
         # position loops, eqs. (24), (26), (27): columns z, x, y
         e_pos = np.stack([pos_d[:, 2] - pos[:, 2], pos_d[:, 0] - pos[:, 0],
                           pos_d[:, 1] - pos[:, 1]], axis=1)
-        out = self._pid(e_pos, slice(0, 3))
+        y_pos = pos[:, [2, 0, 1]]
+        vref = vel_d[:, [2, 0, 1]] if (cfg.feedforward and vel_d is not None) else None
+        out = self._pid(e_pos, y_pos, slice(0, 3), vref)
         u_zb, u_x, u_y = out[:, 0], out[:, 1], out[:, 2]
-        if self.cfg.feedforward and acc_d is not None:
+        if cfg.gravity_feedforward:
+            u_zb = u_zb + self.mass * GRAVITY
+        if cfg.feedforward and acc_d is not None:
             u_zb = u_zb + self.mass * acc_d[:, 2]
             u_x = u_x + acc_d[:, 0] / GRAVITY
             u_y = u_y + acc_d[:, 1] / GRAVITY
         # tilt compensation, eq. (25)
-        u_z = u_zb / np.maximum(np.cos(theta) * np.cos(phi), 0.1)
-        u_z = clip(u_z, 0.0, lim.uz_max)
+        u_z_raw = u_zb / np.maximum(np.cos(theta) * np.cos(phi), 0.1)
+        u_z = clip(u_z_raw, 0.0, lim.uz_max)
         # desired angles, eqs. (28)-(29), saturated at +-pi/4 (Table 2)
         c, s = np.cos(psi), np.sin(psi)
-        theta_d = clip(u_x * c + u_y * s, -lim.max_tilt, lim.max_tilt)
-        phi_d = clip(u_x * s - u_y * c, -lim.max_tilt, lim.max_tilt)
+        theta_raw, phi_raw = u_x * c + u_y * s, u_x * s - u_y * c
+        theta_d = clip(theta_raw, -lim.max_tilt, lim.max_tilt)
+        phi_d = clip(phi_raw, -lim.max_tilt, lim.max_tilt)
         # attitude loops, eqs. (30)-(34)
         e_att = np.stack([theta_d - theta, phi_d - phi, wrap(psi_d - psi)], axis=1)
-        att = self._pid(e_att, slice(3, 6))
+        aref = None
+        if cfg.feedforward and self.dom:
+            # the desired attitude's rate into the derivative term (finite difference)
+            ad = np.stack([theta_d, phi_d, psi_d], axis=1)
+            if self.started:
+                aref = ad - self.prev_att_d
+                aref[:, 2] = wrap(aref[:, 2])
+                aref /= self.dt
+            self.prev_att_d = ad
+        att = self._pid(e_att, euler, slice(3, 6), aref)
         self.started = True
         u_theta = clip(att[:, 0], -lim.u_rp_max, lim.u_rp_max)
         u_phi = clip(att[:, 1], -lim.u_rp_max, lim.u_rp_max)
         u_psi = clip(att[:, 2], -lim.u_psi_max, lim.u_psi_max)
+        if cfg.anti_windup:
+            e = e_pos[:, 0]
+            self._unwind(0, e, ((u_z_raw >= lim.uz_max) & (e > 0)) | ((u_z_raw <= 0) & (e < 0)))
+            tilted = (np.abs(theta_raw) > lim.max_tilt) | (np.abs(phi_raw) > lim.max_tilt)
+            self._unwind(1, e_pos[:, 1], tilted)
+            self._unwind(2, e_pos[:, 2], tilted)
+            for col, raw, m in ((3, att[:, 0], lim.u_rp_max), (4, att[:, 1], lim.u_rp_max),
+                                (5, att[:, 2], lim.u_psi_max)):
+                ec = e_att[:, col - 3]
+                self._unwind(col, ec, (np.abs(raw) > m) & (raw * ec > 0))
         u = np.stack([u_z, u_theta, u_phi, u_psi], axis=1)
         return Command(u=u, angle_d=np.stack([theta_d, phi_d], axis=1),
                        error=np.concatenate([e_pos, e_att], axis=1))

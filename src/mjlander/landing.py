@@ -11,7 +11,9 @@ Landing controller (the logic of the paper's Figure 9, in our design), per simul
              final segment at constant touchdown_speed that reaches the deck at the crest
   GO_AROUND  (alignment lost, or sinking too fast near the deck) climb back and align again
   TOUCHDOWN  weight on the gear (leg compression): thrust ramps to zero
-  LANDED     settled on the deck; after lock_delay the deck lock (a weld) engages: LOCKED
+  LANDED     on all four feet inside the grid; after lock_delay the deck lock (a weld, as a
+             harpoon) engages: LOCKED. The run ends post_landing_time later; it must have
+             settled (slow relative to the deck) within settle_within of first contact
 
 The controller sees only its filtered sensors and a noisy measurement of the deck's pose and
 velocity (as from the ship's motion reference unit over a datalink), and knows the deck's mean
@@ -138,6 +140,11 @@ class ShipLanding:
         # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
         # profile is commanded that much late so that the true height follows it on time
         self.filter_lag = 1.0 / wc
+        # a controller that filters its reference itself (filter_reference) gets the raw spot
+        # and the undelayed profile: compensating here as well would count the lag twice
+        self.own_compensation = not scenario.controller.filter_reference
+        if not self.own_compensation:
+            self.filter_lag = 0.0 * wc
 
     # --- set-up -------------------------------------------------------------------------------
     def allocate(self, sim: BatchSim, nrec: int) -> None:
@@ -192,6 +199,7 @@ class ShipLanding:
         self.meas = (spot, dvel, dyaw)
         # the same filter as the vehicle's own position: the relative position carries no lag
         spot_f = self.spot_filter(spot)
+        spot_ref = spot_f if self.own_compensation else spot
         self._euler = obs.euler
         z = obs.pos[:, 2]
         if self._prev_z is not None:
@@ -204,7 +212,7 @@ class ShipLanding:
             self.rabbit = obs.pos[:, :2].copy()
             self.rabbit_vel = np.zeros((self.n, 2))
         app = self.phase == APPROACH
-        rel = spot_f[:, :2] - self.rabbit
+        rel = spot_ref[:, :2] - self.rabbit
         dist = rownorm(rel)
         closing = np.minimum(cfg.approach_speed, np.sqrt(2.0 * RABBIT_ACCEL * dist))
         want = dvel[:, :2] + rel / np.maximum(dist, 1e-9)[:, None] * closing[:, None]
@@ -218,7 +226,7 @@ class ShipLanding:
                                          < 0.2)
         self._to(arrived, ALIGN, t)
         on = self.phase != APPROACH
-        self.rabbit[on] = spot_f[on, :2]
+        self.rabbit[on] = spot_ref[on, :2]
         self.rabbit_vel[on] = dvel[on, :2]
         herr = rownorm(obs.pos[:, :2] - spot_f[:, :2])
         within = herr <= cfg.position_tolerance
@@ -407,13 +415,13 @@ class ShipLanding:
             (t - mon.first_contact > cfg.success.settle_within)
         sim.finish(late, ExitStatus.CRASHED,
                    f"did not settle within {cfg.success.settle_within:g} s of first contact", k)
-        # settled -> landed; measure creep, then lock
-        settled = sim.active & np.isfinite(mon.settled_at) & (self.phase < LANDED)
-        if settled.any():
-            self._to(settled, LANDED, t)
-            self._settle_xy[settled] = deck_frame(sim.pos, st.pos, st.yaw)[settled]
+        # on all four feet inside the grid -> landed; measure creep, then lock
+        grounded = sim.active & np.isfinite(mon.grounded_at) & (self.phase < LANDED)
+        if grounded.any():
+            self._to(grounded, LANDED, t)
+            self._settle_xy[grounded] = deck_frame(sim.pos, st.pos, st.yaw)[grounded]
         lock_now = sim.active & (self.phase == LANDED) & \
-            (t - np.nan_to_num(mon.settled_at, nan=t) >= cfg.lock_delay)
+            (t - np.where(np.isfinite(mon.grounded_at), mon.grounded_at, t) >= cfg.lock_delay)
         if lock_now.any():
             xy = deck_frame(sim.pos, st.pos, st.yaw)
             self.creep[lock_now] = (rownorm(xy - self._settle_xy)

@@ -70,6 +70,9 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
     """The scene as an MjSpec with the vehicle's parameters written in."""
     spec = mujoco.MjSpec.from_file(str(SCENE))
     spec.option.timestep = timestep
+    # a flat vehicle sits on the edge of the triangle inequality (J_z = J_x + J_y); the legs'
+    # 0.4 g taken off the hub would push it just over: let the compiler balance that
+    spec.compiler.balanceinertia = True
     L, K, Kpsi = vehicle.arm_length, vehicle.thrust_constant, vehicle.torque_constant
 
     body = spec.body("quadrotor")
@@ -94,6 +97,10 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
         act = spec.actuator(f"thrust{i}")
         act.gear = [0, 0, K, 0, 0, s * K * Kpsi]
         act.ctrlrange = [0.0, vehicle.omega_max]
+        if vehicle.motor_time_constant > 0:
+            # motor lag: thrust follows the commanded speed through 1 / (tau s + 1)
+            act.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
+            act.dynprm[0] = vehicle.motor_time_constant
         rud = spec.actuator(f"rudder{i}")
         dmax = math.radians(vehicle.rudder.max_deflection_deg)
         rud.ctrlrange = [-dmax, dmax]
@@ -109,7 +116,10 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
         spec.geom(f"foot{i}").friction[0] = gear.friction
 
     key = spec.key("hover")
-    key.ctrl = [vehicle.mass * 9.81 / NROTOR / K] * NROTOR + [0.0] * NROTOR
+    hover = vehicle.mass * 9.81 / NROTOR / K
+    key.ctrl = [hover] * NROTOR + [0.0] * NROTOR
+    if vehicle.motor_time_constant > 0:
+        key.act = [hover] * NROTOR   # rotors already spinning at hover speed
 
     if not with_deck:
         spec.delete(spec.equality("deck_lock"))

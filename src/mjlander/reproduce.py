@@ -17,14 +17,14 @@ from mjlander.table4 import table4_markdown
 PAPER_LANDING = {"position_error": 0.110, "relative_vertical_speed": 0.963}
 
 
-def reproduce(out: Path, *, seeds=range(3), landing_seed: int = 3,
+def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
               scenario_dir: Path = Path("scenarios"), video: bool = True) -> dict:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     figures: list[tuple[str, Path]] = []
 
     def plots(sc, res):
-        if sc.controller.mixer != "desaturate":
+        if sc.controller.mixer != "desaturate" or sc.controller.profile != "paper":
             return
         r = res.recording
         series = r.select(0, int(res.end_step[0]))

@@ -140,10 +140,12 @@ class BatchSim:
       nthread: batch threads (default: min(nsim, CPUs)).
       plant: a prebuilt plant (else built from the scenario).
       overrides: per-simulation values of mjlander.variation.VECTOR_KEYS, {key: (nsim,)}.
+      gains: per-simulation controller gains, {"kp"|"ki"|"kd": (nsim, 6)} (the tuner's search).
     """
 
     def __init__(self, scenario: Scenario, seeds, *, nthread: int | None = None,
-                 plant: model_mod.Plant | None = None, overrides: dict | None = None):
+                 plant: model_mod.Plant | None = None, overrides: dict | None = None,
+                 gains: dict | None = None):
         self.scenario = scenario
         self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
         self.nsim = n = len(self.seeds)
@@ -172,7 +174,9 @@ class BatchSim:
                                    rotation_cutoff=prm["sensors.rotation_cutoff"][:, None])
         self.wind = WindField(scenario.wind, self.seeds, low=prm["wind.min"], high=prm["wind.max"])
         self.k_d = drag_coefficient(scenario.vehicle, scenario.wind.air_density)
-        self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt)
+        self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt,
+                                     gains=gains,
+                                     translation_cutoff=prm["sensors.translation_cutoff"][:, None])
         self.allocator = Allocator(scenario.vehicle, scenario.controller.mixer)
         self.status = np.full(n, ExitStatus.RUNNING, dtype=object)
         self.reason = np.full(n, "", dtype=object)
@@ -274,7 +278,7 @@ class BatchSim:
                     if over.any():
                         self.finish(over, ExitStatus.TUMBLED,
                                     f"tilt above {div.max_tilt_deg:g} deg", k - 1)
-                cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc)
+                cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel)
                 if shape is not None:
                     shape(t, self, cmd)
                 alloc = self.allocator.allocate(cmd.u)
@@ -345,8 +349,9 @@ class PathTask:
 
 
 def run_flight(scenario: Scenario, seeds, *, nthread: int | None = None,
-               progress=None, overrides: dict | None = None) -> BatchResult:
+               progress=None, overrides: dict | None = None,
+               gains: dict | None = None) -> BatchResult:
     """Fly the scenario's reference path with nsim = len(seeds) simulations."""
     seeds = np.atleast_1d(seeds)
-    sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides)
+    sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides, gains=gains)
     return sim.run(PathTask(scenario, len(seeds)), progress=progress)

@@ -14,12 +14,13 @@ from mjlander.simulation import run_flight
 PAPER = {"lissajous": (0.077, 0.022), "spiral": (0.055, 0.053), "hover": (0.048, 0.013)}
 
 
-def case_errors(scenario_path: Path, seeds, mixer: str, on_result=None) -> list[float | str]:
+def case_errors(scenario_path: Path, seeds, mixer: str, on_result=None,
+                profile: str = "paper") -> list[float | str]:
     """Mean 3D error per seed (m), or the exit status name of a run that failed.
 
     on_result(scenario, result), if given, sees every batch result (for plots).
     """
-    sc = override(load_scenario(scenario_path), "controller.mixer", mixer)
+    sc = override(load_scenario(scenario_path, profile=profile), "controller.mixer", mixer)
     res = run_flight(sc, list(seeds))
     if on_result is not None:
         on_result(sc, res)
@@ -57,16 +58,21 @@ def table4_markdown(seeds=range(3), scenario_dir: Path = Path("scenarios"), prog
         paper = PAPER[name][0 if wind else 1]
         ours = case_errors(path, seeds, "desaturate", on_result)
         clip = case_errors(path, seeds, "clip")
-        rows.append((name, "10-20 m/s" if wind else "none", paper, _fmt(ours), _fmt(clip)))
+        tuned = case_errors(path, seeds, "desaturate", on_result, profile="mjlander")
+        rows.append((name, "10-20 m/s" if wind else "none", paper, _fmt(ours), _fmt(clip),
+                     _fmt(tuned)))
         if progress:
             progress(n + 1, len(cases))
     lines = [
         f"Mean 3D position error over the final 75 % of 120 s, m; mean over seeds "
-        f"{seeds[0]}..{seeds[-1]} (range in brackets). Paper's gains (Table 3), sensor noise on.",
+        f"{seeds[0]}..{seeds[-1]} (range in brackets), sensor noise on. `paper` profile: the "
+        f"paper's controller and Table 3 gains; `mjlander` profile: its improvements and tuned "
+        f"gains.",
         "",
-        "| scenario | wind | paper (Table 4) | ours, desaturating mixer | ours, paper's per-motor clip |",
-        "|---|---|---|---|---|",
+        "| scenario | wind | paper (Table 4) | ours, `paper` profile | ours, `paper` profile "
+        "with the paper's per-motor clip | ours, `mjlander` profile |",
+        "|---|---|---|---|---|---|",
     ]
-    for name, wind, paper, ours, clip in rows:
-        lines.append(f"| {name} | {wind} | {paper:.3f} | {ours} | {clip} |")
+    for name, wind, paper, ours, clip, tuned in rows:
+        lines.append(f"| {name} | {wind} | {paper:.3f} | {ours} | {clip} | {tuned} |")
     return "\n".join(lines)

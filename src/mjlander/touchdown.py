@@ -18,6 +18,7 @@ DECK_HALF = np.array([12.0, 8.0])     # m, deck box half extents (models/deck.xm
 DECK_CENTER = np.array([-2.0, 0.0])   # m, deck box centre relative to the landing spot
 CONTACT_LOST = 0.005                  # s without force that counts as a bounce
 FIRST_IMPACT = 1.0                    # s, longest first impact
+GROUNDED_TIME = 0.2                   # s on all four feet before the deck lock may engage
 
 
 def deck_frame(pos: np.ndarray, spot: np.ndarray, yaw: np.ndarray) -> np.ndarray:
@@ -58,6 +59,8 @@ class TouchdownMonitor:
         self._lost_since = nan()
         self.settled_at = nan()
         self._calm_since = nan()
+        self.grounded_at = nan()          # s, all four feet loaded for GROUNDED_TIME
+        self._four_since = nan()
         self.force = np.zeros(n)          # latest total normal force, N
         self.feet = np.zeros(n, int)      # feet in contact
 
@@ -117,7 +120,10 @@ class TouchdownMonitor:
         if touched.any():
             i = ids[touched]
             self.peak_force[i] = np.maximum(self.peak_force[i], total[touched])
-            self.max_tilt[i] = np.maximum(self.max_tilt[i], tilt(quat[touched]))
+            # tilt while standing on the deck (a vehicle in the air after a bounce is not tipping)
+            self.max_tilt[i] = np.where(contact[touched],
+                                        np.maximum(self.max_tilt[i], tilt(quat[touched])),
+                                        self.max_tilt[i])
             self.bounce_height[i] = np.maximum(self.bounce_height[i],
                                                height[touched] - self.z_contact[i])
             # bounces: contact lost for CONTACT_LOST s after first contact
@@ -137,6 +143,14 @@ class TouchdownMonitor:
             xy = deck_frame(pos, deck_pos, deck_yaw) - DECK_CENTER
             off = (np.abs(xy) > DECK_HALF).any(axis=1) | (height < -1.0)
             self.off_deck[ids[touched & off]] = True
+            # grounded: all four feet loaded for GROUNDED_TIME (the deck lock may engage)
+            four = touched & (feet == 4)
+            fs = self._four_since[ids]
+            fs = np.where(four, np.where(np.isfinite(fs), fs, t), np.nan)
+            self._four_since[ids] = fs
+            gr = four & (t - np.where(np.isfinite(fs), fs, t) >= GROUNDED_TIME) & \
+                ~np.isfinite(self.grounded_at[ids])
+            self.grounded_at[ids[gr]] = t
             # settled: all four feet loaded and slow relative to the deck for settle_time
             calm = touched & (feet == 4) & (rownorm(rel) < settle_speed)
             cs = self._calm_since[ids]
