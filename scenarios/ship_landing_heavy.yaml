@@ -2,7 +2,8 @@
 # J = diag(14, 14, 28) kg m^2 (half the mass on a ring at the 0.75 m arms; the paper's 0.1 and
 # 0.01 are 100x and 2000x smaller) and a 0.1 s rotor lag, with gains from
 #   mjlander tune scenarios/ship_landing.yaml --set "vehicle.inertia=[14, 14, 28]" \
-#     --set vehicle.motor_time_constant=0.1 --out scenarios/gains/heavy.yaml
+#     --set vehicle.motor_time_constant=0.1 --set controller.derivative_filter=10 \
+#     --seeds 2 --out scenarios/gains/heavy.yaml
 include: [ship_landing.yaml, gains/heavy.yaml]
 name: ship_landing_heavy
 description: Table 5 landing with J = diag(14, 14, 28) kg m^2 and a 0.1 s motor lag, tuned gains.
@@ -11,3 +12,4 @@ vehicle:
   motor_time_constant: 0.1         # s
 controller:
   profile: mjlander
+  derivative_filter: 10.0          # rad/s: the big derivative gains would pass the noise through

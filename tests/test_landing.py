@@ -141,3 +141,13 @@ def test_default_gear_keeps_a_2_m_s_touchdown_under_3_g(table5):
     assert rep["relative_vertical_speed"] == pytest.approx(2.0, abs=0.1)
     assert rep["load_factor"] < 3.0
     assert rep["success"], rep["reason"]
+
+
+def test_table5_landing_with_the_mjlander_profile_meets_the_targets(scenario_dir):
+    sc = config.load_scenario(scenario_dir / "ship_landing.yaml", profile="mjlander")
+    res, task = landing.run_landing(sc, [8])
+    rep = task.report(0, res.status[0], res.reason[0])
+    assert rep["success"], rep["reason"]
+    assert rep["position_error"] < 0.110
+    assert abs(rep["relative_vertical_speed"] - 1.0) <= 0.037
+    assert abs(rep["deck_vertical_speed"]) < 0.5

@@ -297,7 +297,7 @@ class Landing:
     abort_height: float = param(3.0, "m", positive, doc="height above deck where abort_speed applies")
     climb_rate: float = param(2.0, "m/s", positive, doc="go-around climb rate")
     max_go_arounds: int = param(3, "-", lambda v: None if v >= 0 else "must be >= 0")
-    contact_compression: float = param(0.003, "m", positive,
+    contact_compression: float = param(0.001, "m", positive,
                                        doc="leg compression that signals weight on gear")
     thrust_cut_time: float = param(0.5, "s", positive, doc="thrust ramp-down after touchdown")
     settle_speed: float = param(0.05, "m/s", positive,

@@ -39,6 +39,8 @@ from mjlander.touchdown import TouchdownMonitor, deck_frame
 from mjlander.variation import parameters
 
 RABBIT_ACCEL = 1.0  # m/s^2, the approach setpoint's acceleration limit
+AMP_GAIN = 1.0 - math.exp(-0.01 / 3.0)   # heave amplitude averaging, 3 s time constant
+HEIGHT_TRIM = 1.0   # 1/s, integral gain of the descent's height trim (filter_reference only)
 # m between the legs' feet (extended) and the deck under which the loop steps one physics step at
 # a time: covers a 20 deg tilt of the 1 m foot circle and 10 ms of closing at 6 m/s
 NEAR_DECK = 1.0
@@ -143,6 +145,11 @@ class ShipLanding:
         # a controller that filters its reference itself (filter_reference) gets the raw spot
         # and the undelayed profile: compensating here as well would count the lag twice
         self.own_compensation = not scenario.controller.filter_reference
+        # with a filtered reference, the height loop's steady error (vertical drag changes as the
+        # sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out here
+        self.profile_filter = LowPass(wc, scenario.simulation.control_period)
+        self.height_bias = np.zeros(n)
+        self.amp_est = np.full(n, np.nan)      # heave amplitude estimate, m
         if not self.own_compensation:
             self.filter_lag = 0.0 * wc
 
@@ -228,6 +235,14 @@ class ShipLanding:
         on = self.phase != APPROACH
         self.rabbit[on] = spot_ref[on, :2]
         self.rabbit_vel[on] = dvel[on, :2]
+        # heave amplitude, averaged from the deck measurements since alignment began
+        w = self.ship.freq
+        amp_now = np.hypot(spot[:, 2] - self.sc.ship.deck_height, dvel[:, 2] / w)
+        est = self.phase >= ALIGN
+        first = est & ~np.isfinite(self.amp_est)
+        self.amp_est = np.where(first, amp_now, self.amp_est)
+        self.amp_est = np.where(est & ~first, self.amp_est + AMP_GAIN * (amp_now - self.amp_est),
+                                self.amp_est)
         herr = rownorm(obs.pos[:, :2] - spot_f[:, :2])
         within = herr <= cfg.position_tolerance
         # align -> hold once within tolerance for hold_time; plan the descent then
@@ -251,6 +266,8 @@ class ShipLanding:
             q = euler_to_quat(obs.euler[:, 0], obs.euler[:, 1], obs.euler[:, 2])
             low = np.min([quat_rotate(q, np.broadcast_to(f, (self.n, 3)))[:, 2]
                           for f in self.feet], axis=0)
+            self.plan_crest_height = np.where(d, self.sc.ship.deck_height + self.amp_est,
+                                              self.plan_crest_height)
             self.plan_z = np.where(d, self.plan_crest_height + self.foot_radius - low,
                                    self.plan_z)
             tau = t - self.plan_start - self.filter_lag
@@ -277,6 +294,11 @@ class ShipLanding:
                 self.sim.finish(over, ExitStatus.ABORTED,
                                 f"gave up after {cfg.max_go_arounds} go-arounds",
                                 int(round(t / dt)) - 1)
+        if not self.own_compensation:
+            zf = self.profile_filter(zr)
+            dsc = self.phase == DESCEND
+            self.height_bias = np.where(dsc, self.height_bias + HEIGHT_TRIM * (z - zf) * dt, 0.0)
+            zr = zr - self.height_bias
         g = self.phase == GO_AROUND
         if g.any():
             self.z_ref = np.where(g, np.minimum(self.z_ref + cfg.climb_rate * dt, self.hold_z),

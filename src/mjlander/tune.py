@@ -90,22 +90,35 @@ def response(A, b, row, w, h, cutoff, period):
     return out * cutoff / (s + cutoff) * np.exp(-s * period / 2)
 
 
-def design_loop(G: np.ndarray, w: np.ndarray, wc: float, pm_deg: float, integral: bool) -> PID:
-    """PID crossing over at wc with phase margin pm on the sampled response G(jw)."""
+def _pid_response(pid: PID, w: np.ndarray, wf: float) -> np.ndarray:
+    """C(jw) = Kp + Ki / jw + Kd jw F(jw), F the derivative filter wf / (s + wf) (1 if wf = 0)."""
+    s = 1j * w
+    f = wf / (s + wf) if wf > 0 else 1.0
+    return pid.kp + pid.ki / s + pid.kd * s * f
+
+
+def design_loop(G: np.ndarray, w: np.ndarray, wc: float, pm_deg: float, integral: bool,
+                wf: float = 0.0) -> PID:
+    """PID crossing over at wc with phase margin pm on the sampled response G(jw).
+
+    The integral zero sits a decade below wc (Ki = Kp wc / 10); wf is the derivative filter.
+    """
     g = np.interp(wc, w, G.real) + 1j * np.interp(wc, w, G.imag)
     want = math.radians(-180.0 + pm_deg) - np.angle(g)       # phase the PID must add
     want = (want + math.pi) % (2 * math.pi) - math.pi
     want = float(np.clip(want, math.radians(-10), math.radians(85)))
-    # C(jw) = Kp (1 + j tan(want)) with Ki = Kp wc / 10 taken from the derivative part
-    kp = math.cos(want) / abs(g)
-    ki = kp * wc / 10.0 if integral else 0.0
-    kd = (kp * math.tan(want) + ki / wc) / wc
-    return PID(kp=float(kp), ki=float(ki), kd=float(max(kd, 0.0)))
+    target = np.exp(1j * want) / abs(g)                       # the C(j wc) wanted
+    p_col = 1.0 - (0.1j if integral else 0.0)                 # d C / d Kp
+    f = wf / (1j * wc + wf) if wf > 0 else 1.0
+    d_col = 1j * wc * f                                       # d C / d Kd
+    M = np.array([[p_col.real, d_col.real], [p_col.imag, d_col.imag]])
+    kp, kd = np.linalg.solve(M, [target.real, target.imag])
+    kp = max(float(kp), 0.0)   # an infeasible target gives a design that fails its margins
+    return PID(kp=kp, ki=kp * wc / 10.0 if integral else 0.0, kd=float(max(kd, 0.0)))
 
 
-def margins(G: np.ndarray, w: np.ndarray, pid: PID):
-    s = 1j * w
-    L = G * (pid.kp + pid.ki / s + pid.kd * s)
+def margins(G: np.ndarray, w: np.ndarray, pid: PID, wf: float = 0.0):
+    L = G * _pid_response(pid, w, wf)
     mag = np.abs(L)
     cross = np.flatnonzero((mag[:-1] >= 1) & (mag[1:] < 1))
     if len(cross) == 0:
@@ -146,10 +159,14 @@ def tune_inner(sc: Scenario, bandwidth: dict | None = None, pm_deg: float = 55.0
             targets = [fixed[loop]]
         else:
             targets = DEFAULT_BANDWIDTH[loop] * 0.85 ** np.arange(25)
+        wf = sc.controller.derivative_filter
         for wc_target in targets:
-            pid = design_loop(G, w, wc_target, pm_deg, integral)
-            wc, pm, gm = margins(G, w, pid)
-            if loop in fixed or (pm >= pm_deg - 2.0 and gm >= min_gain_margin):
+            pid = design_loop(G, w, wc_target, pm_deg, integral, wf)
+            wc, pm, gm = margins(G, w, pid, wf)
+            # a design whose PD zero sits far below crossover is nearly all derivative: no
+            # stiffness against a steady disturbance; keep the zero within wc / 5
+            stiff = pid.kp > 0 and (pid.kd == 0 or pid.kp / pid.kd >= wc_target / 5)
+            if loop in fixed or (stiff and pm >= pm_deg - 2.0 and gm >= min_gain_margin):
                 break
         out.append(LoopDesign(loop, pid, wc, pm, gm))
     return out
@@ -205,8 +222,8 @@ def tune(sc: Scenario, *, seed: int = 0, seeds_per_candidate: int = 3, candidate
     wo = inner[1].bandwidth / 3 if math.isfinite(inner[1].bandwidth) else 2.0
     kp0 = wo ** 2 * math.cos(math.radians(60)) / 9.81
     kd0 = wo * math.sin(math.radians(60)) / 9.81
-    centre = np.log(np.array([kp0, kp0 * wo / 10, kd0]))
-    spread = np.log(3.0)
+    centre = np.log(np.array([kp0, kp0 * wo / 3, kd0]))
+    spread = np.log(8.0)
 
     def gains_of(x):
         pid = PID(kp=float(x[0]), ki=float(x[1]), kd=float(x[2]))
@@ -263,7 +280,7 @@ def inner_margins(sc: Scenario, gains: Gains) -> list[LoopDesign]:
         G = response(A, cols[:, _OUTPUT[loop]], _COORD[loop], w, sc.simulation.timestep, cutoff,
                      sc.simulation.control_period)
         pid = getattr(gains, loop)
-        out.append(LoopDesign(loop, pid, *margins(G, w, pid)))
+        out.append(LoopDesign(loop, pid, *margins(G, w, pid, sc.controller.derivative_filter)))
     return out
 
 
