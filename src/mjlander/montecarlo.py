@@ -125,10 +125,8 @@ def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None, ch
 
 
 def histograms(records: list[dict], path: Path, name: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from mjlander.plots import save_figure  # sets the Agg backend first
+    import matplotlib.pyplot as plt  # noqa: I001
 
     fig, axes = plt.subplots(1, len(MC_FIELDS), figsize=(4 * len(MC_FIELDS), 3.2))
     for ax, (key, label) in zip(axes, MC_FIELDS):
@@ -137,11 +135,7 @@ def histograms(records: list[dict], path: Path, name: str) -> None:
         ax.set_xlabel(label)
     axes[0].set_ylabel("runs")
     fig.suptitle(f"{name}: {len(records)} runs")
-    fig.tight_layout()
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
+    save_figure(fig, path, dpi=100)
 
 
 def parse_grid(spec: str) -> tuple[str, np.ndarray]:
@@ -222,10 +216,8 @@ def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: i
 
 
 def heatmaps(grids, err, ttl, path: Path, name: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from mjlander.plots import save_figure  # sets the Agg backend first
+    import matplotlib.pyplot as plt  # noqa: I001
 
     fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, v, label in ((axs[0], np.minimum(err, 3.0), "mean 3D error, final 10 %, m (cap 3)"),
@@ -241,8 +233,4 @@ def heatmaps(grids, err, ttl, path: Path, name: str) -> None:
             ax.set_xlabel(k1)
             ax.set_ylabel(k0)
     fig.suptitle(f"{name}: sweep")
-    fig.tight_layout()
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
+    save_figure(fig, path, dpi=100)

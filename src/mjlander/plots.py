@@ -117,14 +117,19 @@ def plot_contact_force(ax, s: dict, report: dict | None = None, weight: float | 
     ax.set_ylabel("normal force, N")
 
 
-def _save(fig, path: Path) -> Path:
+def save_figure(fig, path: Path, dpi: int = 110) -> Path:
+    """Lay out, write atomically (a temporary name, then rename) and close a figure."""
+    path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=110)
+    fig.savefig(tmp, dpi=dpi)
     plt.close(fig)
     tmp.replace(path)
     return path
+
+
+_save = save_figure
 
 
 def write_flight_plots(out: Path, s: dict, name: str, window_start: float | None) -> list[Path]:
