@@ -129,49 +129,36 @@ def save_figure(fig, path: Path, dpi: int = 110) -> Path:
     return path
 
 
-_save = save_figure
+def _one(out: Path, name: str, suffix: str, size, title: str, draw, projection=None) -> Path:
+    """One figure: draw(ax) on a new figure of the given size, titled, saved as NAME_SUFFIX.png."""
+    fig = plt.figure(figsize=size)
+    ax = fig.add_subplot(projection=projection)
+    draw(ax)
+    ax.set_title(f"{name}: {title}")
+    return save_figure(fig, Path(out) / f"{name}_{suffix}.png")
 
 
 def write_flight_plots(out: Path, s: dict, name: str, window_start: float | None) -> list[Path]:
     """Figures for a path-following run."""
-    out = Path(out)
-    paths = []
-    fig, ax = plt.subplots(figsize=(5, 5))
-    plot_topdown(ax, s)
-    ax.set_title(f"{name}: top-down path")
-    paths.append(_save(fig, out / f"{name}_topdown.png"))
+    paths = [_one(out, name, "topdown", (5, 5), "top-down path", lambda ax: plot_topdown(ax, s))]
     if np.ptp(s["pos_ref"][:, 2]) > 1e-6:
-        fig = plt.figure(figsize=(6, 5))
-        ax = fig.add_subplot(projection="3d")
-        plot_path3d(ax, s)
-        ax.set_title(f"{name}: 3D path")
-        paths.append(_save(fig, out / f"{name}_path3d.png"))
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    plot_error(ax, s, window_start)
-    ax.set_title(f"{name}: position error")
-    paths.append(_save(fig, out / f"{name}_error.png"))
+        paths.append(_one(out, name, "path3d", (6, 5), "3D path",
+                          lambda ax: plot_path3d(ax, s), projection="3d"))
+    paths.append(_one(out, name, "error", (7, 3.5), "position error",
+                      lambda ax: plot_error(ax, s, window_start)))
     return paths
 
 
 def write_landing_plots(out: Path, s: dict, name: str, report: dict,
                         weight: float) -> list[Path]:
     """Figures for a landing run."""
-    out = Path(out)
-    paths = []
-    fig, ax = plt.subplots(figsize=(8, 3.8))
-    plot_landing_timeline(ax, s, report)
-    ax.set_title(f"{name}: descent timed to a wave crest")
-    paths.append(_save(fig, out / f"{name}_timeline.png"))
-    fig, ax = plt.subplots(figsize=(5.5, 5))
-    plot_approach(ax, s)
-    ax.set_title(f"{name}: approach to the ship")
-    paths.append(_save(fig, out / f"{name}_approach.png"))
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    plot_contact_force(ax, s, report, weight)
-    ax.set_title(f"{name}: contact force at touchdown")
-    paths.append(_save(fig, out / f"{name}_contact_force.png"))
-    fig, ax = plt.subplots(figsize=(7, 3.5))
-    plot_error(ax, s)
-    ax.set_title(f"{name}: distance to the setpoint")
-    paths.append(_save(fig, out / f"{name}_error.png"))
-    return paths
+    return [
+        _one(out, name, "timeline", (8, 3.8), "descent timed to a wave crest",
+             lambda ax: plot_landing_timeline(ax, s, report)),
+        _one(out, name, "approach", (5.5, 5), "approach to the ship",
+             lambda ax: plot_approach(ax, s)),
+        _one(out, name, "contact_force", (7, 3.5), "contact force at touchdown",
+             lambda ax: plot_contact_force(ax, s, report, weight)),
+        _one(out, name, "error", (7, 3.5), "distance to the setpoint",
+             lambda ax: plot_error(ax, s)),
+    ]
