@@ -107,9 +107,6 @@ class CascadePID:
             self.vel_filter = LowPass(wc, dt)
         self.a_d = 1.0 - np.exp(-cfg.derivative_filter * dt) if cfg.derivative_filter > 0 else None
 
-    def _gain(self, k: np.ndarray, cols: slice) -> np.ndarray:
-        return k[..., cols]
-
     def _pid(self, e: np.ndarray, y: np.ndarray, cols: slice,
              vref: np.ndarray | None = None) -> np.ndarray:
         i = self.integral[:, cols]
@@ -134,8 +131,7 @@ class CascadePID:
             f = self.dfilt[:, cols]
             f += self.a_d * (d - f) if self.started else d - f
             d = f.copy()
-        return (self._gain(self.kp, cols) * e + self._gain(self.ki, cols) * i
-                + self._gain(self.kd, cols) * d)
+        return self.kp[..., cols] * e + self.ki[..., cols] * i + self.kd[..., cols] * d
 
     def _unwind(self, col: int, e: np.ndarray, saturated: np.ndarray) -> None:
         """Undo this step's integration where the loop's output is saturated by its error."""

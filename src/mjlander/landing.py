@@ -35,7 +35,7 @@ from mjlander.rotations import clip, euler_to_quat, quat_rotate, rownorm, wrap
 from mjlander.sensors import LowPass
 from mjlander.ship import Ship
 from mjlander.simulation import BatchSim, ExitStatus, Observation
-from mjlander.touchdown import TouchdownMonitor, deck_frame
+from mjlander.touchdown import TouchdownMonitor, deck_frame, elapsed
 from mjlander.variation import parameters
 
 RABBIT_ACCEL = 1.0  # m/s^2, the approach setpoint's acceleration limit
@@ -163,7 +163,6 @@ class ShipLanding:
         self.feet = m.body_pos[fb] + m.geom_pos[p.foot_geoms]
         self.foot_radius = float(m.geom_size[p.foot_geoms[0], 0])
         self.clearance = float(-self.feet[:, 2].max() + self.foot_radius)
-        self.entry_T = None
         rec = sim.recording
         rec.extra.update(phase=np.zeros((nrec, self.n), np.int8), deck_pos=np.zeros((nrec, self.n, 3)),
                          deck_vel=np.zeros((nrec, self.n, 3)), deck_yaw=np.zeros((nrec, self.n)),
@@ -203,7 +202,6 @@ class ShipLanding:
         cfg = self.cfg
         dt = self.sim.dt
         spot, dvel, dyaw, dacc = self.measure_deck()
-        self.meas = (spot, dvel, dyaw)
         # the same filter as the vehicle's own position: the relative position carries no lag
         spot_f = self.spot_filter(spot)
         spot_ref = spot_f if self.own_compensation else spot
@@ -249,7 +247,7 @@ class ShipLanding:
         al = self.phase == ALIGN
         self.within_since = np.where(al & within, np.where(np.isfinite(self.within_since),
                                                            self.within_since, t), np.nan)
-        ready = al & within & (t - np.nan_to_num(self.within_since, nan=t) >= cfg.hold_time)
+        ready = al & within & (elapsed(self.within_since, t) >= cfg.hold_time)
         if ready.any():
             self._plan(np.flatnonzero(ready), t, spot, dvel)
             self._to(ready, HOLD, t)
@@ -357,7 +355,7 @@ class ShipLanding:
         td = self.phase >= TOUCHDOWN
         if not td.any():
             return
-        s = clip((t - np.nan_to_num(self.touchdown_at, nan=t)) / self.cfg.thrust_cut_time,
+        s = clip(elapsed(self.touchdown_at, t) / self.cfg.thrust_cut_time,
                     0.0, 1.0)
         g = sim.scenario.controller.gains
         lim = sim.controller.limits.u_rp_max
@@ -443,7 +441,7 @@ class ShipLanding:
             self._to(grounded, LANDED, t)
             self._settle_xy[grounded] = deck_frame(sim.pos, st.pos, st.yaw)[grounded]
         lock_now = sim.active & (self.phase == LANDED) & \
-            (t - np.where(np.isfinite(mon.grounded_at), mon.grounded_at, t) >= cfg.lock_delay)
+            (elapsed(mon.grounded_at, t) >= cfg.lock_delay)
         if lock_now.any():
             xy = deck_frame(sim.pos, st.pos, st.yaw)
             self.creep[lock_now] = (rownorm(xy - self._settle_xy)

@@ -21,6 +21,11 @@ FIRST_IMPACT = 1.0                    # s, longest first impact
 GROUNDED_TIME = 0.2                   # s on all four feet before the deck lock may engage
 
 
+def elapsed(since: np.ndarray, t: float) -> np.ndarray:
+    """Seconds from each `since` (s) to t; 0 where `since` is NaN (the event has not begun)."""
+    return t - np.where(np.isfinite(since), since, t)
+
+
 def deck_frame(pos: np.ndarray, spot: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     """Horizontal world offsets pos - spot expressed in the deck frame (x along the bow), (nsim, 2)."""
     d = pos[:, :2] - spot[:, :2]
@@ -134,7 +139,7 @@ class TouchdownMonitor:
             back = touched & contact & ~was
             self.in_contact[ids[touched & contact]] = True
             gone = lost & np.isfinite(self._lost_since[ids]) & \
-                (t - np.nan_to_num(self._lost_since[ids], nan=t) >= CONTACT_LOST)
+                (elapsed(self._lost_since[ids], t) >= CONTACT_LOST)
             self.bounces[ids[gone]] += 1
             self.in_first[ids[gone]] = False
             self.in_contact[ids[gone]] = False
@@ -148,7 +153,7 @@ class TouchdownMonitor:
             fs = self._four_since[ids]
             fs = np.where(four, np.where(np.isfinite(fs), fs, t), np.nan)
             self._four_since[ids] = fs
-            gr = four & (t - np.where(np.isfinite(fs), fs, t) >= GROUNDED_TIME) & \
+            gr = four & (elapsed(fs, t) >= GROUNDED_TIME) & \
                 ~np.isfinite(self.grounded_at[ids])
             self.grounded_at[ids[gr]] = t
             # settled: all four feet loaded and slow relative to the deck for settle_time
@@ -156,6 +161,6 @@ class TouchdownMonitor:
             cs = self._calm_since[ids]
             cs = np.where(calm, np.where(np.isfinite(cs), cs, t), np.nan)
             self._calm_since[ids] = cs
-            ok = calm & (t - np.nan_to_num(cs, nan=t) >= settle_time) & \
+            ok = calm & (elapsed(cs, t) >= settle_time) & \
                 ~np.isfinite(self.settled_at[ids])
             self.settled_at[ids[ok]] = t

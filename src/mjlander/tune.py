@@ -133,6 +133,19 @@ def margins(G: np.ndarray, w: np.ndarray, pid: PID, wf: float = 0.0):
     return wc, pm, gm
 
 
+def loop_responses(sc: Scenario):
+    """Frequencies (rad/s) and each inner loop's plant response G(jw) on the linearisation."""
+    A, B, _, _ = linearize(sc)
+    cols = output_columns(sc, B)
+    w = np.logspace(-2, 2.3, 600)
+    out = {}
+    for loop in INNER:
+        cutoff = sc.sensors.translation_cutoff if loop == "z" else sc.sensors.rotation_cutoff
+        out[loop] = response(A, cols[:, _OUTPUT[loop]], _COORD[loop], w, sc.simulation.timestep,
+                             cutoff, sc.simulation.control_period)
+    return w, out
+
+
 DEFAULT_BANDWIDTH = {"z": 3.0, "theta": 8.0, "phi": 8.0, "psi": 6.0}
 
 
@@ -145,15 +158,10 @@ def tune_inner(sc: Scenario, bandwidth: dict | None = None, pm_deg: float = 55.0
     margin of min_gain_margin dB (motor lag and filters lower it).
     """
     fixed = dict(bandwidth or {})
-    A, B, plant, _ = linearize(sc)
-    cols = output_columns(sc, B)
-    h = sc.simulation.timestep
-    w = np.logspace(-2, 2.3, 600)
+    w, responses = loop_responses(sc)
     out = []
     for loop in INNER:
-        cutoff = (sc.sensors.translation_cutoff if loop == "z" else sc.sensors.rotation_cutoff)
-        G = response(A, cols[:, _OUTPUT[loop]], _COORD[loop], w, h, cutoff,
-                     sc.simulation.control_period)
+        G = responses[loop]
         integral = loop in ("z", "psi")
         if loop in fixed:
             targets = [fixed[loop]]
@@ -271,17 +279,10 @@ def tune(sc: Scenario, *, seed: int = 0, seeds_per_candidate: int = 3, candidate
 
 def inner_margins(sc: Scenario, gains: Gains) -> list[LoopDesign]:
     """Crossover and margins that the inner loops of a gain set reach on the linearisation."""
-    A, B, plant, _ = linearize(sc)
-    cols = output_columns(sc, B)
-    w = np.logspace(-2, 2.3, 600)
-    out = []
-    for loop in INNER:
-        cutoff = (sc.sensors.translation_cutoff if loop == "z" else sc.sensors.rotation_cutoff)
-        G = response(A, cols[:, _OUTPUT[loop]], _COORD[loop], w, sc.simulation.timestep, cutoff,
-                     sc.simulation.control_period)
-        pid = getattr(gains, loop)
-        out.append(LoopDesign(loop, pid, *margins(G, w, pid, sc.controller.derivative_filter)))
-    return out
+    w, responses = loop_responses(sc)
+    wf = sc.controller.derivative_filter
+    return [LoopDesign(lp, getattr(gains, lp), *margins(responses[lp], w, getattr(gains, lp), wf))
+            for lp in INNER]
 
 
 def gains_yaml(g: Gains, header: str) -> str:
