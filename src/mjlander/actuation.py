@@ -93,6 +93,7 @@ class Allocator:
         self.loss = r.thrust_loss
         # radial arm of each rudder's tangential force, m
         self.rudder_arm = vehicle.arm_length * rownorm(ROTOR_DIRECTIONS)
+        self._arm = float(self.rudder_arm.mean())
         assert np.allclose(np.abs(SPIN), 1.0)
 
     def mix(self, u: np.ndarray) -> np.ndarray:
@@ -104,17 +105,16 @@ class Allocator:
     def _desaturate(self, u: np.ndarray) -> np.ndarray:
         wmax = self.omega_max
         Bi = self.Binv
-        collective = u[:, :1] * Bi[:, 0]            # (nsim, 4), equal entries
+        c = u[:, :1] * Bi[0, 0]                     # the collective (equal for every motor)
         rp = rowwise_matvec(Bi[:, 1:3], u[:, 1:3])   # roll/pitch part
         yaw = u[:, 3:4] * Bi[:, 3]                  # yaw part
-        # 1. roll/pitch alone wider than the motor range: scale them down together
-        spread = rp.max(axis=1, keepdims=True) - rp.min(axis=1, keepdims=True)
-        rp = rp * np.minimum(1.0, wmax / np.maximum(spread, 1e-12))
+        # 1. roll/pitch alone wider than the motor range: scale them down together (a positive
+        # scale keeps which motor is highest and lowest, so the extremes scale exactly)
+        rp_max, rp_min = rp.max(axis=1, keepdims=True), rp.min(axis=1, keepdims=True)
+        scale = np.minimum(1.0, wmax / np.maximum(rp_max - rp_min, 1e-12))
+        rp = rp * scale
         # 2. shift the collective so that collective + roll/pitch fits [0, wmax]
-        c = collective[:, :1]
-        lo = -rp.min(axis=1, keepdims=True)
-        hi = wmax - rp.max(axis=1, keepdims=True)
-        c = clip(c, lo, hi)
+        c = clip(c, -(rp_min * scale), wmax - rp_max * scale)
         base = c + rp
         # 3. add as much of the yaw as the headroom allows
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -132,25 +132,31 @@ class Allocator:
           The actuator commands.
         """
         K = self.vehicle.thrust_constant
-        uz = np.maximum(u[:, 0], 1e-9)
-        tau = self.k_r * u[:, 3]
-        full = self.side * self.rudder_arm.mean() * uz        # yaw torque at full deflection, N m
-        with np.errstate(divide="ignore", invalid="ignore"):
-            frac = np.where(full > 0, (self.k_r - 1.0) * u[:, 3] / full, 0.0)
-        frac = clip(frac, -1.0, 1.0)
+        side, arm = self.side, self._arm
+        u_psi = u[:, 3]
+        tau = self.k_r * u_psi
+        if side * arm > 0:
+            # yaw torque at full deflection (N m) is side * arm * uz > 0
+            frac = clip((self.k_r - 1.0) * u_psi / (side * arm * np.maximum(u[:, 0], 1e-9)),
+                        -1.0, 1.0)
+        else:
+            frac = np.zeros_like(u_psi)
         keep = 1.0 - self.loss * frac * frac                  # net / gross thrust
         gross = u[:, 0] / keep
-        tau_rudder = frac * self.side * self.rudder_arm.mean() * gross
-        demand = np.stack([gross, u[:, 1] / keep, u[:, 2] / keep, tau - tau_rudder], axis=1)
+        tau_rudder = frac * side * arm * gross
+        demand = np.empty_like(u)
+        demand[:, 0] = gross
+        demand[:, 1] = u[:, 1] / keep
+        demand[:, 2] = u[:, 2] / keep
+        demand[:, 3] = tau - tau_rudder
         motor = self.mix(demand)
         # the mixer may have moved the collective (desaturation): re-aim the rudders at the
         # planned torque with the thrust the rotors really give
         actual = K * motor.sum(axis=1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            refit = np.where(actual > 0, tau_rudder / (self.side * self.rudder_arm.mean() * actual),
-                             0.0)
-        frac = clip(np.nan_to_num(refit), -1.0, 1.0)
+        pos = actual > 0
+        refit = np.where(pos, tau_rudder / np.where(pos, side * arm * actual, 1.0), 0.0)
+        frac = clip(np.where(np.isnan(refit), 0.0, refit), -1.0, 1.0)
         keep = 1.0 - self.loss * frac * frac
         delta = np.repeat((frac * self.delta_max)[:, None], 4, axis=1)
-        gain = (self.side * K / self.delta_max) * motor if self.delta_max > 0 else 0 * motor
+        gain = (side * K / self.delta_max) * motor if self.delta_max > 0 else 0 * motor
         return Allocation(motor=motor, rudder=delta, thrust_gear=K * keep, rudder_gain=gain)
