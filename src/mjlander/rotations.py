@@ -23,10 +23,11 @@ def quat_to_euler(q):
     """
     q = np.asarray(q)
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    phi = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    theta = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    psi = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return np.stack([theta, phi, psi], axis=-1)
+    out = np.empty(q.shape[:-1] + (3,))
+    out[..., 1] = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    out[..., 0] = np.arcsin(clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    out[..., 2] = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return out
 
 
 def euler_to_quat(theta, phi, psi):

@@ -70,9 +70,12 @@ class Ship:
     def state(self) -> ShipState:
         c, s = np.cos(self.yaw), np.sin(self.yaw)
         z, zd, zdd = self.heave(self.t)
-        vel = np.stack([self.speed * c, self.speed * s, zd], axis=1)
-        acc = np.stack([-self.speed * self.turn * s, self.speed * self.turn * c, zdd], axis=1)
-        pos = np.stack([self.xy[:, 0], self.xy[:, 1], z], axis=1)
+        n = len(self.yaw)
+        pos, vel, acc = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+        pos[:, :2], pos[:, 2] = self.xy, z
+        vel[:, 0], vel[:, 1], vel[:, 2] = self.speed * c, self.speed * s, zd
+        vt = self.speed * self.turn
+        acc[:, 0], acc[:, 1], acc[:, 2] = -vt * s, vt * c, zdd
         return ShipState(pos=pos, vel=vel, acc=acc, yaw=self.yaw.copy(),
                          yaw_rate=self.turn.copy())
 
