@@ -301,8 +301,10 @@ def cmd_tune(args) -> int:
     if args.profile == "mjlander":
         for k, v in MJLANDER_PROFILE.items():
             sc = override(sc, f"controller.{k}", v)
-    if min(args.candidates, args.rounds, args.seeds) < 1 or args.duration <= 0:
-        raise ConfigError("--candidates, --rounds, --seeds must be >= 1 and --duration > 0")
+    if min(args.candidates, args.rounds, args.seeds, args.cycles) < 1 or args.duration <= 0 \
+            or args.refine_spread < 0:
+        raise ConfigError("--candidates, --rounds, --seeds, --cycles must be >= 1, "
+                          "--duration > 0 and --refine-spread >= 0")
     bw = {}
     for item in args.bandwidth or []:
         k, _, v = item.partition("=")
@@ -314,7 +316,8 @@ def cmd_tune(args) -> int:
             raise ConfigError(f"--bandwidth {item!r}: expected LOOP=RAD_PER_S") from None
     r = tune(sc, seed=args.seed, seeds_per_candidate=args.seeds, candidates=args.candidates,
              rounds=args.rounds, duration=args.duration, bandwidth=bw, baseline=base,
-             progress=_Progress("tune"))
+             references=tuple(args.references), refine_spread=args.refine_spread,
+             cycles=args.cycles, progress=_Progress("tune"))
     print("inner loops (MuJoCo linearisation about hover, sensor filter and ZOH delay included):")
     for d in r["inner"]:
         print(f"  {d.loop:5s} kp {d.gains.kp:10.4g} ki {d.gains.ki:10.4g} kd {d.gains.kd:10.4g}"
@@ -323,8 +326,12 @@ def cmd_tune(args) -> int:
     print(f"cost before {r['cost_before']:.4f} m, after {r['cost_after']:.4f} m")
     header = (f"gains from: mjlander tune {args.scenario} --profile {args.profile} "
               f"--seed {args.seed} --seeds {args.seeds} --candidates {args.candidates} "
-              f"--rounds {args.rounds} --duration {args.duration:g}\n"
-              f"cost (geometric mean 3D error, hover and Lissajous, calm and windy): own gains "
+              f"--rounds {args.rounds} --duration {args.duration:g} "
+              f"--references {' '.join(args.references)} --refine-spread {args.refine_spread:g} "
+              f"--cycles {args.cycles}"
+              + "".join(f" --set {kv}" for kv in args.set or []) + "\n"
+              f"cost (geometric mean 3D error, {' and '.join(args.references)}, calm and windy): "
+              f"own gains "
               f"{r['cost_before']:.4f} m -> tuned {r['cost_after']:.4f} m")
     if args.out:
         p = Path(args.out)
@@ -418,6 +425,13 @@ def build_parser() -> argparse.ArgumentParser:
     tu.add_argument("--duration", type=float, default=40.0, help="s per scoring flight")
     tu.add_argument("--bandwidth", action="append", metavar="LOOP=RAD_PER_S",
                     help="inner-loop crossover targets (default z=3 theta=8 phi=8 psi=6)")
+    tu.add_argument("--references", nargs="+", choices=["hover", "lissajous", "spiral"],
+                    default=["hover", "lissajous"],
+                    help="reference paths scored, each calm and windy (default hover lissajous)")
+    tu.add_argument("--refine-spread", type=float, default=0.4,
+                    help="joint refinement scales the inner loops by up to exp(+-this)")
+    tu.add_argument("--cycles", type=int, default=1,
+                    help="outer search + joint refinement cycles (default 1)")
     tu.add_argument("--set", action="append", metavar="KEY=VALUE")
     tu.set_defaults(func=cmd_tune)
 

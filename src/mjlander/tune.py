@@ -180,11 +180,15 @@ def tune_inner(sc: Scenario, bandwidth: dict | None = None, pm_deg: float = 55.0
     return out
 
 
-def _family(sc: Scenario, duration: float):
-    """The scenarios a gain set is scored on: hover and a Lissajous, with and without wind."""
+REFERENCES = ("hover", "lissajous")
+
+
+def _family(sc: Scenario, duration: float, references=REFERENCES):
+    """The scenarios a gain set is scored on: each reference (by default hover and a Lissajous),
+    with and without wind."""
     base = sc.replace(simulation=dataclasses.replace(sc.simulation, duration=duration))
     out = []
-    for kind in ("hover", "lissajous"):
+    for kind in references:
         for wind in (False, True):
             out.append(override(override(base, "reference.kind", kind), "wind.enabled", wind))
     return out
@@ -214,16 +218,24 @@ def score(sc_family, gains_list: list[Gains], seeds) -> np.ndarray:
 
 def tune(sc: Scenario, *, seed: int = 0, seeds_per_candidate: int = 3, candidates: int = 16,
          rounds: int = 3, duration: float = 40.0, bandwidth: dict | None = None,
-         baseline: Scenario | None = None, progress=None, log=print) -> dict:
+         baseline: Scenario | None = None, references=REFERENCES, refine_spread: float = 0.4,
+         cycles: int = 1, progress=None, log=print) -> dict:
     """Tune all six loops for the scenario's vehicle. Returns gains, costs and loop designs.
 
     baseline: the scenario whose cost is reported as "before" (default: sc with its gains).
+    references: the reference kinds of the scoring family (each calm and windy); ("hover",)
+      scores station keeping alone, which is what a vehicle holding over a deck needs.
+    refine_spread: the joint refinement scales the z, attitude and yaw loops by up to
+      exp(+-refine_spread).
+    cycles: outer search then joint refinement, repeated; each later cycle searches the outer
+      loops again on the refined inner loops (slow vehicles, whose best outer gains depend on
+      how fast the refined attitude loop has become).
     """
     rng = np.random.default_rng(seed)
     inner = tune_inner(sc, bandwidth)
     g0 = sc.controller.gains
     kw = {d.loop: d.gains for d in inner}
-    family = _family(sc, duration)
+    family = _family(sc, duration, references)
     seeds = np.arange(seed, seed + seeds_per_candidate)
     # outer loop start: crossover near a third of the attitude bandwidth, 60 deg margin, on
     # x'' = g theta
@@ -238,41 +250,50 @@ def tune(sc: Scenario, *, seed: int = 0, seeds_per_candidate: int = 3, candidate
         return dataclasses.replace(g0, x=pid, y=pid, **kw)
 
     base = baseline or sc
-    before = float(score(_family(base, duration), [base.controller.gains], seeds)[0])
+    before = float(score(_family(base, duration, references), [base.controller.gains],
+                         seeds)[0])
     log(f"cost with the scenario's gains: {before:.4f} m (geometric mean of the mean 3D error, "
-        f"hover and Lissajous with and without wind, {seeds_per_candidate} seeds, "
+        f"{' and '.join(references)} with and without wind, {seeds_per_candidate} seeds, "
         f"{duration:g} s)")
     best_x, best_cost = np.exp(centre), float("inf")
-    for r in range(rounds):
-        xs = [np.exp(centre)] + [np.exp(centre + rng.uniform(-spread, spread, 3))
-                                  for _ in range(candidates - 1)]
-        costs = score(family, [gains_of(x) for x in xs], seeds)
-        j = int(np.argmin(costs))
-        if costs[j] < best_cost:
-            best_cost, best_x = float(costs[j]), xs[j]
-        centre = np.log(best_x)
-        spread *= 0.5
-        if progress:
-            progress(r + 1, rounds)
-        log(f"  round {r + 1}/{rounds}: best cost {best_cost:.4f} m "
-            f"(x, y: kp {best_x[0]:.3f}, ki {best_x[1]:.4f}, kd {best_x[2]:.3f})")
-    tuned = gains_of(best_x)
-    # final joint refinement: scale the z, attitude and yaw loops together around the design
+
     def scaled(f):
         def s(p):
             return PID(kp=float(p.kp * f), ki=float(p.ki * f), kd=float(p.kd * f))
         return s
 
-    factors = [np.ones(3)] + [np.exp(rng.uniform(-0.4, 0.4, 3)) for _ in range(candidates - 1)]
-    sets = [dataclasses.replace(tuned, z=scaled(f[0])(tuned.z), theta=scaled(f[1])(tuned.theta),
-                                phi=scaled(f[1])(tuned.phi), psi=scaled(f[2])(tuned.psi))
-            for f in factors]
-    costs = score(family, sets, seeds)
-    j = int(np.argmin(costs))
-    if costs[j] < best_cost:
-        best_cost, tuned = float(costs[j]), sets[j]
-    log(f"  joint refinement (z, attitude, yaw scaled by {np.round(factors[j], 3).tolist()}): "
-        f"cost {best_cost:.4f} m")
+    for c in range(cycles):
+        if c:
+            log(f"  cycle {c + 1}/{cycles}: outer loops again on the refined inner loops")
+            spread = np.log(8.0)
+        for r in range(rounds):
+            xs = [np.exp(centre)] + [np.exp(centre + rng.uniform(-spread, spread, 3))
+                                      for _ in range(candidates - 1)]
+            costs = score(family, [gains_of(x) for x in xs], seeds)
+            j = int(np.argmin(costs))
+            if costs[j] < best_cost:
+                best_cost, best_x = float(costs[j]), xs[j]
+            centre = np.log(best_x)
+            spread *= 0.5
+            if progress:
+                progress(c * rounds + r + 1, cycles * rounds)
+            log(f"  round {r + 1}/{rounds}: best cost {best_cost:.4f} m "
+                f"(x, y: kp {best_x[0]:.3f}, ki {best_x[1]:.4f}, kd {best_x[2]:.3f})")
+        tuned = gains_of(best_x)
+        # joint refinement: scale the z, attitude and yaw loops together around the design
+        factors = [np.ones(3)] + [np.exp(rng.uniform(-refine_spread, refine_spread, 3))
+                                  for _ in range(candidates - 1)]
+        sets = [dataclasses.replace(tuned, z=scaled(f[0])(tuned.z),
+                                    theta=scaled(f[1])(tuned.theta),
+                                    phi=scaled(f[1])(tuned.phi), psi=scaled(f[2])(tuned.psi))
+                for f in factors]
+        costs = score(family, sets, seeds)
+        j = int(np.argmin(costs))
+        if costs[j] < best_cost:
+            best_cost, tuned = float(costs[j]), sets[j]
+        log(f"  joint refinement (z, attitude, yaw scaled by {np.round(factors[j], 3).tolist()}): "
+            f"cost {best_cost:.4f} m")
+        kw = {lp: getattr(tuned, lp) for lp in INNER}   # the next cycle's inner loops
     return {"gains": tuned, "cost_before": before, "cost_after": best_cost,
             "inner": inner_margins(sc, tuned)}
 
