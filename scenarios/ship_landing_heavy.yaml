@@ -13,3 +13,12 @@ vehicle:
 controller:
   profile: mjlander
   derivative_filter: 10.0          # rad/s: the big derivative gains would pass the noise through
+  # rad/s: with loops this slow (attitude crossover 2.2 rad/s) the x, y integrators take minutes
+  # to cancel the 10-20 m/s wind and wind up over the approach; the observer cancels the drag in
+  # about a second and replaces them
+  disturbance_observer: 3.0
+landing:
+  # gusts still move the slow vehicle 0.2-0.4 m: below the decision height (abort_height, 3 m)
+  # go around rather than touch down more than 0.45 m off the spot, and try again
+  decision_error: 0.45             # m
+  max_go_arounds: 8

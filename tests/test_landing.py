@@ -151,3 +151,18 @@ def test_table5_landing_with_the_mjlander_profile_meets_the_targets(scenario_dir
     assert rep["position_error"] < 0.110
     assert abs(rep["relative_vertical_speed"] - 1.0) <= 0.037
     assert abs(rep["deck_vertical_speed"]) < 0.5
+
+
+def test_off_the_spot_below_the_decision_height_goes_around(table5):
+    # seed 3 descends about 6 cm off the spot: with a 2 cm decision error it must go around
+    # near the deck instead of touching down (and, allowed no go-around, give up)
+    sc = config.override(table5, "landing.decision_error", 0.02)
+    sc = config.override(sc, "landing.max_go_arounds", 0)
+    res, task = landing.run_landing(sc, [3])
+    assert res.status[0] == simulation.ExitStatus.ABORTED, res.reason[0]
+    names = [p for p, _ in task.phase_log[0]]
+    assert names[-2:] == ["descend", "go_around"]
+    k = round(task.phase_log[0][-1][1] / sc.simulation.control_period)
+    r = res.recording
+    assert r.pos[k, 0, 2] - r.extra["deck_pos"][k, 0, 2] < sc.landing.abort_height + 1.0
+    assert not (r.extra["contact_force"][:k + 1, 0] > 0).any()

@@ -115,3 +115,42 @@ def test_mjlander_profile_is_stable_over_many_seeds(scenario_dir, name):
     errs = [tracking_metrics(r.t, r.pos[:, i], r.pos_ref[:, i], sc.metrics)["max_error"]
             for i in range(8)]
     assert max(errs) < 0.5
+
+
+def test_disturbance_observer_converges_to_a_constant_external_acceleration():
+    # a point mass pushed by thrust along body z at a fixed attitude plus an unknown constant
+    # acceleration d: the estimate converges to d (three poles at -omega_o)
+    from mjlander.controller import GRAVITY, DisturbanceObserver
+
+    dt, m, omega = 0.01, 100.0, 2.0
+    d_true = np.array([[-3.0, 1.5, 0.8]])
+    obs = DisturbanceObserver(omega, m, 1, dt)
+    euler = np.array([[0.1, -0.05, 0.3]])
+    u_z = np.array([m * GRAVITY / (np.cos(0.1) * np.cos(-0.05))])
+    p, v = np.zeros((1, 3)), np.zeros((1, 3))
+    for _ in range(int(10.0 / omega / dt)):     # 10 time constants
+        est = obs.update(p)
+        obs.thrust(u_z, euler)
+        a = obs.a + d_true                     # the thrust acceleration the observer assumes
+        p, v = p + dt * v, v + dt * a
+    np.testing.assert_allclose(est, d_true, rtol=0.01)
+    assert abs(obs.a[0, 2]) < 1e-9             # thrust balances gravity at this attitude
+
+
+def test_disturbance_observer_removes_the_wind_offset_of_a_slow_vehicle(scenario_dir, tmp_path):
+    # the heavy vehicle (J = diag(14, 14, 28), 0.1 s motor lag) on its slow tuned gains hovering
+    # in 10-20 m/s wind: its integrators take minutes to cancel the drag; the observer seconds
+    y = tmp_path / "heavy_hover_wind.yaml"
+    y.write_text(f"include: [{scenario_dir / 'hover_wind.yaml'}, {scenario_dir / 'gains/heavy.yaml'}]\n"
+                 "vehicle: {inertia: [14.0, 14.0, 28.0], motor_time_constant: 0.1}\n"
+                 "controller: {profile: mjlander, derivative_filter: 10.0}\n")
+    sc = short(config.load_scenario(y), 60.0)
+
+    def err(s):
+        r = simulation.run_flight(s, [0]).recording
+        return tracking_metrics(r.t, r.pos[:, 0], r.pos_ref[:, 0], s.metrics)["mean_error"]
+
+    plain = err(sc)
+    observed = err(config.override(sc, "controller.disturbance_observer", 1.0))
+    assert plain > 0.5
+    assert observed < 0.3 * plain

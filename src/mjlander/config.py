@@ -188,6 +188,10 @@ class Controller:
     anti_windup: bool = param(False, "-")
     filter_reference: bool = param(False, "-", doc="the reference through the position filter, "
                                    "so its lag cancels")
+    disturbance_observer: float = param(0.0, "rad/s", nonnegative,
+                                        doc="bandwidth of an observer of the external (wind, "
+                                            "drag) acceleration, fed forward into tilt and "
+                                            "thrust; 0: off")
     mixer: str = param("desaturate", "-", one_of("desaturate", "clip"),
                        doc="desaturate: keep roll/pitch, then thrust, give up yaw first; "
                            "clip: the paper's per-motor clip")
@@ -294,7 +298,13 @@ class Landing:
     abort_error: float = param(2.5, "m", positive, doc="horizontal error that aborts a descent")
     abort_speed: float = param(2.5, "m/s", positive,
                                doc="relative sink rate near the deck that aborts a descent")
-    abort_height: float = param(3.0, "m", positive, doc="height above deck where abort_speed applies")
+    abort_height: float = param(3.0, "m", positive,
+                                doc="height above deck below which abort_speed and "
+                                    "decision_error apply")
+    decision_error: float = param(2.5, "m", positive,
+                                  doc="horizontal error that aborts a descent below "
+                                      "abort_height (a go-around rather than a touchdown off "
+                                      "the spot)")
     climb_rate: float = param(2.0, "m/s", positive, doc="go-around climb rate")
     max_go_arounds: int = param(3, "-", lambda v: None if v >= 0 else "must be >= 0")
     contact_compression: float = param(0.001, "m", positive,

@@ -17,6 +17,7 @@ from mjlander.rotations import clip, wrap
 
 # loop order of the gain arrays
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
+ZXY = [2, 0, 1]   # world axes of the position loops, in LOOPS order
 GRAVITY = 9.81  # m/s^2, MuJoCo's default
 
 
@@ -50,6 +51,55 @@ class Command:
     u: np.ndarray
     angle_d: np.ndarray
     error: np.ndarray
+
+
+class DisturbanceObserver:
+    """Luenberger observer of the external acceleration acting on the vehicle, per world axis.
+
+    Model: p' = v, v' = a_thrust + d, d' = 0, where a_thrust = (u_z / m) z_b(theta, phi, psi) -
+    g e_z is the acceleration the commanded thrust gives at the measured attitude and d the
+    unknown rest (wind and drag, m/s^2). The measurement is the filtered position. The observer's
+    three poles sit at -omega_o (gains 3 omega_o, 3 omega_o^2, omega_o^3), integrated by forward
+    Euler at the control period; the estimate is bounded to +-d_max per axis.
+
+    Args:
+      omega: observer bandwidth omega_o, rad/s.
+      mass: vehicle mass, kg.
+      nsim: number of simulations.
+      dt: control period, s.
+      d_max: bound of the estimate, m/s^2.
+    """
+
+    def __init__(self, omega: float, mass: float, nsim: int, dt: float, d_max: float = GRAVITY):
+        self.l1, self.l2, self.l3 = 3.0 * omega, 3.0 * omega ** 2, omega ** 3
+        self.mass, self.dt, self.d_max = mass, dt, d_max
+        self.p = None
+        self.v = np.zeros((nsim, 3))
+        self.d = np.zeros((nsim, 3))
+        self.a = np.zeros((nsim, 3))     # thrust acceleration held over the last period
+
+    def update(self, pos: np.ndarray) -> np.ndarray:
+        """Advance by one control period with the measured position pos (m, (nsim, 3)); returns
+        the disturbance estimate, m/s^2, (nsim, 3)."""
+        if self.p is None:
+            self.p = np.array(pos, dtype=float)
+            return self.d
+        dt = self.dt
+        e = pos - self.p
+        self.p += dt * (self.v + self.l1 * e)
+        self.v += dt * (self.a + self.d + self.l2 * e)
+        self.d = clip(self.d + (dt * self.l3) * e, -self.d_max, self.d_max)
+        return self.d
+
+    def thrust(self, u_z: np.ndarray, euler: np.ndarray) -> None:
+        """Set the thrust acceleration for the coming period from u_z (N, (nsim,)) and the
+        measured (theta, phi, psi) (rad, (nsim, 3)), eqs. (11)-(13)."""
+        theta, phi, psi = euler[:, 0], euler[:, 1], euler[:, 2]
+        cphi, sphi, st, sp, cp = np.cos(phi), np.sin(phi), np.sin(theta), np.sin(psi), np.cos(psi)
+        f = u_z / self.mass
+        self.a[:, 0] = f * (cphi * st * cp + sphi * sp)
+        self.a[:, 1] = f * (cphi * st * sp - sphi * cp)
+        self.a[:, 2] = f * (cphi * np.cos(theta)) - GRAVITY
 
 
 class CascadePID:
@@ -91,6 +141,8 @@ class CascadePID:
             self.ki = np.asarray(gains.get("ki", self.ki))
             self.kd = np.asarray(gains.get("kd", self.kd))
         self.limits = Limits.of(vehicle, cfg.max_tilt_deg)
+        lim = self.limits
+        self._att_max = np.array([lim.u_rp_max, lim.u_rp_max, lim.u_psi_max])
         self.mass = vehicle.mass
         self.integral = np.zeros((nsim, 6))
         self.prev = np.zeros((nsim, 6))
@@ -106,6 +158,13 @@ class CascadePID:
             self.ref_filter = LowPass(wc, dt)
             self.vel_filter = LowPass(wc, dt)
         self.a_d = 1.0 - np.exp(-cfg.derivative_filter * dt) if cfg.derivative_filter > 0 else None
+        self.observer = None
+        if cfg.disturbance_observer > 0:
+            self.observer = DisturbanceObserver(cfg.disturbance_observer, vehicle.mass, nsim, dt)
+            # the observer is the x, y integral action: their integrators, which wind up over
+            # a long approach (errors of metres for minutes), are switched off
+            self.ki = np.array(self.ki, dtype=float)
+            self.ki[..., 1:3] = 0.0
 
     def _pid(self, e: np.ndarray, y: np.ndarray, cols: slice,
              vref: np.ndarray | None = None) -> np.ndarray:
@@ -159,10 +218,9 @@ class CascadePID:
                 vel_d = self.vel_filter(vel_d)
         theta, phi, psi = euler[:, 0], euler[:, 1], euler[:, 2]
         # position loops, eqs. (24), (26), (27): columns z, x, y
-        e_pos = np.stack([pos_d[:, 2] - pos[:, 2], pos_d[:, 0] - pos[:, 0],
-                          pos_d[:, 1] - pos[:, 1]], axis=1)
-        y_pos = pos[:, [2, 0, 1]]
-        vref = vel_d[:, [2, 0, 1]] if (cfg.feedforward and vel_d is not None) else None
+        y_pos = pos[:, ZXY]
+        e_pos = pos_d[:, ZXY] - y_pos
+        vref = vel_d[:, ZXY] if (cfg.feedforward and vel_d is not None) else None
         out = self._pid(e_pos, y_pos, slice(0, 3), vref)
         u_zb, u_x, u_y = out[:, 0], out[:, 1], out[:, 2]
         if cfg.gravity_feedforward:
@@ -171,6 +229,11 @@ class CascadePID:
             u_zb = u_zb + self.mass * acc_d[:, 2]
             u_x = u_x + acc_d[:, 0] / GRAVITY
             u_y = u_y + acc_d[:, 1] / GRAVITY
+        if self.observer is not None:
+            dist = self.observer.update(pos)
+            u_zb = u_zb - self.mass * dist[:, 2]
+            u_x = u_x - dist[:, 0] / GRAVITY
+            u_y = u_y - dist[:, 1] / GRAVITY
         # tilt compensation, eq. (25)
         u_z_raw = u_zb / np.maximum(np.cos(theta) * np.cos(phi), 0.1)
         u_z = clip(u_z_raw, 0.0, lim.uz_max)
@@ -180,7 +243,10 @@ class CascadePID:
         theta_d = clip(theta_raw, -lim.max_tilt, lim.max_tilt)
         phi_d = clip(phi_raw, -lim.max_tilt, lim.max_tilt)
         # attitude loops, eqs. (30)-(34)
-        e_att = np.stack([theta_d - theta, phi_d - phi, wrap(psi_d - psi)], axis=1)
+        e_att = np.empty_like(euler)
+        e_att[:, 0] = theta_d - theta
+        e_att[:, 1] = phi_d - phi
+        e_att[:, 2] = wrap(psi_d - psi)
         aref = None
         if cfg.feedforward and self.dom:
             # the desired attitude's rate into the derivative term (finite difference)
@@ -192,9 +258,9 @@ class CascadePID:
             self.prev_att_d = ad
         att = self._pid(e_att, euler, slice(3, 6), aref)
         self.started = True
-        u_theta = clip(att[:, 0], -lim.u_rp_max, lim.u_rp_max)
-        u_phi = clip(att[:, 1], -lim.u_rp_max, lim.u_rp_max)
-        u_psi = clip(att[:, 2], -lim.u_psi_max, lim.u_psi_max)
+        u = np.empty((len(u_z), 4))
+        u[:, 0] = u_z
+        u[:, 1:] = clip(att, -self._att_max, self._att_max)
         if cfg.anti_windup:
             e = e_pos[:, 0]
             self._unwind(0, e, ((u_z_raw >= lim.uz_max) & (e > 0)) | ((u_z_raw <= 0) & (e < 0)))
@@ -205,6 +271,8 @@ class CascadePID:
                                 (5, att[:, 2], lim.u_psi_max)):
                 ec = e_att[:, col - 3]
                 self._unwind(col, ec, (np.abs(raw) > m) & (raw * ec > 0))
-        u = np.stack([u_z, u_theta, u_phi, u_psi], axis=1)
-        return Command(u=u, angle_d=np.stack([theta_d, phi_d], axis=1),
-                       error=np.concatenate([e_pos, e_att], axis=1))
+        if self.observer is not None:
+            self.observer.thrust(u_z, euler)
+        angle_d = np.empty((len(u_z), 2))
+        angle_d[:, 0], angle_d[:, 1] = theta_d, phi_d
+        return Command(u=u, angle_d=angle_d, error=np.concatenate([e_pos, e_att], axis=1))

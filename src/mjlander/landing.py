@@ -179,12 +179,18 @@ class ShipLanding:
         st = self.truth if self._truth_t == self.ship.t else self.ship.state()
         a, v = p.deck_qpos_adr, p.deck_qvel_adr
         act = sim.active
+        mass = sim.plant.model.body_mass[p.deck]
+        if act.all():
+            sim.qpos[:, a:a + 3], sim.qpos[:, a + 3] = st.pos, st.yaw
+            sim.qvel[:, v:v + 3], sim.qvel[:, v + 3] = st.vel, st.yaw_rate
+            sim.qfrc_applied[:, v:v + 3], sim.qfrc_applied[:, v + 3] = mass * st.acc, 0.0
+            self.truth = st
+            return
         q = sim.qpos[:, a:a + 4].copy()
         q[:, :3], q[:, 3] = st.pos, st.yaw
         qd = np.concatenate([st.vel, st.yaw_rate[:, None]], axis=1)
         sim.qpos[act, a:a + 4] = q[act]
         sim.qvel[act, v:v + 4] = qd[act]
-        mass = sim.plant.model.body_mass[p.deck]
         f = np.zeros((self.n, 4))
         f[:, :3] = mass * st.acc
         sim.qfrc_applied[act, v:v + 4] = f[act]
@@ -277,13 +283,15 @@ class ShipLanding:
             zr = np.where(d, np.where(lin, zl, zc), zr)
             vr = np.where(d, np.where(lin, -cfg.touchdown_speed, vc), vr)
             ar = np.where(d & ~lin, ac, ar)
-            # abort: alignment lost, the profile not followed, or a touchdown predicted too
-            # hard: close to the deck, the vehicle's sink rate against the deck's vertical speed
-            # predicted for the planned contact (still, at the crest)
+            # abort: alignment lost, the profile not followed, or, close to the deck (below
+            # abort_height, the decision height), a touchdown predicted too hard (the vehicle's
+            # sink rate against the deck's vertical speed predicted for the planned contact:
+            # still, at the crest) or off the spot by more than decision_error
             height = z - spot[:, 2] - self.clearance
             sink = -self._vz_est
             bad = d & ((herr > cfg.abort_error) | (np.abs(z - zr) > cfg.abort_error)
-                       | ((height < cfg.abort_height) & (sink > cfg.abort_speed)))
+                       | ((height < cfg.abort_height)
+                          & ((sink > cfg.abort_speed) | (herr > cfg.decision_error))))
             if bad.any():
                 self.go_arounds[bad] += 1
                 self.z_ref[bad] = zr[bad]
