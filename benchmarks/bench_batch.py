@@ -1,6 +1,7 @@
 """Benchmark (not a test): batched closed-loop throughput of the Table 5 landing.
 
   .venv/bin/python benchmarks/bench_batch.py [--seconds 5] [--sizes 1 64 1024] [--full]
+                                              [--timestep 0.001]
 
 For each nsim, simulated seconds per wall second of the closed loop (sensing, landing logic,
 controller, mixer, wind in numpy between Batch.step calls) beside Batch.step alone on the same
@@ -28,17 +29,22 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=5.0, help="simulated seconds per batch")
     ap.add_argument("--sizes", type=int, nargs="+", default=[1, 64, 1024])
     ap.add_argument("--full", action="store_true", help="also time one full landing")
+    ap.add_argument("--timestep", type=float, default=None,
+                    help="physics step, s (default: the scenario's, 0.001)")
     args = ap.parse_args()
     sc = config.load_scenario(ROOT / "scenarios" / "ship_landing.yaml")
+    if args.timestep is not None:
+        sc = config.override(sc, "simulation.timestep", args.timestep)
     short = config.override(sc, "simulation.duration", args.seconds)
     cores = os.cpu_count()
-    print(f"Table 5 landing, first {args.seconds:g} s, {cores} cores")
+    print(f"Table 5 landing, first {args.seconds:g} s, {cores} cores, physics step "
+          f"{1e3 * sc.simulation.timestep:g} ms, control {1e3 * sc.simulation.control_period:g} ms")
     print(f"{'nsim':>6s} {'closed loop sim-s/s':>20s} {'Batch.step sim-s/s':>20s} {'ratio':>7s}")
     for n in args.sizes:
         seeds = np.arange(n)
         res, _ = landing.run_landing(short, seeds)
         loop = n * args.seconds / res.wall_time
-        plant = model.load(sc.vehicle, with_deck=True)
+        plant = model.load(sc.vehicle, with_deck=True, timestep=sc.simulation.timestep)
         b = mjbatch.Batch(plant.model, n, min(n, cores))
         b.reset(keyframe=np.zeros(n, np.int32))
         nctrl = int(round(args.seconds / sc.simulation.control_period))
