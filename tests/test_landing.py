@@ -166,3 +166,19 @@ def test_off_the_spot_below_the_decision_height_goes_around(table5):
     r = res.recording
     assert r.pos[k, 0, 2] - r.extra["deck_pos"][k, 0, 2] < sc.landing.abort_height + 1.0
     assert not (r.extra["contact_force"][:k + 1, 0] > 0).any()
+
+
+def test_heavy_vehicle_lands_directly_and_after_a_go_around(scenario_dir):
+    # J = diag(14, 14, 28) kg m^2, 0.1 s motor lag, tuned gains, disturbance observer and a
+    # 0.45 m decision error: seed 2 lands on its first descent, seed 7 goes around once (a gust
+    # below the decision height) and lands on a later crest
+    sc = config.load_scenario(scenario_dir / "ship_landing_heavy.yaml")
+    res, task = landing.run_landing(sc, [2, 7])
+    reps = [task.report(i, res.status[i], res.reason[i]) for i in range(2)]
+    for rep in reps:
+        assert rep["success"], rep["reason"]
+        assert rep["position_error"] < 0.45
+        assert abs(rep["relative_vertical_speed"] - 1.0) < 0.5
+    assert reps[0]["go_arounds"] == 0
+    assert reps[1]["go_arounds"] >= 1
+    assert reps[1]["first_contact_time"] > reps[0]["first_contact_time"] + 20.0
