@@ -168,13 +168,15 @@ def test_off_the_spot_below_the_decision_height_goes_around(table5):
     assert not (r.extra["contact_force"][:k + 1, 0] > 0).any()
 
 
-def test_heavy_vehicle_lands_directly_and_after_a_go_around(scenario_dir):
+def test_heavy_vehicle_lands_directly_after_a_go_around_and_after_a_missed_crest(scenario_dir):
     # J = diag(14, 14, 28) kg m^2, 0.1 s motor lag, tuned gains, disturbance observer and a
     # 0.45 m decision error: seed 2 lands on its first descent, seed 7 goes around once (a gust
-    # below the decision height) and lands on a later crest
+    # below the decision height) and lands on a later crest; seed 24's slow height loop arrives
+    # 0.15 m above its first crest and misses it: without the missed-crest go-around it went on
+    # descending and the rising deck hit it 6 s later at 4.8 m/s
     sc = config.load_scenario(scenario_dir / "ship_landing_heavy.yaml")
-    res, task = landing.run_landing(sc, [2, 7])
-    reps = [task.report(i, res.status[i], res.reason[i]) for i in range(2)]
+    res, task = landing.run_landing(sc, [2, 7, 24])
+    reps = [task.report(i, res.status[i], res.reason[i]) for i in range(3)]
     for rep in reps:
         assert rep["success"], rep["reason"]
         assert rep["position_error"] < 0.45
@@ -182,3 +184,14 @@ def test_heavy_vehicle_lands_directly_and_after_a_go_around(scenario_dir):
     assert reps[0]["go_arounds"] == 0
     assert reps[1]["go_arounds"] >= 1
     assert reps[1]["first_contact_time"] > reps[0]["first_contact_time"] + 20.0
+    # seed 24: the first go-around starts just after the planned crest with the deck already
+    # falling away faster than the 1 m/s descent (as measured, 0.02 m/s noise; the true deck
+    # speed of the recorded step may be a little below), before any contact
+    log = task.phase_log[2]
+    t_ga = next(t for p, t in log if p == "go_around")
+    k = round(t_ga / sc.simulation.control_period)
+    r = res.recording
+    assert 130.0 < t_ga < 136.0
+    assert r.extra["deck_vel"][k, 2, 2] < -0.95 * sc.landing.touchdown_speed
+    assert not (r.extra["contact_force"][:k + 1, 2] > 0).any()
+    assert reps[2]["go_arounds"] >= 1

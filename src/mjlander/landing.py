@@ -286,10 +286,13 @@ class ShipLanding:
             # abort: alignment lost, the profile not followed, or, close to the deck (below
             # abort_height, the decision height), a touchdown predicted too hard (the vehicle's
             # sink rate against the deck's vertical speed predicted for the planned contact:
-            # still, at the crest) or off the spot by more than decision_error
+            # still, at the crest) or off the spot by more than decision_error; or the crest
+            # missed (past the planned contact with the deck falling away faster than the
+            # descent: the next contact would be the rising deck hitting the vehicle mid-wave)
             height = z - spot[:, 2] - self.clearance
             sink = -self._vz_est
-            bad = d & ((herr > cfg.abort_error) | (np.abs(z - zr) > cfg.abort_error)
+            missed = (t > self.plan_crest) & (dvel[:, 2] < -cfg.touchdown_speed)
+            bad = d & ((herr > cfg.abort_error) | (np.abs(z - zr) > cfg.abort_error) | missed
                        | ((height < cfg.abort_height)
                           & ((sink > cfg.abort_speed) | (herr > cfg.decision_error))))
             if bad.any():
