@@ -1,5 +1,7 @@
 """Batched runs: randomised scenarios, Monte Carlo, sweeps, the Dask executor."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -72,6 +74,7 @@ def test_sweep_over_filter_cutoffs_batched_equals_per_cell(tmp_path, scenario_di
     r = montecarlo.sweep(sc, grid, 2, 0, tmp_path / "a", executor=LocalExecutor(1), chunk=8,
                          progress=False)
     assert r["cells"] == 2 and r["runs"] == 4
+    assert "best_touchdown" not in r     # no landings, no touchdown score
     assert (tmp_path / "a" / "sweep.png").stat().st_size > 5000
     # the same cells flown one scenario at a time
     for v in (5.0, 13.0):
@@ -81,6 +84,31 @@ def test_sweep_over_filter_cutoffs_batched_equals_per_cell(tmp_path, scenario_di
         mine = [float(x["mean_error_final10"]) for x in rows
                 if float(x["sensors.translation_cutoff"]) == v]
         assert mine == [x["mean_error_final10"] for x in recs]
+
+
+def test_sweep_summary_scores_cells_and_picks_the_best(tmp_path):
+    # a 2 x 2 grid, 2 seeds a cell: cell 0 lands but lags (high final-10 % error), cell 1 has
+    # the lowest final-10 % error, cell 2 the lowest touchdown error, cell 3 one failed run
+    grids = [("sensors.translation_cutoff", np.array([5.0, 13.0])),
+             ("sensors.rotation_cutoff", np.array([31.0, 61.0]))]
+    per_cell = [(1.0, 0.10, True), (0.2, 0.40, True), (0.5, 0.05, True), (0.3, 0.01, None)]
+    recs = []
+    for c, (err, td, ok) in enumerate(per_cell):
+        for j in range(2):
+            success = ok if ok is not None else j == 0
+            recs.append({"index": 2 * c + j, "mean_error_final10": err + 0.01 * j,
+                         "success": success, "position_error": td if success else 0.9,
+                         "time_to_land": 133.0 if success else None})
+    r = montecarlo.summarize_sweep(recs, grids, 2, 600.0, tmp_path, "synthetic")
+    assert r["best"] == {"sensors.translation_cutoff": 5.0, "sensors.rotation_cutoff": 61.0,
+                         "mean_error_final10": pytest.approx(0.205), "time_to_land": 133.0}
+    assert r["best_touchdown"]["sensors.translation_cutoff"] == 13.0
+    assert r["best_touchdown"]["sensors.rotation_cutoff"] == 31.0
+    assert r["best_touchdown"]["position_error"] == pytest.approx(0.05)
+    assert r["landed_cells"] == 3
+    saved = json.loads((tmp_path / "sweep.json").read_text())
+    assert saved == r
+    assert (tmp_path / "sweep.png").stat().st_size > 5000
 
 
 def test_grid_parsing_and_errors():

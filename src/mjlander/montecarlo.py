@@ -191,37 +191,74 @@ def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: i
         for j, k in enumerate(keys):
             r[k] = float(cells[cell_of[r["index"]], j])
     write_csv(out / "runs.csv", records) if records else None
+    return summarize_sweep(records, grids, seeds, sc.simulation.duration, out, sc.name,
+                           interrupted)
+
+
+def summarize_sweep(records: list[dict], grids: list[tuple[str, np.ndarray]], seeds: int,
+                    duration: float, out: Path, name: str, interrupted: bool = False) -> dict:
+    """Per-cell scores of a sweep's run records (each run's "index" is cell-major: runs
+    c * seeds .. (c + 1) * seeds - 1 fly cell c); writes sweep.json and the heatmaps
+    (sweep.png) into out, returns the summary.
+
+    Scores: the paper's Figure 12 pair (mean 3D error over the final 10 %, m; time to land, s,
+    `duration` for a run that did not land), and for landings the touchdown position error, m,
+    in the cells where every run succeeded. Best cells: the lowest final-10 % error (the
+    paper's choice) and, for landings, the lowest touchdown error.
+    """
+    out = Path(out)
+    axes = [v for _, v in grids]
+    keys = [k for k, _ in grids]
+    cells = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(grids), -1).T
+    by_cell = [[] for _ in range(len(cells))]
+    for r in records:
+        by_cell[int(r["index"]) // seeds].append(r)
     err = np.full(len(cells), np.nan)
     ttl = np.full(len(cells), np.nan)
-    duration = sc.simulation.duration
-    for c in range(len(cells)):
-        rs = [r for r in records if cell_of[r["index"]] == c]
+    landing = any("position_error" in r for r in records)
+    td = np.full(len(cells), np.nan) if landing else None
+    for c, rs in enumerate(by_cell):
         if not rs:
             continue
         err[c] = np.mean([r["mean_error_final10"] for r in rs])
         ttl[c] = np.mean([r["time_to_land"] if r.get("time_to_land") is not None else duration
                           for r in rs])
-    score = np.where(np.isfinite(err), err, np.inf)
-    best = int(np.argmin(score))
+        if landing and all(r["success"] for r in rs):
+            td[c] = np.mean([r["position_error"] for r in rs])
+
+    def cell(c: int) -> dict:
+        return {k: float(cells[c, j]) for j, k in enumerate(keys)}
+
+    best = int(np.argmin(np.where(np.isfinite(err), err, np.inf)))
     result = {"keys": keys, "cells": len(cells), "runs": len(records),
               "interrupted": interrupted,
-              "best": {**{k: float(cells[best, j]) for j, k in enumerate(keys)},
-                       "mean_error_final10": float(err[best]),
+              "best": {**cell(best), "mean_error_final10": float(err[best]),
                        "time_to_land": float(ttl[best])}}
+    if landing:
+        result["landed_cells"] = int(np.isfinite(td).sum())
+        if np.isfinite(td).any():
+            bt = int(np.nanargmin(td))
+            result["best_touchdown"] = {**cell(bt), "position_error": float(td[bt]),
+                                        "mean_error_final10": float(err[bt]),
+                                        "time_to_land": float(ttl[bt])}
     tmp = out / "sweep.json.tmp"
     tmp.write_text(json.dumps(result, indent=2))
     os.replace(tmp, out / "sweep.json")
-    heatmaps(grids, err, ttl, out / "sweep.png", sc.name)
+    heatmaps(grids, err, ttl, out / "sweep.png", name, touchdown=td)
     return result
 
 
-def heatmaps(grids, err, ttl, path: Path, name: str) -> None:
+def heatmaps(grids, err, ttl, path: Path, name: str, touchdown=None) -> None:
+    """Figure 12: final-10 % error and time to land per cell (and touchdown error, if given)."""
     from mjlander.plots import save_figure  # sets the Agg backend first
     import matplotlib.pyplot as plt  # noqa: I001
 
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
-    for ax, v, label in ((axs[0], np.minimum(err, 3.0), "mean 3D error, final 10 %, m (cap 3)"),
-                         (axs[1], ttl, "time to land, s")):
+    panels = [(np.minimum(err, 3.0), "mean 3D error, final 10 %, m (cap 3)"),
+              (ttl, "time to land, s")]
+    if touchdown is not None:
+        panels.append((touchdown, "touchdown position error, m (blank: failed)"))
+    fig, axs = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4.2))
+    for ax, (v, label) in zip(axs, panels):
         if len(grids) == 1:
             ax.plot(grids[0][1], v, "o-")
             ax.set_xlabel(grids[0][0])
