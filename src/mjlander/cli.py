@@ -284,15 +284,18 @@ def cmd_sweep(args) -> int:
         raise ConfigError("--seeds and --chunk must be >= 1")
     out = Path(args.out or f"renders/sweep_{sc.name}")
     r = sweep(sc, grids, args.seeds, args.seed, out, executor=_executor(args), chunk=args.chunk)
+    def where(b: dict) -> str:
+        return ", ".join(f"{k} = {b[k]:g}" for k in r["keys"])
+
     b = r["best"]
-    where = ", ".join(f"{k} = {b[k]:g}" for k in r["keys"])
-    print(f"{sc.name}: {r['runs']} runs over {r['cells']} cells; best cell {where}: mean 3D error "
-          f"(final 10 %) {b['mean_error_final10']:.4f} m, time to land {b['time_to_land']:.1f} s")
+    print(f"{sc.name}: {r['runs']} runs over {r['cells']} cells; best cell {where(b)}: mean 3D "
+          f"error (final 10 %) {b['mean_error_final10']:.4f} m, time to land "
+          f"{b['time_to_land']:.1f} s")
     if "best_touchdown" in r:
         b = r["best_touchdown"]
-        where = ", ".join(f"{k} = {b[k]:g}" for k in r["keys"])
-        print(f"  {r['landed_cells']} cells landed in every run; lowest touchdown error {where}: "
-              f"{b['position_error']:.4f} m (final 10 % {b['mean_error_final10']:.4f} m)")
+        print(f"  {r['landed_cells']} cells landed in every run; lowest touchdown error "
+              f"{where(b)}: {b['position_error']:.4f} m (final 10 % "
+              f"{b['mean_error_final10']:.4f} m)")
     print(f"  wrote {out}/runs.csv, sweep.json, sweep.png")
     return 130 if r["interrupted"] else EXIT_OK
 

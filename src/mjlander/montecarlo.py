@@ -157,6 +157,12 @@ def parse_grid(spec: str) -> tuple[str, np.ndarray]:
     return key.strip(), values
 
 
+def grid_cells(grids: list[tuple[str, np.ndarray]]) -> np.ndarray:
+    """Every cell of a 1D or 2D grid, (ncells, nkeys), the last key varying fastest."""
+    axes = [v for _, v in grids]
+    return np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(grids), -1).T
+
+
 def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: int, out: Path,
           *, executor=None, chunk: int = 32, progress: bool = True) -> dict:
     """Every cell of a 1D or 2D grid, `seeds` runs each; runs.csv, heatmaps, best cell."""
@@ -166,7 +172,7 @@ def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: i
     out.mkdir(parents=True, exist_ok=True)
     executor = executor or LocalExecutor()
     axes = [v for _, v in grids]
-    cells = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(grids), -1).T
+    cells = grid_cells(grids)
     for k, _ in grids:   # validate every key on the scenario once
         override(sc, k, float(axes[0][0]) if k == grids[0][0] else float(axes[1][0]))
     run_seeds = np.tile(np.arange(seed, seed + seeds), len(cells))
@@ -207,9 +213,8 @@ def summarize_sweep(records: list[dict], grids: list[tuple[str, np.ndarray]], se
     paper's choice) and, for landings, the lowest touchdown error.
     """
     out = Path(out)
-    axes = [v for _, v in grids]
     keys = [k for k, _ in grids]
-    cells = np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(grids), -1).T
+    cells = grid_cells(grids)
     by_cell = [[] for _ in range(len(cells))]
     for r in records:
         by_cell[int(r["index"]) // seeds].append(r)

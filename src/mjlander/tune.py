@@ -243,7 +243,7 @@ def tune(sc: Scenario, *, seed: int = 0, seeds_per_candidate: int = 3, candidate
     kp0 = wo ** 2 * math.cos(math.radians(60)) / 9.81
     kd0 = wo * math.sin(math.radians(60)) / 9.81
     centre = np.log(np.array([kp0, kp0 * wo / 3, kd0]))
-    spread = np.log(8.0)
+    spread0 = np.log(8.0)   # each cycle's first round: gains within a factor 8 of the centre
 
     def gains_of(x):
         pid = PID(kp=float(x[0]), ki=float(x[1]), kd=float(x[2]))
@@ -265,7 +265,7 @@ def tune(sc: Scenario, *, seed: int = 0, seeds_per_candidate: int = 3, candidate
     for c in range(cycles):
         if c:
             log(f"  cycle {c + 1}/{cycles}: outer loops again on the refined inner loops")
-            spread = np.log(8.0)
+        spread = spread0
         for r in range(rounds):
             xs = [np.exp(centre)] + [np.exp(centre + rng.uniform(-spread, spread, 3))
                                       for _ in range(candidates - 1)]
