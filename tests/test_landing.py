@@ -116,6 +116,30 @@ def test_table5_landing_beats_the_papers_touchdown(gentle):
     assert phases == ["approach", "align", "hold", "descend", "touchdown", "landed", "locked"]
 
 
+def test_skipping_collision_detection_far_above_the_deck_changes_nothing(table5):
+    # far above the deck the loop switches MuJoCo's collision detection off (it could find no
+    # contact there): the landings must be bit-identical to ones that always run it
+    sc = config.override(table5, "ship.start", [30.0, 10.0])
+    sc = config.override(sc, "simulation.duration", 120.0)
+    runs = {}
+    for cull in (True, False):
+        sim = simulation.BatchSim(sc, [0, 5])
+        task = landing.ShipLanding(sc, [0, 5], sim.params)
+        task.cull_contacts = cull
+        runs[cull] = (sim.run(task), task)
+    (on, task_on), (off, task_off) = runs[True], runs[False]
+    assert all(s == simulation.ExitStatus.LANDED for s in on.status), on.reason
+    steps = int((on.end_step + 1).sum())
+    assert 0.5 * steps < task_on.culled < steps and task_off.culled == 0
+    a, b = on.recording.arrays(), off.recording.arrays()
+    assert a["contact_force"].max() > 0.5 * sc.vehicle.mass * 9.81   # the deck was touched
+    for k in a:
+        assert np.array_equal(a[k], b[k], equal_nan=True), k
+    for i in range(2):
+        assert task_on.report(i, on.status[i], on.reason[i]) == \
+            task_off.report(i, off.status[i], off.reason[i])
+
+
 def test_hard_descent_is_reported_as_failed_with_a_higher_peak_force(table5, gentle):
     hard = config.override(table5, "landing.touchdown_speed", 4.0)
     hard = config.override(hard, "landing.max_descent_speed", 5.0)

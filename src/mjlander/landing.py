@@ -26,6 +26,7 @@ from __future__ import annotations
 import enum
 import math
 
+import mujoco
 import numpy as np
 
 from mjlander.config import Scenario
@@ -44,6 +45,10 @@ HEIGHT_TRIM = 1.0   # 1/s, integral gain of the descent's height trim (filter_re
 # m between the legs' feet (extended) and the deck under which the loop steps one physics step at
 # a time: covers a 20 deg tilt of the 1 m foot circle and 10 ms of closing at 6 m/s
 NEAR_DECK = 1.0
+# m of vertical room, beyond the vehicle's bounding sphere and its closing over one control
+# period, above which no foot can reach the deck before the next control step: collision
+# detection is skipped for those simulations (it finds nothing there, and is ~17 % of a step)
+CULL_MARGIN = 0.1
 
 
 class Phase(enum.IntEnum):
@@ -150,6 +155,8 @@ class ShipLanding:
         self.profile_filter = LowPass(wc, scenario.simulation.control_period)
         self.height_bias = np.zeros(n)
         self.amp_est = np.full(n, np.nan)      # heave amplitude estimate, m
+        self.cull_contacts = True   # skip collision detection far above the deck (see step)
+        self.culled = 0             # control steps x simulations stepped without it
         if not self.own_compensation:
             self.filter_lag = 0.0 * wc
 
@@ -170,6 +177,11 @@ class ShipLanding:
         self.sensordata = sim.batch.bind("sensordata")
         self.eq_active = sim.batch.bind("eq_active")
         self.eq_data = sim.batch.expand("eq_data")
+        # radius of the sphere about the vehicle's origin that holds every foot, any attitude
+        self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
+        self._flags = sim.batch.expand("opt.disableflags")
+        self._flags_base = self._flags.copy()
+        self._flags_cull = self._flags_base | int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
         self._drive_deck(sim)
         sim.batch.forward()
 
@@ -390,6 +402,14 @@ class ShipLanding:
         landed = self.phase >= LANDED
         near = sim.active & ~landed & ((height < NEAR_DECK) | mon.touched)
         coarse = np.flatnonzero(sim.active & ~near)
+        if self.cull_contacts:
+            # every foot more than CULL_MARGIN above the deck's top after this control period,
+            # whatever the attitude: no contact is possible, skip collision detection
+            closing = np.abs(sim.vel[:, 2] - self.truth.vel[:, 2]) * sim.dt
+            gap = sim.pos[:, 2] - self.truth.pos[:, 2] - self.reach - closing
+            far = (gap > CULL_MARGIN) & ~landed & ~mon.touched
+            self._flags[:] = np.where(far, self._flags_cull, self._flags_base)
+            self.culled += far.sum()
         sim.step(coarse, sim.substeps, k)
         force = self.sim.recording.extra["contact_force"]
         force[k] = 0.0
@@ -473,8 +493,6 @@ class ShipLanding:
 
     def _engage_lock(self, ids: np.ndarray) -> None:
         """Weld the vehicle to the deck where it stands now."""
-        import mujoco
-
         p = self.sim.plant
         for i in ids:
             d = self.sim.batch.get_data(i)

@@ -124,6 +124,9 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
     if not with_deck:
         spec.delete(spec.equality("deck_lock"))
         spec.delete(spec.body("deck"))
+        # without the deck the feet have nothing to touch (every other geom is visual): collision
+        # detection would find no contact, so it is switched off (same results, cheaper steps)
+        spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     return spec
 
 
