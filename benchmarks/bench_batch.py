@@ -5,7 +5,8 @@
 
 For each nsim, simulated seconds per wall second of the closed loop (sensing, landing logic,
 controller, mixer, wind in numpy between Batch.step calls) beside Batch.step alone on the same
-model with fixed controls (the physics limit), and their ratio. --full also times one complete
+model with fixed controls and the loop's flight physics (the physics limit), their ratio, and
+Batch.step with full contact and limit handling. --full also times one complete
 landing (real-time factor).
 """
 
@@ -39,20 +40,28 @@ def main() -> None:
     cores = os.cpu_count()
     print(f"Table 5 landing, first {args.seconds:g} s, {cores} cores, physics step "
           f"{1e3 * sc.simulation.timestep:g} ms, control {1e3 * sc.simulation.control_period:g} ms")
-    print(f"{'nsim':>6s} {'closed loop sim-s/s':>20s} {'Batch.step sim-s/s':>20s} {'ratio':>7s}")
+    # the first seconds are flown high above the deck, where the loop steps every simulation
+    # in flight physics (landing.CULL_FLAGS["full"]); the physics limit uses the same, and the
+    # last column the full contact and limit handling for comparison
+    print(f"{'nsim':>6s} {'closed loop sim-s/s':>20s} {'Batch.step sim-s/s':>20s} {'ratio':>7s}"
+          f" {'Batch.step, no culling':>23s}")
     for n in args.sizes:
         seeds = np.arange(n)
         res, _ = landing.run_landing(short, seeds)
         loop = n * args.seconds / res.wall_time
         plant = model.load(sc.vehicle, with_deck=True, timestep=sc.simulation.timestep)
-        b = mjbatch.Batch(plant.model, n, min(n, cores))
-        b.reset(keyframe=np.zeros(n, np.int32))
-        nctrl = int(round(args.seconds / sc.simulation.control_period))
-        t0 = time.perf_counter()
-        for _ in range(nctrl):
-            b.step(nstep=sc.simulation.substeps)
-        raw = n * args.seconds / (time.perf_counter() - t0)
-        print(f"{n:6d} {loop:20.1f} {raw:20.1f} {loop / raw:7.2f}")
+        raw = {}
+        for cull in ("full", "off"):
+            b = mjbatch.Batch(plant.model, n, min(n, cores))
+            b.reset(keyframe=np.zeros(n, np.int32))
+            b.expand("opt.disableflags")[:] |= landing.CULL_FLAGS[cull]
+            nctrl = int(round(args.seconds / sc.simulation.control_period))
+            t0 = time.perf_counter()
+            for _ in range(nctrl):
+                b.step(nstep=sc.simulation.substeps)
+            raw[cull] = n * args.seconds / (time.perf_counter() - t0)
+        print(f"{n:6d} {loop:20.1f} {raw['full']:20.1f} {loop / raw['full']:7.2f}"
+              f" {raw['off']:23.1f}")
     if args.full:
         res, task = landing.run_landing(sc, [3])
         t = res.recording.t[res.end_step[0]]

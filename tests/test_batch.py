@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from mjlander import config, montecarlo
-from mjlander.executor import DaskExecutor, LocalExecutor, chunk_payloads, run_chunk
+from mjlander.executor import (DaskExecutor, LocalExecutor, _final_error, auto_chunk,
+                               chunk_payloads, run_chunk)
 from mjlander.landing import run_landing
+from mjlander.simulation import Recording, run_flight
 from mjlander.variation import parameters
 
 
@@ -32,6 +34,11 @@ def test_randomised_parameters_depend_only_on_each_seed(scenario_dir):
     assert np.all(batch["wind.min"] <= batch["wind.max"])
 
 
+def test_auto_chunk_gives_each_worker_about_four_batches_of_at_most_256():
+    assert auto_chunk(1000, 2) == 125 and auto_chunk(2025, 2) == 254
+    assert auto_chunk(100_000, 2) == 256 and auto_chunk(10, 4) == 1 and auto_chunk(3, 0) == 1
+
+
 def test_wilson_interval():
     lo, hi = montecarlo.wilson(990, 1000)
     assert lo == pytest.approx(0.9817, abs=1e-3) and hi == pytest.approx(0.9946, abs=1e-3)
@@ -48,7 +55,22 @@ def test_monte_carlo_run_equals_the_same_seed_alone(tmp_path, near_ship):
     row = next(r for r in rows if r["seed"] == "8")
     assert float(row["position_error"]) == alone["position_error"]
     assert float(row["relative_vertical_speed"]) == alone["relative_vertical_speed"]
+    # the chunks record lean; the final-10 % error equals the one of the full recording
+    rec, end = res.recording, int(res.end_step[0])
+    assert float(row["mean_error_final10"]) == _final_error(rec.t[:end + 1], rec.pos[:end + 1, 0],
+                                                            rec.pos_ref[:end + 1, 0])
     assert (tmp_path / "histograms.png").stat().st_size > 5000
+
+
+def test_lean_recording_keeps_the_path_bit_identical_in_a_fifth_of_the_memory(scenario_dir):
+    sc = config.load_scenario(scenario_dir / "lissajous_wind.yaml")
+    sc = config.override(sc, "simulation.duration", 3.0)
+    full, lean = run_flight(sc, [0, 1]), run_flight(sc, [0, 1], lean=True)
+    a, b = full.recording.arrays(), lean.recording.arrays()
+    for k in Recording.LEAN:
+        assert np.array_equal(a[k], b[k]), k
+    assert lean.recording.qpos.shape == (0, 2, full.recording.qpos.shape[2])
+    assert sum(v.nbytes for v in b.values()) < 0.2 * sum(v.nbytes for v in a.values())
 
 
 def test_dask_local_cluster_gives_the_local_results(near_ship):

@@ -116,18 +116,19 @@ def test_table5_landing_beats_the_papers_touchdown(gentle):
     assert phases == ["approach", "align", "hold", "descend", "touchdown", "landed", "locked"]
 
 
-def test_skipping_collision_detection_far_above_the_deck_changes_nothing(table5):
+def test_flight_physics_far_above_the_deck_changes_nothing_measurable(table5):
     # far above the deck the loop switches MuJoCo's collision detection off (it could find no
-    # contact there): the landings must be bit-identical to ones that always run it
+    # contact there: bit-identical) and, by default, the legs' joint limits (a leg floats ~1e-6 m
+    # about its unloaded stop instead of resting on it)
     sc = config.override(table5, "ship.start", [30.0, 10.0])
     sc = config.override(sc, "simulation.duration", 120.0)
     runs = {}
-    for cull in (True, False):
-        sim = simulation.BatchSim(sc, [0, 5])
-        task = landing.ShipLanding(sc, [0, 5], sim.params)
-        task.cull_contacts = cull
-        runs[cull] = (sim.run(task), task)
-    (on, task_on), (off, task_off) = runs[True], runs[False]
+    for cull in ("contact", "off", "full"):
+        res, task = landing.run_landing(config.override(sc, "simulation.flight_physics", cull),
+                                        [0, 5])
+        runs[cull] = (res, task, [task.report(i, res.status[i], res.reason[i]) for i in range(2)])
+    legs = task.sim.plant.leg_qpos_adr
+    (on, task_on, rep_on), (off, task_off, rep_off) = runs["contact"], runs["off"]
     assert all(s == simulation.ExitStatus.LANDED for s in on.status), on.reason
     steps = int((on.end_step + 1).sum())
     assert 0.5 * steps < task_on.culled < steps and task_off.culled == 0
@@ -135,9 +136,15 @@ def test_skipping_collision_detection_far_above_the_deck_changes_nothing(table5)
     assert a["contact_force"].max() > 0.5 * sc.vehicle.mass * 9.81   # the deck was touched
     for k in a:
         assert np.array_equal(a[k], b[k], equal_nan=True), k
-    for i in range(2):
-        assert task_on.report(i, on.status[i], on.reason[i]) == \
-            task_off.report(i, off.status[i], off.reason[i])
+    assert rep_on == rep_off
+    full, _, rep_full = runs["full"]
+    q_legs = full.recording.qpos[: int(20.0 / 0.01), :, legs]
+    assert np.abs(q_legs).max() < 1e-5       # in flight, the legs stay extended
+    for r, q in zip(rep_full, rep_off):
+        assert r["status"] == q["status"] and r["first_contact_time"] == q["first_contact_time"]
+        assert abs(r["position_error"] - q["position_error"]) < 1e-6
+        assert abs(r["relative_vertical_speed"] - q["relative_vertical_speed"]) < 1e-6
+        assert abs(r["peak_normal_force"] - q["peak_normal_force"]) < 1.0
 
 
 def test_hard_descent_is_reported_as_failed_with_a_higher_peak_force(table5, gentle):

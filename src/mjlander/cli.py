@@ -253,7 +253,7 @@ def cmd_montecarlo(args) -> int:
     from mjlander.montecarlo import MC_FIELDS, monte_carlo
 
     sc = _load(args.scenario, args.set, args.mixer)
-    if args.n < 1 or args.chunk < 1:
+    if args.n < 1 or (args.chunk is not None and args.chunk < 1):
         raise ConfigError("--n and --chunk must be >= 1")
     out = Path(args.out or f"renders/montecarlo_{sc.name}")
     s = monte_carlo(sc, args.n, args.seed, out, executor=_executor(args), chunk=args.chunk)
@@ -280,7 +280,7 @@ def cmd_sweep(args) -> int:
 
     sc = _load(args.scenario, args.set, args.mixer)
     grids = [parse_grid(g) for g in args.grid]
-    if args.seeds < 1 or args.chunk < 1:
+    if args.seeds < 1 or (args.chunk is not None and args.chunk < 1):
         raise ConfigError("--seeds and --chunk must be >= 1")
     out = Path(args.out or f"renders/sweep_{sc.name}")
     r = sweep(sc, grids, args.seeds, args.seed, out, executor=_executor(args), chunk=args.chunk)
@@ -402,7 +402,8 @@ def build_parser() -> argparse.ArgumentParser:
     def batch_options(p):
         p.add_argument("--out", help="output directory")
         p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
-        p.add_argument("--chunk", type=int, default=32, help="simulations per batch (default 32)")
+        p.add_argument("--chunk", type=int, help="simulations per batch (default: about four "
+                       "chunks per worker, at most 256)")
         p.add_argument("--workers", type=int, help="local worker processes (default: cores)")
         p.add_argument("--scheduler", help="Dask scheduler address: run the chunks there")
         p.add_argument("--mixer", choices=["desaturate", "clip"])

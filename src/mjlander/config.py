@@ -143,6 +143,10 @@ class Simulation:
     timestep: float = param(0.001, "s", positive)
     control_period: float = param(0.01, "s", positive)
     duration: float = param(120.0, "s", positive)
+    flight_physics: str = param(
+        "full", "-", one_of("full", "contact", "off"),
+        doc="landings, far above the deck: 'contact' skips collision detection (bit-identical), "
+            "'full' also the legs' unloaded joint stops (~1e-9 m; ~25 % cheaper), 'off' neither")
 
     @property
     def substeps(self) -> int:

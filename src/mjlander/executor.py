@@ -9,6 +9,7 @@ run alone.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import math
 import multiprocessing as mp
 import os
 import time
@@ -17,6 +18,15 @@ from collections.abc import Callable, Iterable
 import numpy as np
 
 from mjlander.config import Scenario, from_dict, to_dict
+
+
+MAX_CHUNK = 256   # simulations per batch: past this the numpy work per step is amortised
+
+
+def auto_chunk(nruns: int, workers: int) -> int:
+    """Chunk size for nruns runs on workers: about four chunks per worker (so that a slow
+    chunk does not leave the others idle at the end), at most MAX_CHUNK simulations."""
+    return int(min(MAX_CHUNK, max(1, math.ceil(nruns / (4 * max(workers, 1))))))
 
 
 def chunk_payloads(sc: Scenario, seeds, overrides: dict | None, size: int) -> list[dict]:
@@ -48,10 +58,11 @@ def run_chunk(payload: dict) -> list[dict]:
     ov = {k: np.asarray(v) for k, v in payload["overrides"].items()} or None
     records = []
     t0 = time.perf_counter()
+    # a lean recording: a record needs only the path and its reference over time
     if sc.ship is not None and sc.landing is not None:
-        res, task = run_landing(sc, seeds, nthread=1, overrides=ov)
+        res, task = run_landing(sc, seeds, nthread=1, overrides=ov, lean=True)
     else:
-        res, task = run_flight(sc, seeds, nthread=1, overrides=ov), None
+        res, task = run_flight(sc, seeds, nthread=1, overrides=ov, lean=True), None
     wall = time.perf_counter() - t0
     rec = res.recording
     for j, seed in enumerate(seeds):
@@ -116,6 +127,11 @@ class DaskExecutor:
             raise ConfigError("--scheduler needs dask.distributed: pip install "
                               "'mjlander[cluster]'") from None
         self.client = address if hasattr(address, "submit") else Client(address)
+
+    @property
+    def workers(self) -> int:
+        """Worker threads on the cluster now."""
+        return max(1, sum(self.client.nthreads().values()))
 
     def map(self, fn: Callable, payloads: Iterable[dict]):
         from dask.distributed import as_completed

@@ -46,9 +46,19 @@ HEIGHT_TRIM = 1.0   # 1/s, integral gain of the descent's height trim (filter_re
 # a time: covers a 20 deg tilt of the 1 m foot circle and 10 ms of closing at 6 m/s
 NEAR_DECK = 1.0
 # m of vertical room, beyond the vehicle's bounding sphere and its closing over one control
-# period, above which no foot can reach the deck before the next control step: collision
-# detection is skipped for those simulations (it finds nothing there, and is ~17 % of a step)
+# period, above which no foot can reach the deck before the next control step. There the loop
+# steps the simulation in "flight physics" (simulation.flight_physics):
+#   "contact": collision detection off. It finds nothing there: bit-identical, ~17 % of a step.
+#   "full" (default): also the legs' joint limits off. In flight a leg rests at its lower stop
+#     with no load (its spring is relaxed there, its mass 0.1 g): the stop only toggles a
+#     constraint on and off at |q| ~ 1e-6 m and costs ~25 % of a step. Without it a leg floats
+#     ~1e-6 m about the stop; the stops are back before any foot can touch the deck. Landings
+#     differ from "off" by ~1e-9 m at touchdown; only where the outcome is chaotic anyway (filter
+#     cut-offs at the tumble or divergence edge of Figure 12) can that flip it.
+#   "off": every step with full contact and limit handling.
 CULL_MARGIN = 0.1
+CULL_FLAGS = {"off": 0, "contact": int(mujoco.mjtDisableBit.mjDSBL_CONTACT),
+              "full": int(mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_LIMIT)}
 
 
 class Phase(enum.IntEnum):
@@ -155,8 +165,8 @@ class ShipLanding:
         self.profile_filter = LowPass(wc, scenario.simulation.control_period)
         self.height_bias = np.zeros(n)
         self.amp_est = np.full(n, np.nan)      # heave amplitude estimate, m
-        self.cull_contacts = True   # skip collision detection far above the deck (see step)
-        self.culled = 0             # control steps x simulations stepped without it
+        self.cull = scenario.simulation.flight_physics   # see CULL_MARGIN
+        self.culled = 0      # control steps x simulations stepped in flight physics
         if not self.own_compensation:
             self.filter_lag = 0.0 * wc
 
@@ -171,8 +181,10 @@ class ShipLanding:
         self.foot_radius = float(m.geom_size[p.foot_geoms[0], 0])
         self.clearance = float(-self.feet[:, 2].max() + self.foot_radius)
         rec = sim.recording
-        rec.extra.update(phase=np.zeros((nrec, self.n), np.int8), deck_pos=np.zeros((nrec, self.n, 3)),
-                         deck_vel=np.zeros((nrec, self.n, 3)), deck_yaw=np.zeros((nrec, self.n)),
+        # a lean recording (batch summaries) keeps the contact force, not the deck's track
+        rows = 0 if rec.lean else nrec
+        rec.extra.update(phase=np.zeros((rows, self.n), np.int8), deck_pos=np.zeros((rows, self.n, 3)),
+                         deck_vel=np.zeros((rows, self.n, 3)), deck_yaw=np.zeros((rows, self.n)),
                          contact_force=np.zeros((nrec, self.n)))
         self.sensordata = sim.batch.bind("sensordata")
         self.eq_active = sim.batch.bind("eq_active")
@@ -181,7 +193,7 @@ class ShipLanding:
         self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
         self._flags = sim.batch.expand("opt.disableflags")
         self._flags_base = self._flags.copy()
-        self._flags_cull = self._flags_base | int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        self._flags_cull = self._flags_base | CULL_FLAGS[self.cull]
         self._drive_deck(sim)
         sim.batch.forward()
 
@@ -402,9 +414,9 @@ class ShipLanding:
         landed = self.phase >= LANDED
         near = sim.active & ~landed & ((height < NEAR_DECK) | mon.touched)
         coarse = np.flatnonzero(sim.active & ~near)
-        if self.cull_contacts:
+        if self.cull != "off":
             # every foot more than CULL_MARGIN above the deck's top after this control period,
-            # whatever the attitude: no contact is possible, skip collision detection
+            # whatever the attitude: no contact is possible, step in flight physics
             closing = np.abs(sim.vel[:, 2] - self.truth.vel[:, 2]) * sim.dt
             gap = sim.pos[:, 2] - self.truth.pos[:, 2] - self.reach - closing
             far = (gap > CULL_MARGIN) & ~landed & ~mon.touched
@@ -443,10 +455,11 @@ class ShipLanding:
         k = kk
         rec = sim.recording.extra
         st = self.truth
-        rec["phase"][kk] = self.phase
-        rec["deck_pos"][kk] = st.pos
-        rec["deck_vel"][kk] = st.vel
-        rec["deck_yaw"][kk] = st.yaw
+        if not sim.recording.lean:
+            rec["phase"][kk] = self.phase
+            rec["deck_pos"][kk] = st.pos
+            rec["deck_vel"][kk] = st.vel
+            rec["deck_yaw"][kk] = st.yaw
         p = sim.plant
         # weight on gear, from the legs' own compression sensors
         comp = sim.qpos[:, p.leg_qpos_adr].max(axis=1)
@@ -577,12 +590,14 @@ class ShipLanding:
 
 
 def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None,
-                overrides: dict | None = None):
-    """Land nsim = len(seeds) simulations; return the BatchResult and the task (its reports)."""
+                overrides: dict | None = None, lean: bool = False):
+    """Land nsim = len(seeds) simulations; return the BatchResult and the task (its reports).
+
+    lean: a lean recording (mjlander.simulation.Recording.LEAN), for batch summaries."""
     seeds = np.atleast_1d(seeds)
     sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides)
     task = ShipLanding(scenario, seeds, sim.params)
-    res = sim.run(task, progress=progress)
+    res = sim.run(task, progress=progress, lean=lean)
     return res, task
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from mjlander.config import ConfigError, Scenario, override
-from mjlander.executor import LocalExecutor, chunk_payloads, run_chunk
+from mjlander.executor import LocalExecutor, auto_chunk, chunk_payloads, run_chunk
 from mjlander.variation import VECTOR_KEYS
 
 
@@ -97,13 +97,15 @@ MC_FIELDS = (("position_error", "touchdown position error, m"),
              ("time_to_land", "time to land, s"))
 
 
-def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None, chunk: int = 32,
+def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None,
+                chunk: int | None = None,
                 progress: bool = True) -> dict:
     """n landings with seeds seed .. seed + n - 1; writes runs.csv, summary.json, histograms."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     executor = executor or LocalExecutor()
     seeds = np.arange(seed, seed + n)
+    chunk = chunk or auto_chunk(n, executor.workers)
     payloads = chunk_payloads(sc, seeds, None, chunk)
     records, interrupted = _collect(executor, payloads, n, out, f"montecarlo {sc.name}",
                                     progress)
@@ -164,7 +166,7 @@ def grid_cells(grids: list[tuple[str, np.ndarray]]) -> np.ndarray:
 
 
 def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: int, out: Path,
-          *, executor=None, chunk: int = 32, progress: bool = True) -> dict:
+          *, executor=None, chunk: int | None = None, progress: bool = True) -> dict:
     """Every cell of a 1D or 2D grid, `seeds` runs each; runs.csv, heatmaps, best cell."""
     if not 1 <= len(grids) <= 2:
         raise ConfigError("--grid: give one or two keys")
@@ -178,6 +180,7 @@ def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: i
     run_seeds = np.tile(np.arange(seed, seed + seeds), len(cells))
     cell_of = np.repeat(np.arange(len(cells)), seeds)
     keys = [k for k, _ in grids]
+    chunk = chunk or auto_chunk(len(run_seeds), executor.workers)
     if all(k in VECTOR_KEYS for k in keys):
         ov = {k: cells[cell_of, j] for j, k in enumerate(keys)}
         payloads = chunk_payloads(sc, run_seeds, ov, chunk)

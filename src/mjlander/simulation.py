@@ -95,18 +95,29 @@ class Recording:
     qpos: np.ndarray         # full MuJoCo qpos, for replay, (n, nsim, nq)
     qvel: np.ndarray         # full MuJoCo qvel, (n, nsim, nv)
     extra: dict = dataclasses.field(default_factory=dict)
+    lean: bool = False       # only t, pos and pos_ref (and the task's lean extras) recorded
+
+    # what a lean recording keeps: enough for the tracking and final-10 % errors of a sweep or
+    # Monte Carlo run (the touchdown figures come from the task's monitor, not the recording)
+    LEAN = ("t", "pos", "pos_ref")
 
     @classmethod
-    def allocate(cls, n: int, nsim: int, nq: int, nv: int) -> Recording:
-        z = np.zeros
-        return cls(t=z(n), pos=z((n, nsim, 3)), quat=z((n, nsim, 4)), vel=z((n, nsim, 3)),
-                   angvel=z((n, nsim, 3)), pos_meas=z((n, nsim, 3)), euler_meas=z((n, nsim, 3)),
-                   pos_ref=z((n, nsim, 3)), psi_ref=z((n, nsim)), u=z((n, nsim, 4)),
-                   motor=z((n, nsim, 4)), rudder=z((n, nsim)), wind=z((n, nsim, 3)),
-                   wind_force=z((n, nsim, 3)), qpos=z((n, nsim, nq)), qvel=z((n, nsim, nv)))
+    def allocate(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> Recording:
+        """Zeroed records for n control steps; lean: the other fields get no rows."""
+        def z(shape):
+            return np.zeros((0,) + shape[1:] if lean else shape)
+
+        zk = np.zeros   # the LEAN fields
+        return cls(t=zk((n,)), pos=zk((n, nsim, 3)), quat=z((n, nsim, 4)),
+                   vel=z((n, nsim, 3)), angvel=z((n, nsim, 3)), pos_meas=z((n, nsim, 3)),
+                   euler_meas=z((n, nsim, 3)), pos_ref=zk((n, nsim, 3)), psi_ref=z((n, nsim)),
+                   u=z((n, nsim, 4)), motor=z((n, nsim, 4)), rudder=z((n, nsim)),
+                   wind=z((n, nsim, 3)), wind_force=z((n, nsim, 3)), qpos=z((n, nsim, nq)),
+                   qvel=z((n, nsim, nv)), lean=lean)
 
     def arrays(self) -> dict[str, np.ndarray]:
-        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "extra"}
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+               if f.name not in ("extra", "lean")}
         out.update(self.extra)
         return out
 
@@ -228,14 +239,18 @@ class BatchSim:
         self.active &= ~mask
 
     def run(self, task: Task, duration: float | None = None, *,
-            progress=None) -> BatchResult:
-        """Run until every simulation has ended or the duration has passed."""
+            progress=None, lean: bool = False) -> BatchResult:
+        """Run until every simulation has ended or the duration has passed.
+
+        lean: record only what the batch summaries need (Recording.LEAN): about a fifth of the
+        memory of a full recording (600 s of 1024 landings: ~3 GB instead of ~30 GB).
+        """
         import time as _time
 
         duration = self.scenario.simulation.duration if duration is None else duration
         nsteps = int(round(duration / self.dt))
         rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq,
-                                 self.plant.model.nv)
+                                 self.plant.model.nv, lean=lean)
         self.recording = rec
         if hasattr(task, "allocate"):
             task.allocate(self, nsteps + 1)
@@ -288,11 +303,14 @@ class BatchSim:
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
             every = k == 0 or act.all()
-            for arr, value in ((rec.qpos, qpos), (rec.qvel, qvel), (rec.pos_meas, pos_f),
-                               (rec.euler_meas, euler_f), (rec.pos_ref, sp.pos),
-                               (rec.u, cmd.u), (rec.motor, alloc.motor), (rec.wind, air),
-                               (rec.wind_force, fw), (rec.psi_ref, sp.psi),
-                               (rec.rudder, alloc.rudder[:, 0])):
+            if lean:
+                pairs = ((rec.pos, pos), (rec.pos_ref, sp.pos))
+            else:
+                pairs = ((rec.qpos, qpos), (rec.qvel, qvel), (rec.pos_meas, pos_f),
+                         (rec.euler_meas, euler_f), (rec.pos_ref, sp.pos), (rec.u, cmd.u),
+                         (rec.motor, alloc.motor), (rec.wind, air), (rec.wind_force, fw),
+                         (rec.psi_ref, sp.psi), (rec.rudder, alloc.rudder[:, 0]))
+            for arr, value in pairs:
                 if every:
                     arr[k] = value
                 else:
@@ -317,11 +335,11 @@ class BatchSim:
                 progress(k + 1, nsteps)
             if not self.active.any():
                 break
-        # the vehicle's pose and velocity, from the recorded MuJoCo state
-        rec.pos[:] = rec.qpos[:, :, qp]
-        rec.quat[:] = rec.qpos[:, :, self._quat]
-        rec.vel[:] = rec.qvel[:, :, qv]
-        rec.angvel[:] = rec.qvel[:, :, self._angvel]
+        if not lean:  # the vehicle's pose and velocity, from the recorded MuJoCo state
+            rec.pos[:] = rec.qpos[:, :, qp]
+            rec.quat[:] = rec.qpos[:, :, self._quat]
+            rec.vel[:] = rec.qvel[:, :, qv]
+            rec.angvel[:] = rec.qvel[:, :, self._angvel]
         if hasattr(task, "finalize"):
             task.finalize(self)
         still = self.active.copy()
@@ -350,8 +368,8 @@ class PathTask:
 
 def run_flight(scenario: Scenario, seeds, *, nthread: int | None = None,
                progress=None, overrides: dict | None = None,
-               gains: dict | None = None) -> BatchResult:
+               gains: dict | None = None, lean: bool = False) -> BatchResult:
     """Fly the scenario's reference path with nsim = len(seeds) simulations."""
     seeds = np.atleast_1d(seeds)
     sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides, gains=gains)
-    return sim.run(PathTask(scenario, len(seeds)), progress=progress)
+    return sim.run(PathTask(scenario, len(seeds)), progress=progress, lean=lean)
