@@ -50,12 +50,12 @@ def main() -> None:
         res, _ = landing.run_landing(short, seeds)
         loop = n * args.seconds / res.wall_time
         plant = model.load(sc.vehicle, with_deck=True, timestep=sc.simulation.timestep)
+        nctrl = int(round(args.seconds / sc.simulation.control_period))
         raw = {}
         for cull in ("full", "off"):
             b = mjbatch.Batch(plant.model, n, min(n, cores))
             b.reset(keyframe=np.zeros(n, np.int32))
             b.expand("opt.disableflags")[:] |= landing.CULL_FLAGS[cull]
-            nctrl = int(round(args.seconds / sc.simulation.control_period))
             t0 = time.perf_counter()
             for _ in range(nctrl):
                 b.step(nstep=sc.simulation.substeps)

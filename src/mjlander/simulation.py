@@ -103,17 +103,14 @@ class Recording:
 
     @classmethod
     def allocate(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> Recording:
-        """Zeroed records for n control steps; lean: the other fields get no rows."""
-        def z(shape):
-            return np.zeros((0,) + shape[1:] if lean else shape)
-
-        zk = np.zeros   # the LEAN fields
-        return cls(t=zk((n,)), pos=zk((n, nsim, 3)), quat=z((n, nsim, 4)),
-                   vel=z((n, nsim, 3)), angvel=z((n, nsim, 3)), pos_meas=z((n, nsim, 3)),
-                   euler_meas=z((n, nsim, 3)), pos_ref=zk((n, nsim, 3)), psi_ref=z((n, nsim)),
-                   u=z((n, nsim, 4)), motor=z((n, nsim, 4)), rudder=z((n, nsim)),
-                   wind=z((n, nsim, 3)), wind_force=z((n, nsim, 3)), qpos=z((n, nsim, nq)),
-                   qvel=z((n, nsim, nv)), lean=lean)
+        """Zeroed records for n control steps; lean: the fields not in LEAN get no rows."""
+        shapes = dict(t=(n,), pos=(n, nsim, 3), quat=(n, nsim, 4), vel=(n, nsim, 3),
+                      angvel=(n, nsim, 3), pos_meas=(n, nsim, 3), euler_meas=(n, nsim, 3),
+                      pos_ref=(n, nsim, 3), psi_ref=(n, nsim), u=(n, nsim, 4),
+                      motor=(n, nsim, 4), rudder=(n, nsim), wind=(n, nsim, 3),
+                      wind_force=(n, nsim, 3), qpos=(n, nsim, nq), qvel=(n, nsim, nv))
+        return cls(**{k: np.zeros((0,) + s[1:] if lean and k not in cls.LEAN else s)
+                      for k, s in shapes.items()}, lean=lean)
 
     def arrays(self) -> dict[str, np.ndarray]:
         out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
