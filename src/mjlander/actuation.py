@@ -23,7 +23,8 @@ import math
 
 import numpy as np
 
-from mjlander.rotations import clip, rownorm
+from mjlander.jit import clip1, kernel, max1, min1
+from mjlander.rotations import rownorm
 
 from mjlander.config import Vehicle
 from mjlander.model import ROTOR_DIRECTIONS, SPIN
@@ -38,19 +39,6 @@ def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
         [0.0, 0.0, K * L, -K * L],
         [K * Kpsi, K * Kpsi, -K * Kpsi, -K * Kpsi],
     ])
-
-
-def rowwise_matvec(M: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """M @ u[i] for every row i of u, (nsim, k) -> (nsim, m), summed in a fixed order.
-
-    Unlike ``u @ M.T`` (BLAS, whose kernels depend on the batch size), every row's result is
-    bit-identical whatever the number of rows, so a simulation gives the same numbers alone or
-    in a batch.
-    """
-    out = u[:, :1] * M[:, 0]
-    for j in range(1, M.shape[1]):
-        out = out + u[:, j:j + 1] * M[:, j]
-    return out
 
 
 @dataclasses.dataclass
@@ -94,33 +82,17 @@ class Allocator:
         # radial arm of each rudder's tangential force, m
         self.rudder_arm = vehicle.arm_length * rownorm(ROTOR_DIRECTIONS)
         self._arm = float(self.rudder_arm.mean())
+        self._prm = np.array([vehicle.thrust_constant, self.omega_max, self.k_r, self.delta_max,
+                              self.side, self.loss, self._arm])
         assert np.allclose(np.abs(SPIN), 1.0)
 
     def mix(self, u: np.ndarray) -> np.ndarray:
         """Motor speeds (rad/s, (nsim, 4)) for demands u = (u_z, u_theta, u_phi, u_psi), (nsim, 4)."""
-        if self.mixer == "clip":
-            return clip(rowwise_matvec(self.Binv, u), 0.0, self.omega_max)
-        return self._desaturate(u)
-
-    def _desaturate(self, u: np.ndarray) -> np.ndarray:
-        wmax = self.omega_max
-        Bi = self.Binv
-        c = u[:, :1] * Bi[0, 0]                     # the collective (equal for every motor)
-        rp = rowwise_matvec(Bi[:, 1:3], u[:, 1:3])   # roll/pitch part
-        yaw = u[:, 3:4] * Bi[:, 3]                  # yaw part
-        # 1. roll/pitch alone wider than the motor range: scale them down together (a positive
-        # scale keeps which motor is highest and lowest, so the extremes scale exactly)
-        rp_max, rp_min = rp.max(axis=1, keepdims=True), rp.min(axis=1, keepdims=True)
-        scale = np.minimum(1.0, wmax / np.maximum(rp_max - rp_min, 1e-12))
-        rp = rp * scale
-        # 2. shift the collective so that collective + roll/pitch fits [0, wmax]
-        c = clip(c, -(rp_min * scale), wmax - rp_max * scale)
-        base = c + rp
-        # 3. add as much of the yaw as the headroom allows
-        with np.errstate(divide="ignore", invalid="ignore"):
-            room = np.where(yaw > 0, (wmax - base) / yaw, np.where(yaw < 0, -base / yaw, np.inf))
-        alpha = clip(room.min(axis=1, keepdims=True), 0.0, 1.0)
-        return clip(base + alpha * yaw, 0.0, wmax)
+        u = np.ascontiguousarray(u, dtype=float)
+        out = np.empty_like(u)
+        for i in range(len(u)):
+            _mix(u[i], self.Binv, self.omega_max, self.mixer == "desaturate", out[i])
+        return out
 
     def allocate(self, u: np.ndarray) -> Allocation:
         """Split demands between rotors and rudders.
@@ -131,32 +103,78 @@ class Allocator:
         Returns:
           The actuator commands.
         """
-        K = self.vehicle.thrust_constant
-        side, arm = self.side, self._arm
-        u_psi = u[:, 3]
-        tau = self.k_r * u_psi
+        u = np.ascontiguousarray(u, dtype=float)
+        n = len(u)
+        motor, rudder, gear, gain = np.empty((n, 4)), np.empty((n, 4)), np.empty(n), np.empty((n, 4))
+        _allocate(u, self.Binv, self._prm, self.mixer == "desaturate", motor, rudder, gear, gain)
+        return Allocation(motor=motor, rudder=rudder, thrust_gear=gear, rudder_gain=gain)
+
+
+@kernel
+def _mix(u, Bi, wmax, desaturate, out):
+    """Motor speeds for one demand u (4,) into out (4,): the per-motor clip of B^-1 u, or the
+    desaturating mixer (see module docstring)."""
+    if not desaturate:
+        for k in range(4):
+            out[k] = clip1(u[0] * Bi[k, 0] + u[1] * Bi[k, 1] + u[2] * Bi[k, 2]
+                           + u[3] * Bi[k, 3], 0.0, wmax)
+        return
+    c = u[0] * Bi[0, 0]                            # the collective (equal for every motor)
+    rp = np.empty(4)
+    rp_max, rp_min = -np.inf, np.inf
+    for k in range(4):                             # roll/pitch part
+        rp[k] = u[1] * Bi[k, 1] + u[2] * Bi[k, 2]
+        rp_max, rp_min = max1(rp_max, rp[k]), min1(rp_min, rp[k])
+    # 1. roll/pitch alone wider than the motor range: scale them down together (a positive
+    # scale keeps which motor is highest and lowest, so the extremes scale exactly)
+    scale = min1(1.0, wmax / max1(rp_max - rp_min, 1e-12))
+    # 2. shift the collective so that collective + roll/pitch fits [0, wmax]
+    c = clip1(c, -(rp_min * scale), wmax - rp_max * scale)
+    # 3. add as much of the yaw as the headroom allows
+    alpha = np.inf
+    for k in range(4):
+        base = c + rp[k] * scale
+        yaw = u[3] * Bi[k, 3]
+        if yaw > 0:
+            room = (wmax - base) / yaw
+        elif yaw < 0:
+            room = -base / yaw
+        else:
+            room = np.inf
+        alpha = min1(alpha, room)
+    alpha = clip1(alpha, 0.0, 1.0)
+    for k in range(4):
+        out[k] = clip1(c + rp[k] * scale + alpha * (u[3] * Bi[k, 3]), 0.0, wmax)
+
+
+@kernel
+def _allocate(u, Bi, prm, desaturate, motor, rudder, gear, gain):
+    """Allocator.allocate for every row of u; prm: (K, omega_max, k_r, delta_max, side ratio,
+    thrust loss, rudder arm)."""
+    K, wmax, k_r, delta_max, side, loss, arm = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], \
+        prm[6]
+    demand = np.empty(4)
+    for i in range(u.shape[0]):
+        u_psi = u[i, 3]
+        tau = k_r * u_psi
         if side * arm > 0:
             # yaw torque at full deflection (N m) is side * arm * uz > 0
-            frac = clip((self.k_r - 1.0) * u_psi / (side * arm * np.maximum(u[:, 0], 1e-9)),
-                        -1.0, 1.0)
+            frac = clip1((k_r - 1.0) * u_psi / (side * arm * max1(u[i, 0], 1e-9)), -1.0, 1.0)
         else:
-            frac = np.zeros_like(u_psi)
-        keep = 1.0 - self.loss * frac * frac                  # net / gross thrust
-        gross = u[:, 0] / keep
+            frac = 0.0
+        keep = 1.0 - loss * frac * frac                  # net / gross thrust
+        gross = u[i, 0] / keep
         tau_rudder = frac * side * arm * gross
-        demand = np.empty_like(u)
-        demand[:, 0] = gross
-        demand[:, 1] = u[:, 1] / keep
-        demand[:, 2] = u[:, 2] / keep
-        demand[:, 3] = tau - tau_rudder
-        motor = self.mix(demand)
+        demand[0], demand[1], demand[2] = gross, u[i, 1] / keep, u[i, 2] / keep
+        demand[3] = tau - tau_rudder
+        _mix(demand, Bi, wmax, desaturate, motor[i])
         # the mixer may have moved the collective (desaturation): re-aim the rudders at the
         # planned torque with the thrust the rotors really give
-        actual = K * motor.sum(axis=1)
-        pos = actual > 0
-        refit = np.where(pos, tau_rudder / np.where(pos, side * arm * actual, 1.0), 0.0)
-        frac = clip(np.where(np.isnan(refit), 0.0, refit), -1.0, 1.0)
-        keep = 1.0 - self.loss * frac * frac
-        delta = np.repeat((frac * self.delta_max)[:, None], 4, axis=1)
-        gain = (side * K / self.delta_max) * motor if self.delta_max > 0 else 0 * motor
-        return Allocation(motor=motor, rudder=delta, thrust_gear=K * keep, rudder_gain=gain)
+        actual = K * (motor[i, 0] + motor[i, 1] + motor[i, 2] + motor[i, 3])
+        refit = tau_rudder / (side * arm * actual) if actual > 0 else 0.0
+        frac = clip1(0.0 if refit != refit else refit, -1.0, 1.0)
+        keep = 1.0 - loss * frac * frac
+        gear[i] = K * keep
+        for k in range(4):
+            rudder[i, k] = frac * delta_max
+            gain[i, k] = (side * K / delta_max) * motor[i, k] if delta_max > 0 else 0.0

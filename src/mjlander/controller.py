@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from mjlander.config import Controller, Vehicle
-from mjlander.rotations import clip, wrap
+from mjlander.jit import clip1, kernel, max1, wrap1
 
 # loop order of the gain arrays
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
@@ -73,33 +73,55 @@ class DisturbanceObserver:
     def __init__(self, omega: float, mass: float, nsim: int, dt: float, d_max: float = GRAVITY):
         self.l1, self.l2, self.l3 = 3.0 * omega, 3.0 * omega ** 2, omega ** 3
         self.mass, self.dt, self.d_max = mass, dt, d_max
-        self.p = None
-        self.v = np.zeros((nsim, 3))
-        self.d = np.zeros((nsim, 3))
-        self.a = np.zeros((nsim, 3))     # thrust acceleration held over the last period
+        # per simulation: position p m, velocity v m/s, estimate d m/s^2 and the thrust
+        # acceleration a m/s^2 held over the last period, (nsim, 4, 3)
+        self.state = np.zeros((nsim, 4, 3))
+        self.started = False
+
+    p = property(lambda self: self.state[:, 0])
+    v = property(lambda self: self.state[:, 1])
+    d = property(lambda self: self.state[:, 2])
+    a = property(lambda self: self.state[:, 3])
 
     def update(self, pos: np.ndarray) -> np.ndarray:
         """Advance by one control period with the measured position pos (m, (nsim, 3)); returns
         the disturbance estimate, m/s^2, (nsim, 3)."""
-        if self.p is None:
-            self.p = np.array(pos, dtype=float)
-            return self.d
-        dt = self.dt
-        e = pos - self.p
-        self.p += dt * (self.v + self.l1 * e)
-        self.v += dt * (self.a + self.d + self.l2 * e)
-        self.d = clip(self.d + (dt * self.l3) * e, -self.d_max, self.d_max)
-        return self.d
+        for i in range(len(pos)):
+            _observer_update(self.state, i, pos, self.started, self.dt, self.l1, self.l2,
+                             self.l3, self.d_max)
+        self.started = True
+        return self.d.copy()
 
     def thrust(self, u_z: np.ndarray, euler: np.ndarray) -> None:
         """Set the thrust acceleration for the coming period from u_z (N, (nsim,)) and the
         measured (theta, phi, psi) (rad, (nsim, 3)), eqs. (11)-(13)."""
-        theta, phi, psi = euler[:, 0], euler[:, 1], euler[:, 2]
-        cphi, sphi, st, sp, cp = np.cos(phi), np.sin(phi), np.sin(theta), np.sin(psi), np.cos(psi)
-        f = u_z / self.mass
-        self.a[:, 0] = f * (cphi * st * cp + sphi * sp)
-        self.a[:, 1] = f * (cphi * st * sp - sphi * cp)
-        self.a[:, 2] = f * (cphi * np.cos(theta)) - GRAVITY
+        for i in range(len(u_z)):
+            _observer_thrust(self.state, i, u_z[i], euler[i, 0], euler[i, 1], euler[i, 2],
+                             self.mass)
+
+
+@kernel
+def _observer_update(obs, i, pos, started, dt, l1, l2, l3, d_max):
+    """DisturbanceObserver.update for simulation i (the first call only takes the position)."""
+    for j in range(3):
+        if started:
+            ej = pos[i, j] - obs[i, 0, j]
+            obs[i, 0, j] = obs[i, 0, j] + dt * (obs[i, 1, j] + l1 * ej)
+            obs[i, 1, j] = obs[i, 1, j] + dt * (obs[i, 3, j] + obs[i, 2, j] + l2 * ej)
+            obs[i, 2, j] = clip1(obs[i, 2, j] + (dt * l3) * ej, -d_max, d_max)
+        else:
+            obs[i, 0, j] = pos[i, j]
+
+
+@kernel
+def _observer_thrust(obs, i, u_z, theta, phi, psi, mass):
+    """DisturbanceObserver.thrust for simulation i."""
+    cphi, sphi, st, sp, cp = (math.cos(phi), math.sin(phi), math.sin(theta), math.sin(psi),
+                              math.cos(psi))
+    f = u_z / mass
+    obs[i, 3, 0] = f * (cphi * st * cp + sphi * sp)
+    obs[i, 3, 1] = f * (cphi * st * sp - sphi * cp)
+    obs[i, 3, 2] = f * (cphi * math.cos(theta)) - GRAVITY
 
 
 class CascadePID:
@@ -142,59 +164,38 @@ class CascadePID:
             self.kd = np.asarray(gains.get("kd", self.kd))
         self.limits = Limits.of(vehicle, cfg.max_tilt_deg)
         lim = self.limits
-        self._att_max = np.array([lim.u_rp_max, lim.u_rp_max, lim.u_psi_max])
         self.mass = vehicle.mass
         self.integral = np.zeros((nsim, 6))
         self.prev = np.zeros((nsim, 6))
         self.prev_y = np.zeros((nsim, 6))
         self.dfilt = np.zeros((nsim, 6))
+        self.prev_att_d = np.zeros((nsim, 3))
         self.started = False
         self.dom = cfg.derivative_on_measurement
-        self.ref_filter = None
-        if cfg.filter_reference:
-            from mjlander.sensors import LowPass
-
-            wc = 13.0 if translation_cutoff is None else translation_cutoff
-            self.ref_filter = LowPass(wc, dt)
-            self.vel_filter = LowPass(wc, dt)
-        self.a_d = 1.0 - np.exp(-cfg.derivative_filter * dt) if cfg.derivative_filter > 0 else None
-        self.observer = None
-        if cfg.disturbance_observer > 0:
-            self.observer = DisturbanceObserver(cfg.disturbance_observer, vehicle.mass, nsim, dt)
+        # filter_reference: the reference position and velocity through LowPass(omega_c)
+        wc = 13.0 if translation_cutoff is None else translation_cutoff
+        self._a_ref = np.ascontiguousarray(np.broadcast_to(
+            (1.0 - np.exp(-np.asarray(wc, dtype=float) * dt)).reshape(-1), (nsim,)))
+        self._ref_y, self._vel_y = np.zeros((nsim, 3)), np.zeros((nsim, 3))
+        a_d = 1.0 - math.exp(-cfg.derivative_filter * dt) if cfg.derivative_filter > 0 else 0.0
+        omega = cfg.disturbance_observer
+        self.observer = DisturbanceObserver(omega, vehicle.mass, nsim, dt) if omega > 0 else None
+        if self.observer is not None:
             # the observer is the x, y integral action: their integrators, which wind up over
             # a long approach (errors of metres for minutes), are switched off
             self.ki = np.array(self.ki, dtype=float)
             self.ki[..., 1:3] = 0.0
-
-    def _pid(self, e: np.ndarray, y: np.ndarray, cols: slice,
-             vref: np.ndarray | None = None) -> np.ndarray:
-        i = self.integral[:, cols]
-        i += e * self.dt
-        if not self.started:
-            d = np.zeros_like(e)
-        elif self.dom:
-            d = y - self.prev_y[:, cols]
-            if cols.stop == 6:
-                d[:, -1] = wrap(d[:, -1])
-            d /= -self.dt
-            if vref is not None:
-                d += vref
-        else:
-            d = e - self.prev[:, cols]
-            if cols.stop == 6:  # psi: the difference of wrapped errors, wrapped
-                d[:, -1] = wrap(d[:, -1])
-            d /= self.dt
-        self.prev[:, cols] = e
-        self.prev_y[:, cols] = y
-        if self.a_d is not None:
-            f = self.dfilt[:, cols]
-            f += self.a_d * (d - f) if self.started else d - f
-            d = f.copy()
-        return self.kp[..., cols] * e + self.ki[..., cols] * i + self.kd[..., cols] * d
-
-    def _unwind(self, col: int, e: np.ndarray, saturated: np.ndarray) -> None:
-        """Undo this step's integration where the loop's output is saturated by its error."""
-        self.integral[:, col] -= np.where(saturated, e * self.dt, 0.0)
+        ob = self.observer or DisturbanceObserver(0.0, vehicle.mass, nsim, dt)
+        self._obs = ob.state
+        self._kp, self._ki, self._kd = (np.ascontiguousarray(np.broadcast_to(k, (nsim, 6)),
+                                                             dtype=float)
+                                        for k in (self.kp, self.ki, self.kd))
+        self._opts = np.array([cfg.feedforward, cfg.gravity_feedforward, self.dom,
+                               cfg.derivative_filter > 0, cfg.anti_windup, cfg.filter_reference,
+                               self.observer is not None])
+        self._prm = np.array([dt, vehicle.mass, a_d, lim.max_tilt, lim.uz_max, lim.u_rp_max,
+                              lim.u_psi_max, ob.l1, ob.l2, ob.l3, ob.d_max])
+        self._zero3 = np.zeros((nsim, 3))
 
     def __call__(self, pos: np.ndarray, euler: np.ndarray, pos_d: np.ndarray,
                  psi_d: np.ndarray, acc_d: np.ndarray | None = None,
@@ -210,69 +211,145 @@ class CascadePID:
           vel_d: desired velocity, m/s, (nsim, 3), for cfg.feedforward with
             derivative_on_measurement.
         """
-        cfg = self.cfg
-        lim = self.limits
-        if self.ref_filter is not None:
-            pos_d = self.ref_filter(pos_d)
-            if vel_d is not None:
-                vel_d = self.vel_filter(vel_d)
-        theta, phi, psi = euler[:, 0], euler[:, 1], euler[:, 2]
-        # position loops, eqs. (24), (26), (27): columns z, x, y
-        y_pos = pos[:, ZXY]
-        e_pos = pos_d[:, ZXY] - y_pos
-        vref = vel_d[:, ZXY] if (cfg.feedforward and vel_d is not None) else None
-        out = self._pid(e_pos, y_pos, slice(0, 3), vref)
-        u_zb, u_x, u_y = out[:, 0], out[:, 1], out[:, 2]
-        if cfg.gravity_feedforward:
-            u_zb = u_zb + self.mass * GRAVITY
-        if cfg.feedforward and acc_d is not None:
-            u_zb = u_zb + self.mass * acc_d[:, 2]
-            u_x = u_x + acc_d[:, 0] / GRAVITY
-            u_y = u_y + acc_d[:, 1] / GRAVITY
-        if self.observer is not None:
-            dist = self.observer.update(pos)
-            u_zb = u_zb - self.mass * dist[:, 2]
-            u_x = u_x - dist[:, 0] / GRAVITY
-            u_y = u_y - dist[:, 1] / GRAVITY
-        # tilt compensation, eq. (25)
-        u_z_raw = u_zb / np.maximum(np.cos(theta) * np.cos(phi), 0.1)
-        u_z = clip(u_z_raw, 0.0, lim.uz_max)
-        # desired angles, eqs. (28)-(29), saturated at +-pi/4 (Table 2)
-        c, s = np.cos(psi), np.sin(psi)
-        theta_raw, phi_raw = u_x * c + u_y * s, u_x * s - u_y * c
-        theta_d = clip(theta_raw, -lim.max_tilt, lim.max_tilt)
-        phi_d = clip(phi_raw, -lim.max_tilt, lim.max_tilt)
-        # attitude loops, eqs. (30)-(34)
-        e_att = np.empty_like(euler)
-        e_att[:, 0] = theta_d - theta
-        e_att[:, 1] = phi_d - phi
-        e_att[:, 2] = wrap(psi_d - psi)
-        aref = None
-        if cfg.feedforward and self.dom:
-            # the desired attitude's rate into the derivative term (finite difference)
-            ad = np.stack([theta_d, phi_d, psi_d], axis=1)
-            if self.started:
-                aref = ad - self.prev_att_d
-                aref[:, 2] = wrap(aref[:, 2])
-                aref /= self.dt
-            self.prev_att_d = ad
-        att = self._pid(e_att, euler, slice(3, 6), aref)
+        n = len(pos)
+        has_acc, has_vel = acc_d is not None, vel_d is not None
+        z3 = self._zero3
+        u, angle_d, error = np.empty((n, 4)), np.empty((n, 2)), np.empty((n, 6))
+        c = np.ascontiguousarray
+        _cascade(c(pos, float), c(euler, float), c(pos_d, float),
+                 c(np.broadcast_to(psi_d, (n,)), float), c(acc_d, float) if has_acc else z3,
+                 c(vel_d, float) if has_vel else z3, has_acc, has_vel,
+                 self._kp, self._ki, self._kd, self.integral, self.prev, self.prev_y, self.dfilt,
+                 self.prev_att_d, self._ref_y, self._vel_y, self._a_ref, self._obs, self._opts,
+                 self._prm, self.started, u, angle_d, error)
         self.started = True
-        u = np.empty((len(u_z), 4))
-        u[:, 0] = u_z
-        u[:, 1:] = clip(att, -self._att_max, self._att_max)
-        if cfg.anti_windup:
-            e = e_pos[:, 0]
-            self._unwind(0, e, ((u_z_raw >= lim.uz_max) & (e > 0)) | ((u_z_raw <= 0) & (e < 0)))
-            tilted = (np.abs(theta_raw) > lim.max_tilt) | (np.abs(phi_raw) > lim.max_tilt)
-            self._unwind(1, e_pos[:, 1], tilted)
-            self._unwind(2, e_pos[:, 2], tilted)
-            for col, raw, m in ((3, att[:, 0], lim.u_rp_max), (4, att[:, 1], lim.u_rp_max),
-                                (5, att[:, 2], lim.u_psi_max)):
-                ec = e_att[:, col - 3]
-                self._unwind(col, ec, (np.abs(raw) > m) & (raw * ec > 0))
-        if self.observer is not None:
-            self.observer.thrust(u_z, euler)
-        angle_d = np.empty((len(u_z), 2))
-        angle_d[:, 0], angle_d[:, 1] = theta_d, phi_d
-        return Command(u=u, angle_d=angle_d, error=np.concatenate([e_pos, e_att], axis=1))
+        return Command(u=u, angle_d=angle_d, error=error)
+
+
+@kernel
+def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, kp, ki, kd, integral,
+             prev, prev_y, dfilt, prev_att_d, ref_y, vel_y, a_ref, obs, opts, prm, started,
+             u_out, angle_out, err_out):
+    """CascadePID.__call__ for every simulation; state arrays are updated in place.
+
+    opts: (feedforward, gravity_feedforward, derivative_on_measurement, derivative filter on,
+    anti_windup, filter_reference, observer on); prm: (dt s, mass kg, a_d, max_tilt rad,
+    uz_max N, u_rp_max N m, u_psi_max N m, l1, l2, l3, d_max m/s^2); obs: the observer's
+    (p, v, d, a) per simulation, (nsim, 4, 3).
+    """
+    ff, gff, dom, dfil, aw, fref, observe = (opts[0], opts[1], opts[2], opts[3], opts[4],
+                                             opts[5], opts[6])
+    dt, mass, a_d, max_tilt = prm[0], prm[1], prm[2], prm[3]
+    uz_max, u_rp_max, u_psi_max = prm[4], prm[5], prm[6]
+    l1, l2, l3, d_max = prm[7], prm[8], prm[9], prm[10]
+    e = np.empty(6)
+    yv = np.empty(6)
+    vref = np.zeros(6)
+    out = np.empty(6)
+    pd = np.empty(3)
+    vd = np.empty(3)
+    for i in range(pos.shape[0]):
+        for j in range(3):
+            pd[j], vd[j] = pos_d[i, j], vel_d[i, j]
+        if fref:
+            for j in range(3):
+                if started:
+                    ref_y[i, j] = ref_y[i, j] + a_ref[i] * (pd[j] - ref_y[i, j])
+                    vel_y[i, j] = vel_y[i, j] + a_ref[i] * (vd[j] - vel_y[i, j])
+                else:
+                    ref_y[i, j], vel_y[i, j] = pd[j], vd[j]
+                pd[j], vd[j] = ref_y[i, j], vel_y[i, j]
+        theta, phi, psi = euler[i, 0], euler[i, 1], euler[i, 2]
+        # position loops, eqs. (24), (26), (27): columns z, x, y of world axes 2, 0, 1
+        for c in range(3):
+            ax = (2, 0, 1)[c]
+            yv[c] = pos[i, ax]
+            e[c] = pd[ax] - yv[c]
+            vref[c] = vd[ax] if (ff and has_vel) else 0.0
+        _pid(i, 0, e, yv, vref, ff and has_vel, kp, ki, kd, integral, prev, prev_y, dfilt,
+             started, dom, dfil, a_d, dt, out)
+        u_zb, u_x, u_y = out[0], out[1], out[2]
+        if gff:
+            u_zb = u_zb + mass * GRAVITY
+        if ff and has_acc:
+            u_zb = u_zb + mass * acc_d[i, 2]
+            u_x = u_x + acc_d[i, 0] / GRAVITY
+            u_y = u_y + acc_d[i, 1] / GRAVITY
+        if observe:
+            _observer_update(obs, i, pos, started, dt, l1, l2, l3, d_max)
+            u_zb = u_zb - mass * obs[i, 2, 2]
+            u_x = u_x - obs[i, 2, 0] / GRAVITY
+            u_y = u_y - obs[i, 2, 1] / GRAVITY
+        # tilt compensation, eq. (25)
+        u_z_raw = u_zb / max1(math.cos(theta) * math.cos(phi), 0.1)
+        u_z = clip1(u_z_raw, 0.0, uz_max)
+        # desired angles, eqs. (28)-(29), saturated at +-pi/4 (Table 2)
+        cs, sn = math.cos(psi), math.sin(psi)
+        theta_raw, phi_raw = u_x * cs + u_y * sn, u_x * sn - u_y * cs
+        theta_d = clip1(theta_raw, -max_tilt, max_tilt)
+        phi_d = clip1(phi_raw, -max_tilt, max_tilt)
+        # attitude loops, eqs. (30)-(34)
+        e[3], e[4], e[5] = theta_d - theta, phi_d - phi, wrap1(psi_d[i] - psi)
+        yv[3], yv[4], yv[5] = theta, phi, psi
+        has_aref = ff and dom and started
+        if ff and dom:
+            # the desired attitude's rate into the derivative term (finite difference)
+            if started:
+                vref[3] = (theta_d - prev_att_d[i, 0]) / dt
+                vref[4] = (phi_d - prev_att_d[i, 1]) / dt
+                vref[5] = wrap1(psi_d[i] - prev_att_d[i, 2]) / dt
+            prev_att_d[i, 0], prev_att_d[i, 1], prev_att_d[i, 2] = theta_d, phi_d, psi_d[i]
+        _pid(i, 3, e, yv, vref, has_aref, kp, ki, kd, integral, prev, prev_y, dfilt,
+             started, dom, dfil, a_d, dt, out)
+        u_out[i, 0] = u_z
+        u_out[i, 1] = clip1(out[3], -u_rp_max, u_rp_max)
+        u_out[i, 2] = clip1(out[4], -u_rp_max, u_rp_max)
+        u_out[i, 3] = clip1(out[5], -u_psi_max, u_psi_max)
+        if aw:
+            # an integrator's step is undone where its loop's output is saturated by its error
+            ez = e[0]
+            if ((u_z_raw >= uz_max) and (ez > 0)) or ((u_z_raw <= 0) and (ez < 0)):
+                integral[i, 0] -= ez * dt
+            if abs(theta_raw) > max_tilt or abs(phi_raw) > max_tilt:
+                integral[i, 1] -= e[1] * dt
+                integral[i, 2] -= e[2] * dt
+            for c in range(3, 6):
+                m = u_psi_max if c == 5 else u_rp_max
+                if abs(out[c]) > m and out[c] * e[c] > 0:
+                    integral[i, c] -= e[c] * dt
+        if observe:
+            _observer_thrust(obs, i, u_z, theta, phi, psi, mass)
+        angle_out[i, 0], angle_out[i, 1] = theta_d, phi_d
+        for c in range(6):
+            err_out[i, c] = e[c]
+
+
+@kernel
+def _pid(i, c0, e, y, vref, has_vref, kp, ki, kd, integral, prev, prev_y, dfilt, started, dom,
+         dfil, a_d, dt, out):
+    """Three PID loops, columns c0..c0+2 of simulation i (derivative on the error or on the
+    measurement, optionally filtered); the last attitude column (psi) differences wrapped."""
+    for c in range(c0, c0 + 3):
+        integral[i, c] += e[c] * dt
+        if not started:
+            d = 0.0
+        elif dom:
+            d = y[c] - prev_y[i, c]
+            if c == 5:
+                d = wrap1(d)
+            d = d / -dt
+            if has_vref:
+                d = d + vref[c]
+        else:
+            d = e[c] - prev[i, c]
+            if c == 5:   # psi: the difference of wrapped errors, wrapped
+                d = wrap1(d)
+            d = d / dt
+        prev[i, c] = e[c]
+        prev_y[i, c] = y[c]
+        if dfil:
+            f = dfilt[i, c]
+            f = f + (a_d * (d - f) if started else d - f)
+            dfilt[i, c] = f
+            d = f
+        out[c] = kp[i, c] * e[c] + ki[i, c] * integral[i, c] + kd[i, c] * d

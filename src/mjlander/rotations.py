@@ -8,7 +8,11 @@ cos phi cos theta).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from mjlander.jit import clip1, kernel
 
 
 def wrap(angle):
@@ -21,32 +25,76 @@ def quat_to_euler(q):
 
     Returned in the paper's order: pitch theta (about y), roll phi (about x), yaw psi (about z).
     """
-    q = np.asarray(q)
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    out = np.empty(q.shape[:-1] + (3,))
-    out[..., 1] = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    out[..., 0] = np.arcsin(clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    out[..., 2] = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return out
+    q = np.asarray(q, dtype=float)
+    flat = np.ascontiguousarray(q.reshape(-1, 4))
+    out = np.empty((len(flat), 3))
+    _quat_to_euler(flat, out)
+    return out.reshape(q.shape[:-1] + (3,))
+
+
+@kernel
+def euler1(w, x, y, z):
+    """(theta, phi, psi), rad, of one quaternion w x y z (scalar kernel of quat_to_euler)."""
+    phi = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    theta = math.asin(clip1(2.0 * (w * y - z * x), -1.0, 1.0))
+    psi = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return theta, phi, psi
+
+
+@kernel
+def _quat_to_euler(q, out):
+    for i in range(q.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = euler1(q[i, 0], q[i, 1], q[i, 2], q[i, 3])
 
 
 def euler_to_quat(theta, phi, psi):
     """Quaternions (w, x, y, z) from z-y-x Euler angles in rad, broadcast to (..., 4)."""
-    cy, sy = np.cos(0.5 * np.asarray(psi)), np.sin(0.5 * np.asarray(psi))
-    cp, sp = np.cos(0.5 * np.asarray(theta)), np.sin(0.5 * np.asarray(theta))
-    cr, sr = np.cos(0.5 * np.asarray(phi)), np.sin(0.5 * np.asarray(phi))
-    return np.stack([cr * cp * cy + sr * sp * sy,
-                     sr * cp * cy - cr * sp * sy,
-                     cr * sp * cy + sr * cp * sy,
-                     cr * cp * sy - sr * sp * cy], axis=-1)
+    th, ph, ps = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (theta, phi, psi)))
+    out = np.empty(th.shape + (4,))
+    _euler_to_quat(th.ravel(), ph.ravel(), ps.ravel(), out.reshape(-1, 4))
+    return out
+
+
+@kernel
+def quat1(theta, phi, psi):
+    """Quaternion (w, x, y, z) of z-y-x Euler angles, rad (scalar kernel of euler_to_quat)."""
+    cy, sy = math.cos(0.5 * psi), math.sin(0.5 * psi)
+    cp, sp = math.cos(0.5 * theta), math.sin(0.5 * theta)
+    cr, sr = math.cos(0.5 * phi), math.sin(0.5 * phi)
+    return (cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
+
+
+@kernel
+def _euler_to_quat(theta, phi, psi, out):
+    for i in range(theta.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3] = quat1(theta[i], phi[i], psi[i])
 
 
 def quat_rotate(q, v):
     """Rotate vectors v (..., 3) from body to world by quaternions q (..., 4)."""
-    q = np.asarray(q)
-    w, u = q[..., :1], q[..., 1:]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
+    q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+    shape = np.broadcast_shapes(q.shape[:-1], v.shape[:-1])
+    q = np.ascontiguousarray(np.broadcast_to(q, shape + (4,))).reshape(-1, 4)
+    v = np.ascontiguousarray(np.broadcast_to(v, shape + (3,))).reshape(-1, 3)
+    out = np.empty(v.shape)
+    _quat_rotate(q, v, out)
+    return out.reshape(shape + (3,))
+
+
+@kernel
+def rotate1(w, x, y, z, vx, vy, vz):
+    """v + w t + u x t with t = 2 u x v, u = (x, y, z): v rotated by one quaternion."""
+    tx, ty, tz = 2.0 * (y * vz - z * vy), 2.0 * (z * vx - x * vz), 2.0 * (x * vy - y * vx)
+    return (vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz),
+            vz + w * tz + (x * ty - y * tx))
+
+
+@kernel
+def _quat_rotate(q, v, out):
+    for i in range(q.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = rotate1(q[i, 0], q[i, 1], q[i, 2], q[i, 3],
+                                                  v[i, 0], v[i, 1], v[i, 2])
 
 
 def tilt(q):

@@ -12,8 +12,52 @@ import math
 import numpy as np
 
 from mjlander.config import Sensors
+from mjlander.jit import kernel, wrap1
 from mjlander.rng import BlockStream
-from mjlander.rotations import quat_to_euler, wrap
+from mjlander.rotations import euler1
+
+
+@kernel
+def lowpass_step(y, x, a, angular, started):
+    """One low-pass step in place on y (nsim, dim) with input x (nsim, dim), gains a (nsim,);
+    angular (dim,) marks the columns whose innovation and output are wrapped. started False:
+    y = x (the first sample)."""
+    for i in range(y.shape[0]):
+        for j in range(y.shape[1]):
+            if not started:
+                y[i, j] = x[i, j]
+                continue
+            d = x[i, j] - y[i, j]
+            if angular[j]:
+                d = wrap1(d)
+            v = y[i, j] + a[i] * d
+            y[i, j] = wrap1(v) if angular[j] else v
+
+
+@kernel
+def _measure(pos, quat, pos_noise, ang_noise, noise, y_pos, y_ang, a_pos, a_ang, started):
+    """Sensing of SensorSuite.measure, in place on the filter states y_pos, y_ang (nsim, 3)."""
+    for i in range(pos.shape[0]):
+        th, ph, ps = euler1(quat[i, 0], quat[i, 1], quat[i, 2], quat[i, 3])
+        e = (th, ph, ps)
+        for j in range(3):
+            p = pos[i, j]
+            ang = e[j]
+            if noise:
+                p = p + pos_noise[i, j]
+                ang = ang + ang_noise[i, j]
+                if j == 2:
+                    ang = wrap1(ang)
+            if not started:
+                y_pos[i, j] = p
+                y_ang[i, j] = ang
+                continue
+            y_pos[i, j] = y_pos[i, j] + a_pos[i] * (p - y_pos[i, j])
+            d = ang - y_ang[i, j]
+            if j == 2:
+                y_ang[i, j] = wrap1(y_ang[i, j] + a_ang[i] * wrap1(d))
+            else:
+                y_ang[i, j] = y_ang[i, j] + a_ang[i] * d
 
 
 class LowPass:
@@ -23,9 +67,11 @@ class LowPass:
     1 - exp(-omega_c t), so the time constant is 1 / omega_c. The first sample initialises y.
 
     Args:
-      cutoff: omega_c, rad/s, scalar or broadcastable to (nsim, dim).
+      cutoff: omega_c, rad/s, scalar, (nsim,) or (nsim, 1): one per simulation.
       dt: sample period, s.
       angular: columns that are angles: their innovation is wrapped to [-pi, pi).
+
+    Signals are (nsim, dim) or (nsim,).
     """
 
     def __init__(self, cutoff, dt: float, *, angular=None):
@@ -40,16 +86,18 @@ class LowPass:
         self.y = None
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        if self.y is None:
-            self.y = np.array(x, dtype=float)
-            return self.y.copy()
-        d = x - self.y
-        if self.angular is not None:
-            d[..., self.angular] = wrap(d[..., self.angular])
-        self.y += self.a * d
-        if self.angular is not None:
-            self.y[..., self.angular] = wrap(self.y[..., self.angular])
-        return self.y.copy()
+        x = np.asarray(x, dtype=float)
+        x2 = x.reshape(len(x), -1) if x.ndim else x.reshape(1, 1)
+        started = self.y is not None
+        if not started:
+            self.y = np.empty_like(x2)
+            self._a = np.ascontiguousarray(np.broadcast_to(self.a.ravel(), (len(x2),))
+                                           if self.a.size == 1 else self.a.reshape(len(x2)))
+            self._ang = np.zeros(x2.shape[1], dtype=bool)
+            if self.angular is not None:
+                self._ang[self.angular] = True
+        lowpass_step(self.y, np.ascontiguousarray(x2), self._a, self._ang, started)
+        return self.y.reshape(x.shape).copy()
 
 
 class HeldNoise:
@@ -97,8 +145,14 @@ class SensorSuite:
                                    cfg.angle_sample_time)
         wt = cfg.translation_cutoff if translation_cutoff is None else translation_cutoff
         wr = cfg.rotation_cutoff if rotation_cutoff is None else rotation_cutoff
-        self.pos_filter = LowPass(wt, dt)
-        self.ang_filter = LowPass(wr, dt, angular=[2])
+        n = len(np.atleast_1d(seeds))
+        # the filters of LowPass (position; angles with psi wrapped), fused into one kernel
+        self._a_pos = np.ascontiguousarray(
+            np.broadcast_to(LowPass(wt, dt).a.reshape(-1), (n,)), dtype=float)
+        self._a_ang = np.ascontiguousarray(
+            np.broadcast_to(LowPass(wr, dt).a.reshape(-1), (n,)), dtype=float)
+        self._y_pos = self._y_ang = None
+        self._zero = np.zeros((n, 3))
 
     def measure(self, t: float, pos: np.ndarray, quat: np.ndarray):
         """Filtered measurements.
@@ -111,9 +165,13 @@ class SensorSuite:
         Returns:
           pos_f: filtered position, m, (nsim, 3); euler_f: filtered (theta, phi, psi), rad, (nsim, 3).
         """
-        euler = quat_to_euler(quat)
-        if self.cfg.noise:
-            pos = pos + self.pos_noise(t)
-            euler = euler + self.ang_noise(t)
-            euler[:, 2] = wrap(euler[:, 2])
-        return self.pos_filter(pos), self.ang_filter(euler)
+        noise = self.cfg.noise
+        pn = self.pos_noise(t) if noise else self._zero
+        an = self.ang_noise(t) if noise else self._zero
+        started = self._y_pos is not None
+        if not started:
+            n = len(pos)
+            self._y_pos, self._y_ang = np.empty((n, 3)), np.empty((n, 3))
+        _measure(pos, quat, pn, an, noise, self._y_pos, self._y_ang, self._a_pos, self._a_ang,
+                 started)
+        return self._y_pos.copy(), self._y_ang.copy()
