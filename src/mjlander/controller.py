@@ -216,8 +216,9 @@ class CascadePID:
         z3 = self._zero3
         u, angle_d, error = np.empty((n, 4)), np.empty((n, 2)), np.empty((n, 6))
         c = np.ascontiguousarray
+        psi_d = psi_d if np.shape(psi_d) == (n,) else np.broadcast_to(psi_d, (n,))
         _cascade(c(pos, float), c(euler, float), c(pos_d, float),
-                 c(np.broadcast_to(psi_d, (n,)), float), c(acc_d, float) if has_acc else z3,
+                 c(psi_d, float), c(acc_d, float) if has_acc else z3,
                  c(vel_d, float) if has_vel else z3, has_acc, has_vel,
                  self._kp, self._ki, self._kd, self.integral, self.prev, self.prev_y, self.dfilt,
                  self.prev_att_d, self._ref_y, self._vel_y, self._a_ref, self._obs, self._opts,

@@ -30,9 +30,10 @@ import mujoco
 import numpy as np
 
 from mjlander.config import Scenario
+from mjlander.jit import clip1, kernel, max1, min1, wrap1
 from mjlander.reference import Setpoint
 from mjlander.rng import BlockStream
-from mjlander.rotations import clip, euler_to_quat, quat_rotate, rownorm, wrap
+from mjlander.rotations import clip, quat1, rotate1, rownorm
 from mjlander.sensors import LowPass
 from mjlander.ship import Ship
 from mjlander.simulation import BatchSim, ExitStatus, Observation
@@ -74,6 +75,7 @@ class Phase(enum.IntEnum):
 
 # plain ints for the hot path (IntEnum attribute lookups are slow)
 APPROACH, ALIGN, HOLD, DESCEND, GO_AROUND, TOUCHDOWN, LANDED, LOCKED = (int(p) for p in Phase)
+PHASE_NAMES = tuple(p.name.lower() for p in Phase)
 
 
 def ship_from_config(sc: Scenario, params: dict) -> Ship:
@@ -87,9 +89,10 @@ def ship_from_config(sc: Scenario, params: dict) -> Ship:
                 changes=[(c[0], c[1], c[2]) for c in s.changes])
 
 
+@kernel
 def hermite(t, T, p0, v0, p1, v1):
-    """Cubic Hermite position, velocity, acceleration at t in [0, T] (arrays broadcast)."""
-    s = clip(t / T, 0.0, 1.0)
+    """Cubic Hermite position, velocity, acceleration at t in [0, T] (scalars)."""
+    s = clip1(t / T, 0.0, 1.0)
     h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, \
         s**3 - s**2
     d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
@@ -100,14 +103,258 @@ def hermite(t, T, p0, v0, p1, v1):
     return p, v, a
 
 
-def entry_duration(drop: float, v_end: float, v_max: float, a_max: float = 1.0) -> float:
-    """Shortest cubic from rest over a drop of drop m, ending at v_end m/s, within v_max, a_max."""
-    s = np.linspace(0.0, 1.0, 201)
-    for T in np.arange(1.0, 120.0, 0.25):
-        _, v, a = hermite(s * T, T, drop, 0.0, 0.0, -v_end)
-        if np.abs(v).max() <= v_max and np.abs(a).max() <= a_max:
-            return float(T)
+@kernel
+def entry_duration(drop, v_end, v_max, a_max=1.0):
+    """Shortest cubic from rest over a drop of drop m, ending at v_end m/s, within v_max, a_max
+    (durations 1, 1.25, ... 119.75 s, each checked at 201 points)."""
+    for k in range(476):
+        T = 1.0 + 0.25 * k
+        ok = True
+        for j in range(201):
+            _, v, a = hermite((1.0 if j == 200 else j * 0.005) * T, T, drop, 0.0, 0.0, -v_end)
+            if not (abs(v) <= v_max and abs(a) <= a_max):
+                ok = False
+                break
+        if ok:
+            return T
     return 120.0
+
+
+@kernel
+def _to(i, new, phase, active, events, nev):
+    """Simulation i into phase new (if active and not there yet), logged in events."""
+    if active[i] and phase[i] != new:
+        phase[i] = new
+        if nev[i] < events.shape[1]:
+            events[i, nev[i]] = new
+            nev[i] += 1
+
+
+@kernel
+def _approach(t, pos, deck_pos, deck_vel, deck_yaw, noise, cfg, started, spot_y, a_spot, vz_est,
+              prev_z, rabbit, rabbit_vel, rabbit_acc, phase, active, amp_est, freq,
+              within_since, spot, dvel, dyaw, herr, within, ready, events, nev):
+    """ShipLanding.setpoint, first part: the deck measurement, the approach setpoint and the
+    align -> hold test (ready: plan a descent now). See the module docstring."""
+    dt, speed, tol, hold_time, deck_h, own = cfg[0], cfg[1], cfg[2], cfg[3], cfg[4], cfg[16]
+    a_vz = cfg[17]
+    for i in range(pos.shape[0]):
+        # noisy deck measurement (spot position, velocity, yaw)
+        for j in range(3):
+            spot[i, j] = deck_pos[i, j] + noise[i, j]
+            dvel[i, j] = deck_vel[i, j] + noise[i, 3 + j]
+        dyaw[i] = deck_yaw[i] + noise[i, 6]
+        # the same filter as the vehicle's own position: the relative position carries no lag
+        for j in range(3):
+            if started:
+                spot_y[i, j] = spot_y[i, j] + a_spot[i] * (spot[i, j] - spot_y[i, j])
+            else:
+                spot_y[i, j] = spot[i, j]
+        rx, ry = (spot_y[i, 0], spot_y[i, 1]) if own else (spot[i, 0], spot[i, 1])
+        z = pos[i, 2]
+        if started:
+            vz_est[i] += a_vz * ((z - prev_z[i]) / dt - vz_est[i])
+        prev_z[i] = z
+        # horizontal: a setpoint ("rabbit") that starts at rest on the vehicle and accelerates
+        # (at most RABBIT_ACCEL) to close on the spot at approach_speed, then rides on it
+        if not started:
+            rabbit[i, 0], rabbit[i, 1] = pos[i, 0], pos[i, 1]
+            rabbit_vel[i, 0], rabbit_vel[i, 1] = 0.0, 0.0
+        app = phase[i] == APPROACH
+        relx, rely = rx - rabbit[i, 0], ry - rabbit[i, 1]
+        dist = math.sqrt(relx * relx + rely * rely)
+        closing = min1(speed, math.sqrt(2.0 * RABBIT_ACCEL * dist))
+        dd = max1(dist, 1e-9)
+        dvx = dvel[i, 0] + relx / dd * closing - rabbit_vel[i, 0]
+        dvy = dvel[i, 1] + rely / dd * closing - rabbit_vel[i, 1]
+        f = min1(1.0, RABBIT_ACCEL * dt / max1(math.sqrt(dvx * dvx + dvy * dvy), 1e-12))
+        dvx, dvy = dvx * f, dvy * f
+        rabbit_acc[i, 0], rabbit_acc[i, 1] = dvx / dt, dvy / dt
+        rabbit_vel[i, 0] += dvx
+        rabbit_vel[i, 1] += dvy
+        rabbit[i, 0] += rabbit_vel[i, 0] * dt
+        rabbit[i, 1] += rabbit_vel[i, 1] * dt
+        ex, ey = rabbit_vel[i, 0] - dvel[i, 0], rabbit_vel[i, 1] - dvel[i, 1]
+        if app and dist < 0.05 and math.sqrt(ex * ex + ey * ey) < 0.2:
+            _to(i, ALIGN, phase, active, events, nev)
+        if phase[i] != APPROACH:
+            rabbit[i, 0], rabbit[i, 1] = rx, ry
+            rabbit_vel[i, 0], rabbit_vel[i, 1] = dvel[i, 0], dvel[i, 1]
+        # heave amplitude, averaged from the deck measurements since alignment began
+        amp_now = math.hypot(spot[i, 2] - deck_h, dvel[i, 2] / freq[i])
+        if phase[i] >= ALIGN:
+            if math.isfinite(amp_est[i]):
+                amp_est[i] = amp_est[i] + AMP_GAIN * (amp_now - amp_est[i])
+            else:
+                amp_est[i] = amp_now
+        hx, hy = pos[i, 0] - spot_y[i, 0], pos[i, 1] - spot_y[i, 1]
+        herr[i] = math.sqrt(hx * hx + hy * hy)
+        within[i] = herr[i] <= tol
+        # align -> hold once within tolerance for hold_time (the descent is planned then)
+        al = phase[i] == ALIGN
+        if al and within[i]:
+            if not math.isfinite(within_since[i]):
+                within_since[i] = t
+        else:
+            within_since[i] = np.nan
+        ready[i] = al and within[i] and (t - within_since[i] if math.isfinite(within_since[i])
+                                         else 0.0) >= hold_time
+
+
+@kernel
+def _descend(t, pos, euler, deck_acc, cfg, feet, spot, dvel, dyaw, herr, within, ready, phase,
+             active, plan_start, plan_crest, plan_z, plan_T1, plan_crest_height, amp_est,
+             filter_lag, vz_est, go_arounds, z_ref, prof_y, a_prof, started, height_bias, rabbit,
+             rabbit_acc, events, nev, sp_pos, sp_vel, sp_acc, sp_psi, abort):
+    """ShipLanding.setpoint, second part: hold, the descent profile and its abort tests, the
+    go-around climb, and the setpoint (position, velocity, acceleration, yaw)."""
+    dt, deck_h, hold_z, foot_r, tds, final = cfg[0], cfg[4], cfg[5], cfg[6], cfg[7], cfg[8]
+    clearance, abort_err, abort_h, abort_v, decision = cfg[9], cfg[10], cfg[11], cfg[12], cfg[13]
+    climb, max_ga, own = cfg[14], cfg[15], cfg[16]
+    for i in range(pos.shape[0]):
+        abort[i] = False
+        if ready[i]:
+            _to(i, HOLD, phase, active, events, nev)
+        if phase[i] == HOLD and not within[i]:
+            _to(i, ALIGN, phase, active, events, nev)
+        if phase[i] == HOLD and t >= plan_start[i]:
+            _to(i, DESCEND, phase, active, events, nev)
+        z = pos[i, 2]
+        zr, vr, ar = hold_z, 0.0, 0.0
+        if phase[i] == DESCEND:
+            # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
+            qw, qx, qy, qz = quat1(euler[i, 0], euler[i, 1], euler[i, 2])
+            low = np.inf
+            for f in range(feet.shape[0]):
+                low = min1(low, rotate1(qw, qx, qy, qz, feet[f, 0], feet[f, 1], feet[f, 2])[2])
+            plan_crest_height[i] = deck_h + amp_est[i]
+            plan_z[i] = plan_crest_height[i] + foot_r - low
+            tau = t - plan_start[i] - filter_lag[i]
+            T1 = plan_T1[i] if plan_T1[i] == plan_T1[i] else 1.0
+            end1 = plan_z[i] + tds * final
+            zc, vc, ac = hermite(tau, T1, hold_z, 0.0, end1, -tds)
+            if tau > T1:
+                zr, vr, ar = end1 - tds * (tau - T1), -tds, 0.0
+            else:
+                zr, vr, ar = zc, vc, ac
+            # abort: alignment lost, the profile not followed, or, close to the deck (below
+            # abort_height, the decision height), a touchdown predicted too hard (the vehicle's
+            # sink rate against the deck's vertical speed predicted for the planned contact:
+            # still, at the crest) or off the spot by more than decision_error; or the crest
+            # missed (past the planned contact with the deck falling away faster than the
+            # descent: the next contact would be the rising deck hitting the vehicle mid-wave)
+            height = z - spot[i, 2] - clearance
+            sink = -vz_est[i]
+            missed = (t > plan_crest[i]) and (dvel[i, 2] < -tds)
+            if (herr[i] > abort_err or abs(z - zr) > abort_err or missed
+                    or (height < abort_h and (sink > abort_v or herr[i] > decision))):
+                if active[i]:
+                    go_arounds[i] += 1
+                z_ref[i] = zr
+                _to(i, GO_AROUND, phase, active, events, nev)
+                abort[i] = active[i] and go_arounds[i] > max_ga
+        if not own:
+            # with a filtered reference, the height loop's steady error is integrated out
+            prof_y[i] = prof_y[i] + a_prof[i] * (zr - prof_y[i]) if started else zr
+            if phase[i] == DESCEND:
+                height_bias[i] = height_bias[i] + HEIGHT_TRIM * (z - prof_y[i]) * dt
+            else:
+                height_bias[i] = 0.0
+            zr = zr - height_bias[i]
+        if phase[i] == GO_AROUND:
+            z_ref[i] = min1(z_ref[i] + climb * dt, hold_z)
+            zr = z_ref[i]
+            if z_ref[i] < hold_z:
+                vr = climb
+            else:
+                _to(i, ALIGN, phase, active, events, nev)
+        if phase[i] >= TOUCHDOWN:  # on the gear: no more pull toward the deck
+            zr = z
+        sp_pos[i, 0], sp_pos[i, 1], sp_pos[i, 2] = rabbit[i, 0], rabbit[i, 1], zr
+        sp_vel[i, 0], sp_vel[i, 1], sp_vel[i, 2] = dvel[i, 0], dvel[i, 1], vr
+        if phase[i] == APPROACH:
+            sp_acc[i, 0], sp_acc[i, 1] = rabbit_acc[i, 0], rabbit_acc[i, 1]
+        else:
+            sp_acc[i, 0], sp_acc[i, 1] = deck_acc[i, 0], deck_acc[i, 1]
+        sp_acc[i, 2] = ar
+        sp_psi[i] = wrap1(dyaw[i])
+
+
+@kernel
+def _drive(qpos, qvel, qfrc, a, v, mass, pos, yaw, vel, yaw_rate, acc, active):
+    """The deck joints (x, y, z, yaw at qpos[a:a+4], qvel[v:v+4]) of the active simulations
+    set to the ship's state, and its acceleration applied as a force (gravity compensated)."""
+    for i in range(qpos.shape[0]):
+        if not active[i]:
+            continue
+        for j in range(3):
+            qpos[i, a + j] = pos[i, j]
+            qvel[i, v + j] = vel[i, j]
+            qfrc[i, v + j] = mass * acc[i, j]
+        qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = yaw[i], yaw_rate[i], 0.0
+
+
+@kernel
+def _shape(t, euler, prev_euler, started, phase, touchdown_at, prm, u):
+    """ShipLanding.shape_command: after touchdown the thrust ramps to zero over thrust_cut_time
+    while a PD on the measured attitude levels the vehicle on its gear; yaw off. prm:
+    (thrust_cut_time s, u_rp_max N m, theta kp, kd, phi kp, kd, dt s)."""
+    cut, lim, kp_t, kd_t, kp_p, kd_p, dt = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6]
+    for i in range(euler.shape[0]):
+        r0 = (euler[i, 0] - prev_euler[i, 0]) / dt if started else 0.0
+        r1 = (euler[i, 1] - prev_euler[i, 1]) / dt if started else 0.0
+        prev_euler[i, 0], prev_euler[i, 1], prev_euler[i, 2] = euler[i, 0], euler[i, 1], euler[i, 2]
+        if phase[i] < TOUCHDOWN:
+            continue
+        since = touchdown_at[i]
+        s = clip1((t - (since if math.isfinite(since) else t)) / cut, 0.0, 1.0)
+        keep = 1.0 - s
+        u[i, 0] *= keep
+        u[i, 1] = clip1(-kp_t * euler[i, 0] - kd_t * r0, -lim, lim) * keep
+        u[i, 2] = clip1(-kp_p * euler[i, 1] - kd_p * r1, -lim, lim) * keep
+        u[i, 3] = 0.0
+
+
+@kernel
+def _step_plan(qpos, qvel, z_adr, vz_adr, deck_pos, deck_vel, active, phase, first_contact,
+               clearance, reach, dt, cull, flags, flags_base, flags_cull, near, coarse):
+    """Which simulations step one physics step at a time (near: within NEAR_DECK of the deck
+    or touched, not yet landed) and which coarsely; the flight-physics flags of those far above
+    the deck (see CULL_MARGIN). Returns (culled, near, landed coarse) counts."""
+    nfar, nnear, nlanded = 0, 0, 0
+    for i in range(qpos.shape[0]):
+        touched = math.isfinite(first_contact[i])
+        landed = phase[i] >= LANDED
+        dz = qpos[i, z_adr] - deck_pos[i, 2]
+        near[i] = active[i] and not landed and (dz - clearance < NEAR_DECK or touched)
+        coarse[i] = active[i] and not near[i]
+        nnear += near[i]
+        nlanded += coarse[i] and landed
+        if cull:
+            # every foot more than CULL_MARGIN above the deck's top after this control period,
+            # whatever the attitude: no contact is possible
+            closing = abs(qvel[i, vz_adr] - deck_vel[i, 2]) * dt
+            far = (dz - reach - closing > CULL_MARGIN) and not landed and not touched
+            flags[i] = flags_cull[i] if far else flags_base[i]
+            nfar += far
+    return nfar, nnear, nlanded
+
+
+@kernel
+def _weight_on_gear(qpos, leg_adr, active, phase, compression, touchdown_at, t, first_contact,
+                    events, nev):
+    """Touchdown (weight on the gear: a leg compressed beyond compression m) of the active
+    simulations; returns whether any active simulation has touched the deck."""
+    any_touched = False
+    for i in range(qpos.shape[0]):
+        comp = -np.inf
+        for j in leg_adr:
+            comp = max1(comp, qpos[i, j])
+        if active[i] and comp > compression and phase[i] < TOUCHDOWN:
+            touchdown_at[i] = t
+            _to(i, TOUCHDOWN, phase, active, events, nev)
+        any_touched |= active[i] and math.isfinite(first_contact[i])
+    return any_touched
 
 
 class ShipLanding:
@@ -134,7 +381,9 @@ class ShipLanding:
         self.phase = np.full(n, APPROACH, dtype=int)
         self.phase_log: list[list[tuple[str, float]]] = [[("approach", 0.0)] for _ in range(n)]
         self.hold_z = scenario.ship.deck_height + self.cfg.holding_altitude
-        self.rabbit = None                 # approach setpoint, m, (n, 2)
+        self.rabbit = np.zeros((n, 2))     # approach setpoint, m
+        self.rabbit_vel = np.zeros((n, 2))  # m/s
+        self.rabbit_acc = np.zeros((n, 2))  # m/s^2
         self.z_ref = np.full(n, self.hold_z)
         self.within_since = np.full(n, np.nan)
         self.plan_start = np.full(n, np.nan)     # descent start time, s
@@ -147,13 +396,17 @@ class ShipLanding:
         self.locked_at = np.full(n, np.nan)
         self.creep = np.full(n, np.nan)          # m/s, deck-frame drift before the lock
         self._settle_xy = np.full((n, 2), np.nan)
-        self._vz_est = np.zeros(n)
-        self._prev_z = None
+        self._vz_est = np.zeros(n)          # filtered vertical speed, m/s
+        self._prev_z = np.zeros(n)
+        self._started = False               # setpoint has been called
         self._prev_euler = None
         self._truth_t = None
         self.monitor = TouchdownMonitor(n, scenario.vehicle.mass * 9.81)
         wc = params["sensors.translation_cutoff"]
-        self.spot_filter = LowPass(wc[:, None], scenario.simulation.control_period)
+        dt = scenario.simulation.control_period
+        # the spot's filter (LowPass(omega_c), as the vehicle's position), its state (n, 3)
+        self._a_spot = np.ascontiguousarray(LowPass(wc, dt).a, dtype=float)
+        self._spot_y = np.zeros((n, 3))
         # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
         # profile is commanded that much late so that the true height follows it on time
         self.filter_lag = 1.0 / wc
@@ -162,13 +415,25 @@ class ShipLanding:
         self.own_compensation = not scenario.controller.filter_reference
         # with a filtered reference, the height loop's steady error (vertical drag changes as the
         # sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out here
-        self.profile_filter = LowPass(wc, scenario.simulation.control_period)
+        self._a_prof, self._prof_y = self._a_spot, np.zeros(n)   # the height profile's filter
         self.height_bias = np.zeros(n)
         self.amp_est = np.full(n, np.nan)      # heave amplitude estimate, m
         self.cull = scenario.simulation.flight_physics   # see CULL_MARGIN
         self.culled = 0      # control steps x simulations stepped in flight physics
         if not self.own_compensation:
             self.filter_lag = 0.0 * wc
+        self.filter_lag = np.ascontiguousarray(self.filter_lag, dtype=float)
+        c, sh = self.cfg, scenario.ship
+        self._cfgv = np.array([dt, c.approach_speed, c.position_tolerance, c.hold_time,
+                               sh.deck_height, self.hold_z, np.nan, c.touchdown_speed,
+                               c.final_segment, np.nan, c.abort_error, c.abort_height,
+                               c.abort_speed, c.decision_error, c.climb_rate, c.max_go_arounds,
+                               float(self.own_compensation), 1.0 - math.exp(-5.0 * dt)])
+        self._work = dict(spot=np.zeros((n, 3)), dvel=np.zeros((n, 3)), dyaw=np.zeros(n),
+                          herr=np.zeros(n), within=np.zeros(n, bool), ready=np.zeros(n, bool),
+                          abort=np.zeros(n, bool), events=np.zeros((n, 8), np.int64),
+                          nev=np.zeros(n, np.int64), near=np.zeros(n, bool),
+                          coarse=np.zeros(n, bool))
 
     # --- set-up -------------------------------------------------------------------------------
     def allocate(self, sim: BatchSim, nrec: int) -> None:
@@ -180,6 +445,8 @@ class ShipLanding:
         self.feet = m.body_pos[fb] + m.geom_pos[p.foot_geoms]
         self.foot_radius = float(m.geom_size[p.foot_geoms[0], 0])
         self.clearance = float(-self.feet[:, 2].max() + self.foot_radius)
+        self.feet = np.ascontiguousarray(self.feet, dtype=float)
+        self._cfgv[6], self._cfgv[9] = self.foot_radius, self.clearance
         rec = sim.recording
         # a lean recording (batch summaries) keeps the contact force, not the deck's track
         rows = 0 if rec.lean else nrec
@@ -194,6 +461,7 @@ class ShipLanding:
         self._flags = sim.batch.expand("opt.disableflags")
         self._flags_base = self._flags.copy()
         self._flags_cull = self._flags_base | CULL_FLAGS[self.cull]
+        self._leg_adr = np.asarray(p.leg_qpos_adr, dtype=np.int64)
         self._drive_deck(sim)
         sim.batch.forward()
 
@@ -201,155 +469,46 @@ class ShipLanding:
         """Write the ship's state into the deck joints and its acceleration as a force."""
         p = sim.plant
         st = self.truth if self._truth_t == self.ship.t else self.ship.state()
-        a, v = p.deck_qpos_adr, p.deck_qvel_adr
-        act = sim.active
-        mass = sim.plant.model.body_mass[p.deck]
-        if act.all():
-            sim.qpos[:, a:a + 3], sim.qpos[:, a + 3] = st.pos, st.yaw
-            sim.qvel[:, v:v + 3], sim.qvel[:, v + 3] = st.vel, st.yaw_rate
-            sim.qfrc_applied[:, v:v + 3], sim.qfrc_applied[:, v + 3] = mass * st.acc, 0.0
-            self.truth = st
-            return
-        q = sim.qpos[:, a:a + 4].copy()
-        q[:, :3], q[:, 3] = st.pos, st.yaw
-        qd = np.concatenate([st.vel, st.yaw_rate[:, None]], axis=1)
-        sim.qpos[act, a:a + 4] = q[act]
-        sim.qvel[act, v:v + 4] = qd[act]
-        f = np.zeros((self.n, 4))
-        f[:, :3] = mass * st.acc
-        sim.qfrc_applied[act, v:v + 4] = f[act]
+        _drive(sim.qpos, sim.qvel, sim.qfrc_applied, p.deck_qpos_adr, p.deck_qvel_adr,
+               float(sim.plant.model.body_mass[p.deck]), st.pos, st.yaw, st.vel, st.yaw_rate,
+               st.acc, sim.active)
         self.truth = st
 
     # --- Task protocol --------------------------------------------------------------------------
-    def measure_deck(self):
-        """Noisy deck measurement: spot position m, velocity m/s, yaw rad, each (nsim, ...)."""
+    def setpoint(self, t: float, obs: Observation) -> Setpoint:
         st = self.truth = self.ship.state()
         self._truth_t = self.ship.t
         noise = self._deck_noise.next() * self._dn
-        return st.pos + noise[:, :3], st.vel + noise[:, 3:6], st.yaw + noise[:, 6], st.acc
-
-    def setpoint(self, t: float, obs: Observation) -> Setpoint:
-        cfg = self.cfg
-        dt = self.sim.dt
-        spot, dvel, dyaw, dacc = self.measure_deck()
-        # the same filter as the vehicle's own position: the relative position carries no lag
-        spot_f = self.spot_filter(spot)
-        spot_ref = spot_f if self.own_compensation else spot
         self._euler = obs.euler
-        z = obs.pos[:, 2]
-        if self._prev_z is not None:
-            a = 1.0 - math.exp(-5.0 * dt)
-            self._vz_est += a * ((z - self._prev_z) / dt - self._vz_est)
-        self._prev_z = z.copy()
-        # horizontal: a setpoint ("rabbit") that starts at rest on the vehicle and accelerates
-        # (at most rabbit_accel) to close on the spot at approach_speed, then rides on it
-        if self.rabbit is None:
-            self.rabbit = obs.pos[:, :2].copy()
-            self.rabbit_vel = np.zeros((self.n, 2))
-        app = self.phase == APPROACH
-        rel = spot_ref[:, :2] - self.rabbit
-        dist = rownorm(rel)
-        closing = np.minimum(cfg.approach_speed, np.sqrt(2.0 * RABBIT_ACCEL * dist))
-        want = dvel[:, :2] + rel / np.maximum(dist, 1e-9)[:, None] * closing[:, None]
-        dv = want - self.rabbit_vel
-        dvn = rownorm(dv)
-        dv *= np.minimum(1.0, RABBIT_ACCEL * dt / np.maximum(dvn, 1e-12))[:, None]
-        self.rabbit_acc = dv / dt
-        self.rabbit_vel += dv
-        self.rabbit += self.rabbit_vel * dt
-        arrived = app & (dist < 0.05) & (rownorm(self.rabbit_vel - dvel[:, :2])
-                                         < 0.2)
-        self._to(arrived, ALIGN, t)
-        on = self.phase != APPROACH
-        self.rabbit[on] = spot_ref[on, :2]
-        self.rabbit_vel[on] = dvel[on, :2]
-        # heave amplitude, averaged from the deck measurements since alignment began
-        w = self.ship.freq
-        amp_now = np.hypot(spot[:, 2] - self.sc.ship.deck_height, dvel[:, 2] / w)
-        est = self.phase >= ALIGN
-        first = est & ~np.isfinite(self.amp_est)
-        self.amp_est = np.where(first, amp_now, self.amp_est)
-        self.amp_est = np.where(est & ~first, self.amp_est + AMP_GAIN * (amp_now - self.amp_est),
-                                self.amp_est)
-        herr = rownorm(obs.pos[:, :2] - spot_f[:, :2])
-        within = herr <= cfg.position_tolerance
-        # align -> hold once within tolerance for hold_time; plan the descent then
-        al = self.phase == ALIGN
-        self.within_since = np.where(al & within, np.where(np.isfinite(self.within_since),
-                                                           self.within_since, t), np.nan)
-        ready = al & within & (elapsed(self.within_since, t) >= cfg.hold_time)
+        n, w = self.n, self._work
+        spot, dvel, dyaw, herr = w["spot"], w["dvel"], w["dyaw"], w["herr"]
+        within, ready, events, nev = w["within"], w["ready"], w["events"], w["nev"]
+        nev[:] = 0
+        active = self.sim.active
+        pos = np.ascontiguousarray(obs.pos)
+        _approach(t, pos, st.pos, st.vel, st.yaw, noise, self._cfgv, self._started,
+                  self._spot_y, self._a_spot, self._vz_est, self._prev_z, self.rabbit,
+                  self.rabbit_vel, self.rabbit_acc, self.phase, active, self.amp_est,
+                  self.ship.freq, self.within_since, spot, dvel, dyaw, herr, within, ready,
+                  events, nev)
         if ready.any():
-            self._plan(np.flatnonzero(ready), t, spot, dvel)
-            self._to(ready, HOLD, t)
-        hold = self.phase == HOLD
-        self._to(hold & ~within, ALIGN, t)
-        self._to((self.phase == HOLD) & (t >= self.plan_start), DESCEND, t)
-        # vertical reference
-        zr = np.full(self.n, self.hold_z)
-        vr = np.zeros(self.n)
-        ar = np.zeros(self.n)
-        d = self.phase == DESCEND
-        if d.any():
-            # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
-            q = euler_to_quat(obs.euler[:, 0], obs.euler[:, 1], obs.euler[:, 2])
-            low = np.min([quat_rotate(q, np.broadcast_to(f, (self.n, 3)))[:, 2]
-                          for f in self.feet], axis=0)
-            self.plan_crest_height = np.where(d, self.sc.ship.deck_height + self.amp_est,
-                                              self.plan_crest_height)
-            self.plan_z = np.where(d, self.plan_crest_height + self.foot_radius - low,
-                                   self.plan_z)
-            tau = t - self.plan_start - self.filter_lag
-            T1 = np.nan_to_num(self.plan_T1, nan=1.0)
-            end1 = self.plan_z + cfg.touchdown_speed * cfg.final_segment
-            zc, vc, ac = hermite(tau, T1, self.hold_z, 0.0, end1, -cfg.touchdown_speed)
-            lin = tau > T1
-            zl = end1 - cfg.touchdown_speed * (tau - T1)
-            zr = np.where(d, np.where(lin, zl, zc), zr)
-            vr = np.where(d, np.where(lin, -cfg.touchdown_speed, vc), vr)
-            ar = np.where(d & ~lin, ac, ar)
-            # abort: alignment lost, the profile not followed, or, close to the deck (below
-            # abort_height, the decision height), a touchdown predicted too hard (the vehicle's
-            # sink rate against the deck's vertical speed predicted for the planned contact:
-            # still, at the crest) or off the spot by more than decision_error; or the crest
-            # missed (past the planned contact with the deck falling away faster than the
-            # descent: the next contact would be the rising deck hitting the vehicle mid-wave)
-            height = z - spot[:, 2] - self.clearance
-            sink = -self._vz_est
-            missed = (t > self.plan_crest) & (dvel[:, 2] < -cfg.touchdown_speed)
-            bad = d & ((herr > cfg.abort_error) | (np.abs(z - zr) > cfg.abort_error) | missed
-                       | ((height < cfg.abort_height)
-                          & ((sink > cfg.abort_speed) | (herr > cfg.decision_error))))
-            if bad.any():
-                self.go_arounds[bad] += 1
-                self.z_ref[bad] = zr[bad]
-                self._to(bad, GO_AROUND, t)
-                over = bad & (self.go_arounds > cfg.max_go_arounds)
-                self.sim.finish(over, ExitStatus.ABORTED,
-                                f"gave up after {cfg.max_go_arounds} go-arounds",
-                                int(round(t / dt)) - 1)
-        if not self.own_compensation:
-            zf = self.profile_filter(zr)
-            dsc = self.phase == DESCEND
-            self.height_bias = np.where(dsc, self.height_bias + HEIGHT_TRIM * (z - zf) * dt, 0.0)
-            zr = zr - self.height_bias
-        g = self.phase == GO_AROUND
-        if g.any():
-            self.z_ref = np.where(g, np.minimum(self.z_ref + cfg.climb_rate * dt, self.hold_z),
-                                  self.z_ref)
-            zr = np.where(g, self.z_ref, zr)
-            vr = np.where(g & (self.z_ref < self.hold_z), cfg.climb_rate, vr)
-            self._to(g & (self.z_ref >= self.hold_z), ALIGN, t)
-        td = self.phase >= TOUCHDOWN
-        if td.any():  # on the gear: no more pull toward the deck
-            zr = np.where(td, z, zr)
-        pos = np.zeros((self.n, 3))
-        pos[:, :2] = self.rabbit
-        pos[:, 2] = zr
-        vel = np.concatenate([dvel[:, :2], vr[:, None]], axis=1)
-        app = (self.phase == APPROACH)[:, None]
-        acc = np.concatenate([np.where(app, self.rabbit_acc, dacc[:, :2]), ar[:, None]], axis=1)
-        psi = np.asarray(wrap(dyaw), dtype=float)
-        return Setpoint(pos=pos, vel=vel, acc=acc, psi=psi)
+            self._plan(np.flatnonzero(ready & active), t, spot, dvel)
+        sp = Setpoint(pos=np.empty((n, 3)), vel=np.empty((n, 3)), acc=np.empty((n, 3)),
+                      psi=np.empty(n))
+        abort = w["abort"]
+        _descend(t, pos, np.ascontiguousarray(obs.euler), st.acc, self._cfgv, self.feet, spot,
+                 dvel, dyaw, herr, within, ready, self.phase, active, self.plan_start,
+                 self.plan_crest, self.plan_z, self.plan_T1, self.plan_crest_height,
+                 self.amp_est, self.filter_lag, self._vz_est, self.go_arounds, self.z_ref,
+                 self._prof_y, self._a_prof, self._started, self.height_bias, self.rabbit,
+                 self.rabbit_acc, events, nev, sp.pos, sp.vel, sp.acc, sp.psi, abort)
+        self._started = True
+        self._log(t)
+        if abort.any():
+            self.sim.finish(abort, ExitStatus.ABORTED,
+                            f"gave up after {self.cfg.max_go_arounds} go-arounds",
+                            int(round(t / self.sim.dt)) - 1)
+        return sp
 
     def _plan(self, ids: np.ndarray, t: float, spot: np.ndarray, dvel: np.ndarray) -> None:
         """Plan descents for simulations ids to meet the deck at the next reachable crest."""
@@ -373,6 +532,15 @@ class ShipLanding:
             self.plan_start[i] = crest - total
             self.plan_z[i] = z_contact[j]
 
+    def _log(self, t: float) -> None:
+        """Phase changes the kernels made this step into phase_log."""
+        nev = self._work["nev"]
+        if nev.any():
+            events = self._work["events"]
+            for i in np.flatnonzero(nev):
+                for ph in events[i, :nev[i]]:
+                    self.phase_log[i].append((PHASE_NAMES[ph], round(t, 3)))
+
     def _to(self, mask: np.ndarray, phase: int, t: float) -> None:
         if not mask.any():
             return
@@ -384,22 +552,18 @@ class ShipLanding:
 
     def shape_command(self, t: float, sim: BatchSim, cmd) -> None:
         """After touchdown: level the vehicle on its gear while thrust ramps to zero, yaw off."""
-        euler = self._euler
-        rate = (euler - self._prev_euler) / sim.dt if self._prev_euler is not None else 0 * euler
-        self._prev_euler = euler.copy()
-        td = self.phase >= TOUCHDOWN
-        if not td.any():
-            return
-        s = clip(elapsed(self.touchdown_at, t) / self.cfg.thrust_cut_time,
-                    0.0, 1.0)
-        g = sim.scenario.controller.gains
-        lim = sim.controller.limits.u_rp_max
-        level = np.stack([-g.theta.kp * euler[:, 0] - g.theta.kd * rate[:, 0],
-                          -g.phi.kp * euler[:, 1] - g.phi.kd * rate[:, 1]], axis=1)
-        keep = (1.0 - s)[td, None]
-        cmd.u[td, 0] *= keep[:, 0]
-        cmd.u[td, 1:3] = clip(level[td], -lim, lim) * keep
-        cmd.u[td, 3] = 0.0
+        if self._prev_euler is None:
+            self._prev_euler = np.empty((self.n, 3))
+            self._level = np.array([self.cfg.thrust_cut_time, sim.controller.limits.u_rp_max,
+                                    self.sc.controller.gains.theta.kp,
+                                    self.sc.controller.gains.theta.kd,
+                                    self.sc.controller.gains.phi.kp,
+                                    self.sc.controller.gains.phi.kd, sim.dt])
+            started = False
+        else:
+            started = True
+        _shape(t, np.ascontiguousarray(self._euler), self._prev_euler, started, self.phase,
+               self.touchdown_at, self._level, cmd.u)
 
     def before_step(self, t: float, sim: BatchSim) -> None:
         self._drive_deck(sim)
@@ -410,21 +574,21 @@ class ShipLanding:
         p = sim.plant
         cfg = self.cfg
         mon = self.monitor
-        height = sim.pos[:, 2] - self.truth.pos[:, 2] - self.clearance
-        landed = self.phase >= LANDED
-        near = sim.active & ~landed & ((height < NEAR_DECK) | mon.touched)
-        coarse = np.flatnonzero(sim.active & ~near)
-        if self.cull != "off":
-            # every foot more than CULL_MARGIN above the deck's top after this control period,
-            # whatever the attitude: no contact is possible, step in flight physics
-            closing = np.abs(sim.vel[:, 2] - self.truth.vel[:, 2]) * sim.dt
-            gap = sim.pos[:, 2] - self.truth.pos[:, 2] - self.reach - closing
-            far = (gap > CULL_MARGIN) & ~landed & ~mon.touched
-            self._flags[:] = np.where(far, self._flags_cull, self._flags_base)
-            self.culled += far.sum()
+        w = self._work
+        near, coarse_mask = w["near"], w["coarse"]
+        # far above the deck (see CULL_MARGIN) the simulation steps in flight physics
+        nfar, nnear, nlanded = _step_plan(
+            sim.qpos, sim.qvel, p.qpos_adr + 2, p.qvel_adr + 2, self.truth.pos, self.truth.vel,
+            sim.active, self.phase, mon.first_contact, self.clearance, self.reach, sim.dt,
+            self.cull != "off", self._flags, self._flags_base, self._flags_cull, near,
+            coarse_mask)
+        self.culled += nfar
+        coarse = np.flatnonzero(coarse_mask)
         sim.step(coarse, sim.substeps, k)
         force = self.sim.recording.extra["contact_force"]
         force[k] = 0.0
+        if nnear == 0 and nlanded == 0:
+            return
         a, v = p.deck_qpos_adr, p.deck_qvel_adr
 
         def feed(ids, tt, dt):
@@ -436,7 +600,7 @@ class ShipLanding:
                        q[:, a:a + 3], qd[:, v:v + 3], q[:, a + 3], qd[:, v + 3],
                        cfg.settle_speed, cfg.settle_time)
 
-        on_deck = coarse[landed[coarse] & sim.active[coarse]]
+        on_deck = coarse[(self.phase[coarse] >= LANDED) & sim.active[coarse]]
         if len(on_deck):
             feed(on_deck, t + sim.dt, sim.dt)
         ids = np.flatnonzero(near)
@@ -462,12 +626,14 @@ class ShipLanding:
             rec["deck_yaw"][kk] = st.yaw
         p = sim.plant
         # weight on gear, from the legs' own compression sensors
-        comp = sim.qpos[:, p.leg_qpos_adr].max(axis=1)
-        wog = sim.active & (comp > cfg.contact_compression) & (self.phase < TOUCHDOWN)
-        self.touchdown_at[wog] = t
-        self._to(wog, TOUCHDOWN, t)
+        w = self._work
+        w["nev"][:] = 0
+        touched = _weight_on_gear(sim.qpos, self._leg_adr, sim.active, self.phase,
+                                  cfg.contact_compression, self.touchdown_at, t,
+                                  self.monitor.first_contact, w["events"], w["nev"])
+        self._log(t)
         mon = self.monitor
-        if not (mon.touched & sim.active).any():
+        if not touched:
             return   # everything below concerns simulations that have touched the deck
         # failures after contact
         dead = sim.active & mon.touched

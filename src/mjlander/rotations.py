@@ -49,9 +49,11 @@ def _quat_to_euler(q, out):
 
 def euler_to_quat(theta, phi, psi):
     """Quaternions (w, x, y, z) from z-y-x Euler angles in rad, broadcast to (..., 4)."""
-    th, ph, ps = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (theta, phi, psi)))
-    out = np.empty(th.shape + (4,))
-    _euler_to_quat(th.ravel(), ph.ravel(), ps.ravel(), out.reshape(-1, 4))
+    angles = [np.asarray(a, dtype=float) for a in (theta, phi, psi)]
+    shape = np.broadcast_shapes(*(a.shape for a in angles))
+    th, ph, ps = (np.ascontiguousarray(np.broadcast_to(a, shape)).ravel() for a in angles)
+    out = np.empty(shape + (4,))
+    _euler_to_quat(th, ph, ps, out.reshape(-1, 4))
     return out
 
 
@@ -99,9 +101,18 @@ def _quat_rotate(q, v, out):
 
 def tilt(q):
     """Angle between body z and world z, rad, shape (...,)."""
-    q = np.asarray(q)
-    zz = 1.0 - 2.0 * (q[..., 1] ** 2 + q[..., 2] ** 2)
-    return np.arccos(np.clip(zz, -1.0, 1.0))
+    q = np.asarray(q, dtype=float)
+    flat = np.ascontiguousarray(q.reshape(-1, 4))
+    out = np.empty(len(flat))
+    for i in range(len(flat)):
+        out[i] = tilt1(flat[i, 1], flat[i, 2])
+    return out.reshape(q.shape[:-1])
+
+
+@kernel
+def tilt1(x, y):
+    """Tilt (rad) of a quaternion with vector part (x, y, .): acos of its body z's world z."""
+    return math.acos(clip1(1.0 - 2.0 * (x ** 2 + y ** 2), -1.0, 1.0))
 
 
 def nautical_to_yaw(heading_deg):

@@ -9,9 +9,11 @@ starboard).
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
+from mjlander.jit import kernel
 from mjlander.rotations import nautical_to_yaw
 
 
@@ -68,14 +70,10 @@ class Ship:
         return z, self.amp * self.freq * np.cos(arg), -self.amp * self.freq ** 2 * np.sin(arg)
 
     def state(self) -> ShipState:
-        c, s = np.cos(self.yaw), np.sin(self.yaw)
-        z, zd, zdd = self.heave(self.t)
         n = len(self.yaw)
         pos, vel, acc = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
-        pos[:, :2], pos[:, 2] = self.xy, z
-        vel[:, 0], vel[:, 1], vel[:, 2] = self.speed * c, self.speed * s, zd
-        vt = self.speed * self.turn
-        acc[:, 0], acc[:, 1], acc[:, 2] = -vt * s, vt * c, zdd
+        _state(self.xy, self.yaw, self.speed, self.turn, self.deck_height, self.amp, self.freq,
+               self.phase, self.t, pos, vel, acc)
         return ShipState(pos=pos, vel=vel, acc=acc, yaw=self.yaw.copy(),
                          yaw_rate=self.turn.copy())
 
@@ -89,15 +87,36 @@ class Ship:
             if r is not None:
                 self.turn[:] = -np.radians(r)
             self._next_change += 1
-        w = self.turn
-        yaw1 = self.yaw + w * dt
-        small = np.abs(w) < 1e-9
-        ws = np.where(small, 1.0, w)
-        dx = np.where(small, self.speed * np.cos(self.yaw) * dt,
-                      self.speed / ws * (np.sin(yaw1) - np.sin(self.yaw)))
-        dy = np.where(small, self.speed * np.sin(self.yaw) * dt,
-                      self.speed / ws * (np.cos(self.yaw) - np.cos(yaw1)))
-        self.xy[:, 0] += dx
-        self.xy[:, 1] += dy
-        self.yaw = yaw1
+        _advance(self.xy, self.yaw, self.speed, self.turn, dt)
         self.t += dt
+
+
+@kernel
+def _state(xy, yaw, speed, turn, deck_height, amp, freq, phase, t, pos, vel, acc):
+    """Ship.state into pos, vel, acc (nsim, 3): the spot on its track, heaving (Ship.heave)."""
+    for i in range(xy.shape[0]):
+        c, s = math.cos(yaw[i]), math.sin(yaw[i])
+        arg = freq[i] * t + phase[i]
+        sa = math.sin(arg)
+        pos[i, 0], pos[i, 1], pos[i, 2] = xy[i, 0], xy[i, 1], deck_height[i] + amp[i] * sa
+        vel[i, 0], vel[i, 1] = speed[i] * c, speed[i] * s
+        vel[i, 2] = amp[i] * freq[i] * math.cos(arg)
+        vt = speed[i] * turn[i]
+        acc[i, 0], acc[i, 1], acc[i, 2] = -vt * s, vt * c, -amp[i] * freq[i] ** 2 * sa
+
+
+@kernel
+def _advance(xy, yaw, speed, turn, dt):
+    """Ship.advance's arc, in place on xy (nsim, 2) and yaw (nsim,)."""
+    for i in range(xy.shape[0]):
+        w = turn[i]
+        yaw1 = yaw[i] + w * dt
+        if abs(w) < 1e-9:
+            dx = speed[i] * math.cos(yaw[i]) * dt
+            dy = speed[i] * math.sin(yaw[i]) * dt
+        else:
+            dx = speed[i] / w * (math.sin(yaw1) - math.sin(yaw[i]))
+            dy = speed[i] / w * (math.cos(yaw[i]) - math.cos(yaw1))
+        xy[i, 0] += dx
+        xy[i, 1] += dy
+        yaw[i] = yaw1

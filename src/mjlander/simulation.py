@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import math
 import os
 from typing import Protocol
 
@@ -25,6 +26,7 @@ from mjlander import model as model_mod
 from mjlander.actuation import Allocator
 from mjlander.config import Scenario
 from mjlander.controller import CascadePID
+from mjlander.jit import kernel
 from mjlander.reference import PathReference, Setpoint
 from mjlander.sensors import SensorSuite
 from mjlander.variation import parameters
@@ -218,7 +220,8 @@ class BatchSim:
         if len(ids) == 0:
             return
         try:
-            self.batch.step(ids=ids, nstep=nstep)
+            # None: all of them, without mujoco.batch's validation of the ids
+            self.batch.step(ids=None if len(ids) == self.nsim else ids, nstep=nstep)
         except mjbatch.SimulationError as e:
             failed = np.zeros(self.nsim, dtype=bool)
             failed[e.ids] = True
@@ -260,15 +263,22 @@ class BatchSim:
         shape = getattr(task, "shape_command", None)
         task_step = getattr(task, "step", None)
         qp, qv = self._pos, self._vel
+        code = np.zeros(self.nsim, np.int64)
+        thrust = np.asarray(thrust, np.int64)
+        rudder = np.asarray(rudder, np.int64)
         for k in range(nsteps + 1):
             t = k * self.dt
             qpos, qvel = self.qpos.copy(), self.qvel.copy()
-            # divergence checks on the new state
+            # divergence checks on the new state (code: 1 non-finite, 2 position error, 3 tilt)
+            worst = 0
             if k > 0:
-                fin = np.isfinite(qpos).all(axis=1) & np.isfinite(qvel).all(axis=1)
-                if not fin.all():
-                    self.finish(~fin, ExitStatus.DIVERGED, "non-finite MuJoCo state", k - 1)
-                    qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
+                worst = _check(qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error,
+                               cos_tilt, code)
+                if worst:
+                    fin = code != 1
+                    if not fin.all():
+                        self.finish(~fin, ExitStatus.DIVERGED, "non-finite MuJoCo state", k - 1)
+                        qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
                 if self.batch.warning[:, :, 1].any():
                     warn = self.batch.warning[:, :, 1].sum(axis=1) > 0
                     self.finish(warn, ExitStatus.UNSTABLE, "MuJoCo instability warning", k - 1)
@@ -279,17 +289,11 @@ class BatchSim:
                 pos_f, euler_f = self.sensors.measure(t, pos, quat)
                 obs = Observation(pos=pos_f, euler=euler_f)
                 sp = task.setpoint(t, obs)
-                if k > 0:
-                    err = np.linalg.norm(pos - rec.pos_ref[k - 1], axis=1)
-                    far = ~(err < div.max_error)
-                    if far.any():
-                        self.finish(far, ExitStatus.DIVERGED,
-                                    f"position error above {div.max_error:g} m", k - 1)
-                    zz = 1.0 - 2.0 * (quat[:, 1] ** 2 + quat[:, 2] ** 2)
-                    over = zz < cos_tilt
-                    if over.any():
-                        self.finish(over, ExitStatus.TUMBLED,
-                                    f"tilt above {div.max_tilt_deg:g} deg", k - 1)
+                if worst > 1:
+                    self.finish(code == 2, ExitStatus.DIVERGED,
+                                f"position error above {div.max_error:g} m", k - 1)
+                    self.finish(code == 3, ExitStatus.TUMBLED,
+                                f"tilt above {div.max_tilt_deg:g} deg", k - 1)
                 cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel)
                 if shape is not None:
                     shape(t, self, cmd)
@@ -317,11 +321,8 @@ class BatchSim:
             if k == nsteps:
                 break
             # write commands into MuJoCo
-            self.ctrl[:, thrust] = alloc.motor
-            self.ctrl[:, rudder] = alloc.rudder
-            self.gear[:, thrust, 2] = alloc.thrust_gear[:, None]
-            self.gain[:, rudder, 0] = alloc.rudder_gain
-            self.xfrc[:, pa.body, :3] = fw
+            _apply(self.ctrl, self.gear, self.gain, self.xfrc, thrust, rudder, pa.body,
+                   alloc.motor, alloc.rudder, alloc.thrust_gear, alloc.rudder_gain, fw)
             task.before_step(t, self)
             if task_step is not None:
                 task_step(t, self, k)
@@ -345,6 +346,48 @@ class BatchSim:
         return BatchResult(scenario=self.scenario, seeds=self.seeds, status=self.status.copy(),
                            reason=self.reason.copy(), end_step=self.end_step.copy(),
                            recording=rec, wall_time=wall, task=task, params=self.params)
+
+
+@kernel
+def _check(qpos, qvel, adr, pos_ref, max_error, cos_tilt, code):
+    """Divergence checks of the state after a control step, per simulation into code: 1 a
+    non-finite qpos or qvel, 2 the position more than max_error m from the last reference,
+    3 tilt beyond acos(cos_tilt); 0 fine. Returns the largest code."""
+    worst = 0
+    for i in range(qpos.shape[0]):
+        c = 0
+        for j in range(qpos.shape[1]):
+            if not math.isfinite(qpos[i, j]):
+                c = 1
+        for j in range(qvel.shape[1]):
+            if not math.isfinite(qvel[i, j]):
+                c = 1
+        if c == 0:
+            dx, dy = qpos[i, adr] - pos_ref[i, 0], qpos[i, adr + 1] - pos_ref[i, 1]
+            dz = qpos[i, adr + 2] - pos_ref[i, 2]
+            if not math.sqrt(dx * dx + dy * dy + dz * dz) < max_error:
+                c = 2
+            elif 1.0 - 2.0 * (qpos[i, adr + 4] ** 2 + qpos[i, adr + 5] ** 2) < cos_tilt:
+                c = 3
+        code[i] = c
+        worst = max(worst, c)
+    return worst
+
+
+@kernel
+def _apply(ctrl, gear, gain, xfrc, thrust, rudder, body, motor, delta, thrust_gear, rudder_gain,
+           force):
+    """The allocation into MuJoCo: motor speeds and rudder angles as controls, the thrust
+    actuators' gear z (thrust loss), the rudders' gain, and the wind force on the body."""
+    for i in range(ctrl.shape[0]):
+        for j in range(thrust.shape[0]):
+            ctrl[i, thrust[j]] = motor[i, j]
+            gear[i, thrust[j], 2] = thrust_gear[i]
+        for j in range(rudder.shape[0]):
+            ctrl[i, rudder[j]] = delta[i, j]
+            gain[i, rudder[j], 0] = rudder_gain[i, j]
+        for j in range(3):
+            xfrc[i, body, j] = force[i, j]
 
 
 class PathTask:
