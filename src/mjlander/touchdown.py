@@ -9,10 +9,12 @@ and the first contact are resolved at the physics rate (1 ms).
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
-from mjlander.rotations import rownorm, tilt
+from mjlander.jit import kernel, max1
+from mjlander.rotations import tilt1
 
 DECK_HALF = np.array([12.0, 8.0])     # m, deck box half extents (models/deck.xml)
 DECK_CENTER = np.array([-2.0, 0.0])   # m, deck box centre relative to the landing spot
@@ -28,9 +30,18 @@ def elapsed(since: np.ndarray, t: float) -> np.ndarray:
 
 def deck_frame(pos: np.ndarray, spot: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     """Horizontal world offsets pos - spot expressed in the deck frame (x along the bow), (nsim, 2)."""
-    d = pos[:, :2] - spot[:, :2]
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
+    out = np.empty((len(pos), 2))
+    for i in range(len(pos)):
+        out[i] = deck_frame1(pos[i, 0], pos[i, 1], spot[i, 0], spot[i, 1], yaw[i])
+    return out
+
+
+@kernel
+def deck_frame1(px, py, sx, sy, yaw):
+    """(x, y) of the world point (px, py) in the deck frame at the spot (sx, sy), yaw rad."""
+    dx, dy = px - sx, py - sy
+    c, s = math.cos(yaw), math.sin(yaw)
+    return c * dx + s * dy, -s * dx + c * dy
 
 
 @dataclasses.dataclass
@@ -88,79 +99,99 @@ class TouchdownMonitor:
           deck_yaw, deck_yaw_rate: rad, rad/s, (k,).
           settle_speed: m/s, settle_time: s, for the settled test.
         """
-        total = forces.sum(axis=1)
-        feet = (forces > 1e-6).sum(axis=1)
-        contact = feet > 0
-        self.force[ids] = total
-        self.feet[ids] = feet
+        _update(np.asarray(ids, np.int64), t, dt, forces, pos, vel, quat, deck_pos, deck_vel,
+                deck_yaw, deck_yaw_rate, settle_speed, settle_time, self.weight,
+                self.first_contact, self.error_deck, self.rel_vel, self.deck_vz, self.tilt,
+                self.peak_force, self.first_peak, self.impulse, self.in_first, self.bounces,
+                self.bounce_height, self.z_contact, self.max_tilt, self.off_deck,
+                self.in_contact, self._lost_since, self.settled_at, self._calm_since,
+                self.grounded_at, self._four_since, self.force, self.feet)
+
+
+@kernel
+def _update(ids, t, dt, forces, pos, vel, quat, deck_pos, deck_vel, deck_yaw, deck_yaw_rate,
+            settle_speed, settle_time, weight, first_contact, error_deck, rel_vel, deck_vz,
+            tilt_at, peak_force, first_peak, impulse, in_first, bounces, bounce_height,
+            z_contact, max_tilt, off_deck, in_contact, lost_since, settled_at, calm_since,
+            grounded_at, four_since, force, feet):
+    """TouchdownMonitor.update for rows r of the inputs, simulations ids[r]."""
+    for r in range(ids.shape[0]):
+        i = ids[r]
+        total = 0.0
+        nfeet = 0
+        for j in range(forces.shape[1]):
+            total += forces[r, j]
+            nfeet += forces[r, j] > 1e-6
+        contact = nfeet > 0
+        force[i], feet[i] = total, nfeet
         # deck velocity at the vehicle's position (deck turns about the spot)
-        r = pos - deck_pos
-        v_deck = deck_vel + np.stack([-deck_yaw_rate * r[:, 1], deck_yaw_rate * r[:, 0],
-                                      np.zeros(len(ids))], axis=1)
-        rel = vel - v_deck
-        height = pos[:, 2] - deck_pos[:, 2]
-        new = contact & ~np.isfinite(self.first_contact[ids])
-        if new.any():
-            i = ids[new]
-            self.first_contact[i] = t
-            self.error_deck[i] = deck_frame(pos[new], deck_pos[new], deck_yaw[new])
-            self.rel_vel[i] = rel[new]
-            self.deck_vz[i] = deck_vel[new, 2]
-            self.tilt[i] = tilt(quat[new])
-            self.z_contact[i] = height[new]
-            self.in_first[i] = True
-        touched = np.isfinite(self.first_contact[ids])
+        rx, ry = pos[r, 0] - deck_pos[r, 0], pos[r, 1] - deck_pos[r, 1]
+        w = deck_yaw_rate[r]
+        relx = vel[r, 0] - (deck_vel[r, 0] + -w * ry)
+        rely = vel[r, 1] - (deck_vel[r, 1] + w * rx)
+        relz = vel[r, 2] - (deck_vel[r, 2] + 0.0)
+        height = pos[r, 2] - deck_pos[r, 2]
+        qt = tilt1(quat[r, 1], quat[r, 2])
+        if contact and not math.isfinite(first_contact[i]):
+            first_contact[i] = t
+            error_deck[i, 0], error_deck[i, 1] = deck_frame1(pos[r, 0], pos[r, 1],
+                                                             deck_pos[r, 0], deck_pos[r, 1],
+                                                             deck_yaw[r])
+            rel_vel[i, 0], rel_vel[i, 1], rel_vel[i, 2] = relx, rely, relz
+            deck_vz[i] = deck_vel[r, 2]
+            tilt_at[i] = qt
+            z_contact[i] = height
+            in_first[i] = True
+        touched = math.isfinite(first_contact[i])
         # first impact: from first contact until the force falls back below the weight after
-        # its peak, or contact is lost
-        first = self.in_first[ids]
-        if first.any():
-            i = ids[first]
-            self.impulse[i] += total[first] * dt
-            self.first_peak[i] = np.maximum(self.first_peak[i], total[first])
-            # ends when the force falls back below the weight after exceeding it, at a bounce,
-            # or after FIRST_IMPACT s
-            done = ((total[first] < self.weight) & (self.first_peak[i] > self.weight)) | \
-                (t - self.first_contact[i] >= FIRST_IMPACT)
-            self.in_first[i[done]] = False
-        if touched.any():
-            i = ids[touched]
-            self.peak_force[i] = np.maximum(self.peak_force[i], total[touched])
-            # tilt while standing on the deck (a vehicle in the air after a bounce is not tipping)
-            self.max_tilt[i] = np.where(contact[touched],
-                                        np.maximum(self.max_tilt[i], tilt(quat[touched])),
-                                        self.max_tilt[i])
-            self.bounce_height[i] = np.maximum(self.bounce_height[i],
-                                               height[touched] - self.z_contact[i])
-            # bounces: contact lost for CONTACT_LOST s after first contact
-            lost = touched & ~contact
-            was = self.in_contact[ids]
-            start_lost = lost & was
-            self._lost_since[ids[start_lost]] = t
-            back = touched & contact & ~was
-            self.in_contact[ids[touched & contact]] = True
-            gone = lost & np.isfinite(self._lost_since[ids]) & \
-                (elapsed(self._lost_since[ids], t) >= CONTACT_LOST)
-            self.bounces[ids[gone]] += 1
-            self.in_first[ids[gone]] = False
-            self.in_contact[ids[gone]] = False
-            self._lost_since[ids[gone | back]] = np.nan
-            # off the deck: outside the box, or fallen below its surface
-            xy = deck_frame(pos, deck_pos, deck_yaw) - DECK_CENTER
-            off = (np.abs(xy) > DECK_HALF).any(axis=1) | (height < -1.0)
-            self.off_deck[ids[touched & off]] = True
-            # grounded: all four feet loaded for GROUNDED_TIME (the deck lock may engage)
-            four = touched & (feet == 4)
-            fs = self._four_since[ids]
-            fs = np.where(four, np.where(np.isfinite(fs), fs, t), np.nan)
-            self._four_since[ids] = fs
-            gr = four & (elapsed(fs, t) >= GROUNDED_TIME) & \
-                ~np.isfinite(self.grounded_at[ids])
-            self.grounded_at[ids[gr]] = t
-            # settled: all four feet loaded and slow relative to the deck for settle_time
-            calm = touched & (feet == 4) & (rownorm(rel) < settle_speed)
-            cs = self._calm_since[ids]
-            cs = np.where(calm, np.where(np.isfinite(cs), cs, t), np.nan)
-            self._calm_since[ids] = cs
-            ok = calm & (elapsed(cs, t) >= settle_time) & \
-                ~np.isfinite(self.settled_at[ids])
-            self.settled_at[ids[ok]] = t
+        # exceeding it, a bounce, or FIRST_IMPACT s
+        if in_first[i]:
+            impulse[i] += total * dt
+            first_peak[i] = max1(first_peak[i], total)
+            if (total < weight and first_peak[i] > weight) or \
+                    t - first_contact[i] >= FIRST_IMPACT:
+                in_first[i] = False
+        if not touched:
+            continue
+        peak_force[i] = max1(peak_force[i], total)
+        # tilt while standing on the deck (a vehicle in the air after a bounce is not tipping)
+        if contact:
+            max_tilt[i] = max1(max_tilt[i], qt)
+        bounce_height[i] = max1(bounce_height[i], height - z_contact[i])
+        # bounces: contact lost for CONTACT_LOST s after first contact
+        was = in_contact[i]
+        if not contact and was:
+            lost_since[i] = t
+        back = contact and not was
+        if contact:
+            in_contact[i] = True
+        gone = not contact and math.isfinite(lost_since[i]) and \
+            t - lost_since[i] >= CONTACT_LOST
+        if gone:
+            bounces[i] += 1
+            in_first[i] = False
+            in_contact[i] = False
+        if gone or back:
+            lost_since[i] = np.nan
+        # off the deck: outside the box, or fallen below its surface
+        x, y = deck_frame1(pos[r, 0], pos[r, 1], deck_pos[r, 0], deck_pos[r, 1], deck_yaw[r])
+        if abs(x - DECK_CENTER[0]) > DECK_HALF[0] or abs(y - DECK_CENTER[1]) > DECK_HALF[1] \
+                or height < -1.0:
+            off_deck[i] = True
+        # grounded: all four feet loaded for GROUNDED_TIME (the deck lock may engage)
+        four = nfeet == 4
+        if four:
+            if not math.isfinite(four_since[i]):
+                four_since[i] = t
+            if t - four_since[i] >= GROUNDED_TIME and not math.isfinite(grounded_at[i]):
+                grounded_at[i] = t
+        else:
+            four_since[i] = np.nan
+        # settled: all four feet loaded and slow relative to the deck for settle_time
+        if four and math.sqrt(relx * relx + rely * rely + relz * relz) < settle_speed:
+            if not math.isfinite(calm_since[i]):
+                calm_since[i] = t
+            if t - calm_since[i] >= settle_time and not math.isfinite(settled_at[i]):
+                settled_at[i] = t
+        else:
+            calm_since[i] = np.nan
