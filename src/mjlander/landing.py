@@ -122,12 +122,14 @@ def entry_duration(drop, v_end, v_max, a_max=1.0):
 
 @kernel
 def _to(i, new, phase, active, events, nev):
-    """Simulation i into phase new (if active and not there yet), logged in events."""
+    """Simulation i into phase new (if active and not there yet), logged in events[i, :nev[i]];
+    nev[-1] counts the events of all simulations."""
     if active[i] and phase[i] != new:
         phase[i] = new
         if nev[i] < events.shape[1]:
             events[i, nev[i]] = new
             nev[i] += 1
+            nev[-1] += 1
 
 
 @kernel
@@ -138,6 +140,7 @@ def _approach(t, pos, deck_pos, deck_vel, deck_yaw, noise, cfg, started, spot_y,
     align -> hold test (ready: plan a descent now). See the module docstring."""
     dt, speed, tol, hold_time, deck_h, own = cfg[0], cfg[1], cfg[2], cfg[3], cfg[4], cfg[16]
     a_vz = cfg[17]
+    nready = 0
     for i in range(pos.shape[0]):
         # noisy deck measurement (spot position, velocity, yaw)
         for j in range(3):
@@ -199,6 +202,8 @@ def _approach(t, pos, deck_pos, deck_vel, deck_yaw, noise, cfg, started, spot_y,
             within_since[i] = np.nan
         ready[i] = al and within[i] and (t - within_since[i] if math.isfinite(within_since[i])
                                          else 0.0) >= hold_time
+        nready += ready[i]
+    return nready
 
 
 @kernel
@@ -211,6 +216,7 @@ def _descend(t, pos, euler, deck_acc, cfg, feet, spot, dvel, dyaw, herr, within,
     dt, deck_h, hold_z, foot_r, tds, final = cfg[0], cfg[4], cfg[5], cfg[6], cfg[7], cfg[8]
     clearance, abort_err, abort_h, abort_v, decision = cfg[9], cfg[10], cfg[11], cfg[12], cfg[13]
     climb, max_ga, own = cfg[14], cfg[15], cfg[16]
+    nabort = 0
     for i in range(pos.shape[0]):
         abort[i] = False
         if ready[i]:
@@ -253,6 +259,7 @@ def _descend(t, pos, euler, deck_acc, cfg, feet, spot, dvel, dyaw, herr, within,
                 z_ref[i] = zr
                 _to(i, GO_AROUND, phase, active, events, nev)
                 abort[i] = active[i] and go_arounds[i] > max_ga
+                nabort += abort[i]
         if not own:
             # with a filtered reference, the height loop's steady error is integrated out
             prof_y[i] = prof_y[i] + a_prof[i] * (zr - prof_y[i]) if started else zr
@@ -278,6 +285,7 @@ def _descend(t, pos, euler, deck_acc, cfg, feet, spot, dvel, dyaw, herr, within,
             sp_acc[i, 0], sp_acc[i, 1] = deck_acc[i, 0], deck_acc[i, 1]
         sp_acc[i, 2] = ar
         sp_psi[i] = wrap1(dyaw[i])
+    return nabort
 
 
 @kernel
@@ -432,7 +440,7 @@ class ShipLanding:
         self._work = dict(spot=np.zeros((n, 3)), dvel=np.zeros((n, 3)), dyaw=np.zeros(n),
                           herr=np.zeros(n), within=np.zeros(n, bool), ready=np.zeros(n, bool),
                           abort=np.zeros(n, bool), events=np.zeros((n, 8), np.int64),
-                          nev=np.zeros(n, np.int64), near=np.zeros(n, bool),
+                          nev=np.zeros(n + 1, np.int64), near=np.zeros(n, bool),
                           coarse=np.zeros(n, bool))
 
     # --- set-up -------------------------------------------------------------------------------
@@ -483,28 +491,27 @@ class ShipLanding:
         n, w = self.n, self._work
         spot, dvel, dyaw, herr = w["spot"], w["dvel"], w["dyaw"], w["herr"]
         within, ready, events, nev = w["within"], w["ready"], w["events"], w["nev"]
-        nev[:] = 0
         active = self.sim.active
         pos = np.ascontiguousarray(obs.pos)
-        _approach(t, pos, st.pos, st.vel, st.yaw, noise, self._cfgv, self._started,
+        nready = _approach(t, pos, st.pos, st.vel, st.yaw, noise, self._cfgv, self._started,
                   self._spot_y, self._a_spot, self._vz_est, self._prev_z, self.rabbit,
                   self.rabbit_vel, self.rabbit_acc, self.phase, active, self.amp_est,
                   self.ship.freq, self.within_since, spot, dvel, dyaw, herr, within, ready,
                   events, nev)
-        if ready.any():
+        if nready:
             self._plan(np.flatnonzero(ready & active), t, spot, dvel)
         sp = Setpoint(pos=np.empty((n, 3)), vel=np.empty((n, 3)), acc=np.empty((n, 3)),
                       psi=np.empty(n))
         abort = w["abort"]
-        _descend(t, pos, np.ascontiguousarray(obs.euler), st.acc, self._cfgv, self.feet, spot,
-                 dvel, dyaw, herr, within, ready, self.phase, active, self.plan_start,
+        nabort = _descend(t, pos, np.ascontiguousarray(obs.euler), st.acc, self._cfgv, self.feet,
+                          spot, dvel, dyaw, herr, within, ready, self.phase, active, self.plan_start,
                  self.plan_crest, self.plan_z, self.plan_T1, self.plan_crest_height,
                  self.amp_est, self.filter_lag, self._vz_est, self.go_arounds, self.z_ref,
                  self._prof_y, self._a_prof, self._started, self.height_bias, self.rabbit,
                  self.rabbit_acc, events, nev, sp.pos, sp.vel, sp.acc, sp.psi, abort)
         self._started = True
         self._log(t)
-        if abort.any():
+        if nabort:
             self.sim.finish(abort, ExitStatus.ABORTED,
                             f"gave up after {self.cfg.max_go_arounds} go-arounds",
                             int(round(t / self.sim.dt)) - 1)
@@ -535,11 +542,12 @@ class ShipLanding:
     def _log(self, t: float) -> None:
         """Phase changes the kernels made this step into phase_log."""
         nev = self._work["nev"]
-        if nev.any():
+        if nev[-1]:
             events = self._work["events"]
-            for i in np.flatnonzero(nev):
+            for i in np.flatnonzero(nev[:-1]):
                 for ph in events[i, :nev[i]]:
                     self.phase_log[i].append((PHASE_NAMES[ph], round(t, 3)))
+            nev[:] = 0
 
     def _to(self, mask: np.ndarray, phase: int, t: float) -> None:
         if not mask.any():
@@ -627,7 +635,6 @@ class ShipLanding:
         p = sim.plant
         # weight on gear, from the legs' own compression sensors
         w = self._work
-        w["nev"][:] = 0
         touched = _weight_on_gear(sim.qpos, self._leg_adr, sim.active, self.phase,
                                   cfg.contact_compression, self.touchdown_at, t,
                                   self.monitor.first_contact, w["events"], w["nev"])

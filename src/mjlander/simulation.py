@@ -30,7 +30,7 @@ from mjlander.jit import kernel
 from mjlander.reference import PathReference, Setpoint
 from mjlander.sensors import SensorSuite
 from mjlander.variation import parameters
-from mjlander.wind import WindField, drag_coefficient, drag_force
+from mjlander.wind import WindField, drag, drag_coefficient
 
 
 class ExitStatus(enum.IntEnum):
@@ -192,6 +192,7 @@ class BatchSim:
         self.reason = np.full(n, "", dtype=object)
         self.end_step = np.zeros(n, dtype=int)
         self.active = np.ones(n, dtype=bool)
+        self.nactive = n      # active.sum(), kept by finish()
         p = self.plant
         self._pos = slice(p.qpos_adr, p.qpos_adr + 3)
         self._quat = slice(p.qpos_adr + 3, p.qpos_adr + 7)
@@ -237,6 +238,7 @@ class BatchSim:
         self.reason[mask] = reason
         self.end_step[mask] = step
         self.active &= ~mask
+        self.nactive = int(self.active.sum())
 
     def run(self, task: Task, duration: float | None = None, *,
             progress=None, lean: bool = False) -> BatchResult:
@@ -264,46 +266,46 @@ class BatchSim:
         task_step = getattr(task, "step", None)
         qp, qv = self._pos, self._vel
         code = np.zeros(self.nsim, np.int64)
+        warning = self.batch.warning
         thrust = np.asarray(thrust, np.int64)
         rudder = np.asarray(rudder, np.int64)
         for k in range(nsteps + 1):
             t = k * self.dt
             qpos, qvel = self.qpos.copy(), self.qvel.copy()
             # divergence checks on the new state (code: 1 non-finite, 2 position error, 3 tilt)
-            worst = 0
+            found = 0
             if k > 0:
-                worst = _check(qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error,
-                               cos_tilt, code)
-                if worst:
-                    fin = code != 1
-                    if not fin.all():
-                        self.finish(~fin, ExitStatus.DIVERGED, "non-finite MuJoCo state", k - 1)
-                        qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
-                if self.batch.warning[:, :, 1].any():
-                    warn = self.batch.warning[:, :, 1].sum(axis=1) > 0
-                    self.finish(warn, ExitStatus.UNSTABLE, "MuJoCo instability warning", k - 1)
-                if not self.active.any():
+                found = _check(qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error,
+                               cos_tilt, warning, code)
+                if found & 1:
+                    self.finish(code & 1 > 0, ExitStatus.DIVERGED, "non-finite MuJoCo state",
+                                k - 1)
+                    qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
+                if found & 8:
+                    self.finish(code & 8 > 0, ExitStatus.UNSTABLE, "MuJoCo instability warning",
+                                k - 1)
+                if found and not self.nactive:
                     break
             pos, quat, vel = qpos[:, qp], qpos[:, self._quat], qvel[:, qv]
-            with np.errstate(invalid="ignore", over="ignore"):
-                pos_f, euler_f = self.sensors.measure(t, pos, quat)
-                obs = Observation(pos=pos_f, euler=euler_f)
-                sp = task.setpoint(t, obs)
-                if worst > 1:
-                    self.finish(code == 2, ExitStatus.DIVERGED,
-                                f"position error above {div.max_error:g} m", k - 1)
-                    self.finish(code == 3, ExitStatus.TUMBLED,
-                                f"tilt above {div.max_tilt_deg:g} deg", k - 1)
-                cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel)
-                if shape is not None:
-                    shape(t, self, cmd)
-                alloc = self.allocator.allocate(cmd.u)
-                air = self.wind.velocity(t)
-                fw = drag_force(self.k_d, vel, air)
+            pos_f, euler_f = self.sensors.measure(t, pos, quat)
+            obs = Observation(pos=pos_f, euler=euler_f)
+            sp = task.setpoint(t, obs)
+            if found & 6:
+                self.finish(code & 2 > 0, ExitStatus.DIVERGED,
+                            f"position error above {div.max_error:g} m", k - 1)
+                self.finish(code & 4 > 0, ExitStatus.TUMBLED,
+                            f"tilt above {div.max_tilt_deg:g} deg", k - 1)
+            cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel)
+            if shape is not None:
+                shape(t, self, cmd)
+            alloc = self.allocator.allocate(cmd.u)
+            air = self.wind.velocity(t)
+            fw = np.empty((self.nsim, 3))
+            drag(self.k_d, vel, air, fw)
             act = self.active
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
-            every = k == 0 or act.all()
+            every = k == 0 or self.nactive == self.nsim
             if lean:
                 pairs = ((rec.pos, pos), (rec.pos_ref, sp.pos))
             else:
@@ -331,7 +333,7 @@ class BatchSim:
             task.after_step(t + self.dt, self, self.status, self.reason)
             if progress is not None:
                 progress(k + 1, nsteps)
-            if not self.active.any():
+            if not self.nactive:
                 break
         if not lean:  # the vehicle's pose and velocity, from the recorded MuJoCo state
             rec.pos[:] = rec.qpos[:, :, qp]
@@ -349,11 +351,12 @@ class BatchSim:
 
 
 @kernel
-def _check(qpos, qvel, adr, pos_ref, max_error, cos_tilt, code):
-    """Divergence checks of the state after a control step, per simulation into code: 1 a
+def _check(qpos, qvel, adr, pos_ref, max_error, cos_tilt, warning, code):
+    """Checks of the state after a control step, per simulation into code as bits: 1 a
     non-finite qpos or qvel, 2 the position more than max_error m from the last reference,
-    3 tilt beyond acos(cos_tilt); 0 fine. Returns the largest code."""
-    worst = 0
+    4 tilt beyond acos(cos_tilt), 8 a MuJoCo warning (warning[i, :, 1], its counts). The
+    position and tilt tests are made on finite states only. Returns the union of the bits."""
+    found = 0
     for i in range(qpos.shape[0]):
         c = 0
         for j in range(qpos.shape[1]):
@@ -366,12 +369,15 @@ def _check(qpos, qvel, adr, pos_ref, max_error, cos_tilt, code):
             dx, dy = qpos[i, adr] - pos_ref[i, 0], qpos[i, adr + 1] - pos_ref[i, 1]
             dz = qpos[i, adr + 2] - pos_ref[i, 2]
             if not math.sqrt(dx * dx + dy * dy + dz * dz) < max_error:
-                c = 2
-            elif 1.0 - 2.0 * (qpos[i, adr + 4] ** 2 + qpos[i, adr + 5] ** 2) < cos_tilt:
-                c = 3
+                c |= 2
+            if 1.0 - 2.0 * (qpos[i, adr + 4] ** 2 + qpos[i, adr + 5] ** 2) < cos_tilt:
+                c |= 4
+        for j in range(warning.shape[1]):
+            if warning[i, j, 1] > 0:
+                c |= 8
         code[i] = c
-        worst = max(worst, c)
-    return worst
+        found |= c
+    return found
 
 
 @kernel
