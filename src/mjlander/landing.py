@@ -35,7 +35,7 @@ from mjlander.reference import Setpoint
 from mjlander.rng import BlockStream
 from mjlander.rotations import clip, quat1, rotate1, rownorm
 from mjlander.sensors import LowPass
-from mjlander.ship import Ship
+from mjlander.ship import Ship, ShipState
 from mjlander.simulation import BatchSim, ExitStatus, Observation
 from mjlander.touchdown import TouchdownMonitor, deck_frame, elapsed
 from mjlander.variation import parameters
@@ -76,6 +76,26 @@ class Phase(enum.IntEnum):
 # plain ints for the hot path (IntEnum attribute lookups are slow)
 APPROACH, ALIGN, HOLD, DESCEND, GO_AROUND, TOUCHDOWN, LANDED, LOCKED = (int(p) for p in Phase)
 PHASE_NAMES = tuple(p.name.lower() for p in Phase)
+
+# columns of ShipLanding's per-simulation scalars (ShipLanding._st), by attribute name
+STATE = dict(
+    within_since=0,        # s, since when within position_tolerance (NaN: not)
+    plan_start=1,          # s, descent start time
+    plan_crest=2,          # s, planned contact time
+    plan_z=3,              # m, planned vehicle height at contact
+    plan_T1=4,             # s, duration of the descent's cubic
+    plan_crest_height=5,   # m, predicted deck height at the crest
+    amp_est=6,             # m, heave amplitude estimate
+    z_ref=7,               # m, go-around height reference
+    height_bias=8,         # m, the descent's height trim (filter_reference)
+    filter_lag=9,          # s, the height profile's delay (1 / omega_c)
+    _vz_est=10,            # m/s, filtered vertical speed
+    _prev_z=11,            # m, last measured height
+    _prof_y=12,            # m, the height profile's filter state
+    _a_spot=13,            # the spot's and the profile's filter gain, 1 - exp(-omega_c dt)
+)
+(S_WITHIN, S_START, S_CREST, S_Z, S_T1, S_CREST_H, S_AMP, S_ZREF, S_BIAS, S_LAG, S_VZ, S_PREV_Z,
+ S_PROF, S_A_SPOT) = range(len(STATE))
 
 
 def ship_from_config(sc: Scenario, params: dict) -> Ship:
@@ -133,31 +153,38 @@ def _to(i, new, phase, active, events, nev):
 
 
 @kernel
-def _approach(t, pos, deck_pos, deck_vel, deck_yaw, noise, cfg, started, spot_y, a_spot, vz_est,
-              prev_z, rabbit, rabbit_vel, rabbit_acc, phase, active, amp_est, freq,
-              within_since, spot, dvel, dyaw, herr, within, ready, events, nev):
-    """ShipLanding.setpoint, first part: the deck measurement, the approach setpoint and the
-    align -> hold test (ready: plan a descent now). See the module docstring."""
-    dt, speed, tol, hold_time, deck_h, own = cfg[0], cfg[1], cfg[2], cfg[3], cfg[4], cfg[16]
-    a_vz = cfg[17]
-    nready = 0
+def _logic(t, pos, euler, deck_pos, deck_vel, deck_yaw, deck_acc, noise, dn, cfg, feet, started,
+           freq, st, rabbit, rabbit_vel, rabbit_acc, spot_y, phase, go_arounds, active, events,
+           nev, sp_pos, sp_vel, sp_acc, sp_psi, abort):
+    """ShipLanding.setpoint for every simulation (see the module docstring): the deck
+    measurement, the approach setpoint, align -> hold with the descent planned, the descent
+    profile and its abort tests, the go-around climb, and the setpoint (position, velocity,
+    acceleration, yaw). st: the per-simulation scalars, columns S_*. Returns the number of
+    simulations that gave up (abort: too many go-arounds)."""
+    dt, speed, tol, hold_time, deck_h, hold_z = cfg[0], cfg[1], cfg[2], cfg[3], cfg[4], cfg[5]
+    foot_r, tds, final, clearance = cfg[6], cfg[7], cfg[8], cfg[9]
+    abort_err, abort_h, abort_v, decision = cfg[10], cfg[11], cfg[12], cfg[13]
+    climb, max_ga, own, a_vz, v_max = cfg[14], cfg[15], cfg[16], cfg[17], cfg[18]
+    nabort = 0
+    spot, dvel = np.empty(3), np.empty(3)
     for i in range(pos.shape[0]):
+        abort[i] = False
         # noisy deck measurement (spot position, velocity, yaw)
         for j in range(3):
-            spot[i, j] = deck_pos[i, j] + noise[i, j]
-            dvel[i, j] = deck_vel[i, j] + noise[i, 3 + j]
-        dyaw[i] = deck_yaw[i] + noise[i, 6]
+            spot[j] = deck_pos[i, j] + noise[i, j] * dn[j]
+            dvel[j] = deck_vel[i, j] + noise[i, 3 + j] * dn[3 + j]
+        dyaw = deck_yaw[i] + noise[i, 6] * dn[6]
         # the same filter as the vehicle's own position: the relative position carries no lag
         for j in range(3):
             if started:
-                spot_y[i, j] = spot_y[i, j] + a_spot[i] * (spot[i, j] - spot_y[i, j])
+                spot_y[i, j] = spot_y[i, j] + st[i, S_A_SPOT] * (spot[j] - spot_y[i, j])
             else:
-                spot_y[i, j] = spot[i, j]
-        rx, ry = (spot_y[i, 0], spot_y[i, 1]) if own else (spot[i, 0], spot[i, 1])
+                spot_y[i, j] = spot[j]
+        rx, ry = (spot_y[i, 0], spot_y[i, 1]) if own else (spot[0], spot[1])
         z = pos[i, 2]
         if started:
-            vz_est[i] += a_vz * ((z - prev_z[i]) / dt - vz_est[i])
-        prev_z[i] = z
+            st[i, S_VZ] += a_vz * ((z - st[i, S_PREV_Z]) / dt - st[i, S_VZ])
+        st[i, S_PREV_Z] = z
         # horizontal: a setpoint ("rabbit") that starts at rest on the vehicle and accelerates
         # (at most RABBIT_ACCEL) to close on the spot at approach_speed, then rides on it
         if not started:
@@ -168,8 +195,8 @@ def _approach(t, pos, deck_pos, deck_vel, deck_yaw, noise, cfg, started, spot_y,
         dist = math.sqrt(relx * relx + rely * rely)
         closing = min1(speed, math.sqrt(2.0 * RABBIT_ACCEL * dist))
         dd = max1(dist, 1e-9)
-        dvx = dvel[i, 0] + relx / dd * closing - rabbit_vel[i, 0]
-        dvy = dvel[i, 1] + rely / dd * closing - rabbit_vel[i, 1]
+        dvx = dvel[0] + relx / dd * closing - rabbit_vel[i, 0]
+        dvy = dvel[1] + rely / dd * closing - rabbit_vel[i, 1]
         f = min1(1.0, RABBIT_ACCEL * dt / max1(math.sqrt(dvx * dvx + dvy * dvy), 1e-12))
         dvx, dvy = dvx * f, dvy * f
         rabbit_acc[i, 0], rabbit_acc[i, 1] = dvx / dt, dvy / dt
@@ -177,67 +204,51 @@ def _approach(t, pos, deck_pos, deck_vel, deck_yaw, noise, cfg, started, spot_y,
         rabbit_vel[i, 1] += dvy
         rabbit[i, 0] += rabbit_vel[i, 0] * dt
         rabbit[i, 1] += rabbit_vel[i, 1] * dt
-        ex, ey = rabbit_vel[i, 0] - dvel[i, 0], rabbit_vel[i, 1] - dvel[i, 1]
+        ex, ey = rabbit_vel[i, 0] - dvel[0], rabbit_vel[i, 1] - dvel[1]
         if app and dist < 0.05 and math.sqrt(ex * ex + ey * ey) < 0.2:
             _to(i, ALIGN, phase, active, events, nev)
         if phase[i] != APPROACH:
             rabbit[i, 0], rabbit[i, 1] = rx, ry
-            rabbit_vel[i, 0], rabbit_vel[i, 1] = dvel[i, 0], dvel[i, 1]
+            rabbit_vel[i, 0], rabbit_vel[i, 1] = dvel[0], dvel[1]
         # heave amplitude, averaged from the deck measurements since alignment began
-        amp_now = math.hypot(spot[i, 2] - deck_h, dvel[i, 2] / freq[i])
+        amp_now = math.hypot(spot[2] - deck_h, dvel[2] / freq[i])
         if phase[i] >= ALIGN:
-            if math.isfinite(amp_est[i]):
-                amp_est[i] = amp_est[i] + AMP_GAIN * (amp_now - amp_est[i])
+            if math.isfinite(st[i, S_AMP]):
+                st[i, S_AMP] = st[i, S_AMP] + AMP_GAIN * (amp_now - st[i, S_AMP])
             else:
-                amp_est[i] = amp_now
+                st[i, S_AMP] = amp_now
         hx, hy = pos[i, 0] - spot_y[i, 0], pos[i, 1] - spot_y[i, 1]
-        herr[i] = math.sqrt(hx * hx + hy * hy)
-        within[i] = herr[i] <= tol
-        # align -> hold once within tolerance for hold_time (the descent is planned then)
+        herr = math.sqrt(hx * hx + hy * hy)
+        within = herr <= tol
+        # align -> hold once within tolerance for hold_time; plan the descent then
         al = phase[i] == ALIGN
-        if al and within[i]:
-            if not math.isfinite(within_since[i]):
-                within_since[i] = t
+        if al and within:
+            if not math.isfinite(st[i, S_WITHIN]):
+                st[i, S_WITHIN] = t
         else:
-            within_since[i] = np.nan
-        ready[i] = al and within[i] and (t - within_since[i] if math.isfinite(within_since[i])
-                                         else 0.0) >= hold_time
-        nready += ready[i]
-    return nready
-
-
-@kernel
-def _descend(t, pos, euler, deck_acc, cfg, feet, spot, dvel, dyaw, herr, within, ready, phase,
-             active, plan_start, plan_crest, plan_z, plan_T1, plan_crest_height, amp_est,
-             filter_lag, vz_est, go_arounds, z_ref, prof_y, a_prof, started, height_bias, rabbit,
-             rabbit_acc, events, nev, sp_pos, sp_vel, sp_acc, sp_psi, abort):
-    """ShipLanding.setpoint, second part: hold, the descent profile and its abort tests, the
-    go-around climb, and the setpoint (position, velocity, acceleration, yaw)."""
-    dt, deck_h, hold_z, foot_r, tds, final = cfg[0], cfg[4], cfg[5], cfg[6], cfg[7], cfg[8]
-    clearance, abort_err, abort_h, abort_v, decision = cfg[9], cfg[10], cfg[11], cfg[12], cfg[13]
-    climb, max_ga, own = cfg[14], cfg[15], cfg[16]
-    nabort = 0
-    for i in range(pos.shape[0]):
-        abort[i] = False
-        if ready[i]:
+            st[i, S_WITHIN] = np.nan
+        since = st[i, S_WITHIN]
+        if al and within and (t - since if math.isfinite(since) else 0.0) >= hold_time \
+                and active[i]:
+            _plan(i, t, spot, dvel, freq[i], cfg, st)
             _to(i, HOLD, phase, active, events, nev)
-        if phase[i] == HOLD and not within[i]:
+        if phase[i] == HOLD and not within:
             _to(i, ALIGN, phase, active, events, nev)
-        if phase[i] == HOLD and t >= plan_start[i]:
+        if phase[i] == HOLD and t >= st[i, S_START]:
             _to(i, DESCEND, phase, active, events, nev)
-        z = pos[i, 2]
+        # vertical reference
         zr, vr, ar = hold_z, 0.0, 0.0
         if phase[i] == DESCEND:
             # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
             qw, qx, qy, qz = quat1(euler[i, 0], euler[i, 1], euler[i, 2])
             low = np.inf
-            for f in range(feet.shape[0]):
-                low = min1(low, rotate1(qw, qx, qy, qz, feet[f, 0], feet[f, 1], feet[f, 2])[2])
-            plan_crest_height[i] = deck_h + amp_est[i]
-            plan_z[i] = plan_crest_height[i] + foot_r - low
-            tau = t - plan_start[i] - filter_lag[i]
-            T1 = plan_T1[i] if plan_T1[i] == plan_T1[i] else 1.0
-            end1 = plan_z[i] + tds * final
+            for k in range(feet.shape[0]):
+                low = min1(low, rotate1(qw, qx, qy, qz, feet[k, 0], feet[k, 1], feet[k, 2])[2])
+            st[i, S_CREST_H] = deck_h + st[i, S_AMP]
+            st[i, S_Z] = st[i, S_CREST_H] + foot_r - low
+            tau = t - st[i, S_START] - st[i, S_LAG]
+            T1 = st[i, S_T1] if st[i, S_T1] == st[i, S_T1] else 1.0
+            end1 = st[i, S_Z] + tds * final
             zc, vc, ac = hermite(tau, T1, hold_z, 0.0, end1, -tds)
             if tau > T1:
                 zr, vr, ar = end1 - tds * (tau - T1), -tds, 0.0
@@ -249,43 +260,68 @@ def _descend(t, pos, euler, deck_acc, cfg, feet, spot, dvel, dyaw, herr, within,
             # still, at the crest) or off the spot by more than decision_error; or the crest
             # missed (past the planned contact with the deck falling away faster than the
             # descent: the next contact would be the rising deck hitting the vehicle mid-wave)
-            height = z - spot[i, 2] - clearance
-            sink = -vz_est[i]
-            missed = (t > plan_crest[i]) and (dvel[i, 2] < -tds)
-            if (herr[i] > abort_err or abs(z - zr) > abort_err or missed
-                    or (height < abort_h and (sink > abort_v or herr[i] > decision))):
+            height = z - spot[2] - clearance
+            sink = -st[i, S_VZ]
+            missed = (t > st[i, S_CREST]) and (dvel[2] < -tds)
+            if (herr > abort_err or abs(z - zr) > abort_err or missed
+                    or (height < abort_h and (sink > abort_v or herr > decision))):
                 if active[i]:
                     go_arounds[i] += 1
-                z_ref[i] = zr
+                st[i, S_ZREF] = zr
                 _to(i, GO_AROUND, phase, active, events, nev)
                 abort[i] = active[i] and go_arounds[i] > max_ga
                 nabort += abort[i]
         if not own:
             # with a filtered reference, the height loop's steady error is integrated out
-            prof_y[i] = prof_y[i] + a_prof[i] * (zr - prof_y[i]) if started else zr
+            st[i, S_PROF] = (st[i, S_PROF] + st[i, S_A_SPOT] * (zr - st[i, S_PROF]) if started
+                             else zr)
             if phase[i] == DESCEND:
-                height_bias[i] = height_bias[i] + HEIGHT_TRIM * (z - prof_y[i]) * dt
+                st[i, S_BIAS] = st[i, S_BIAS] + HEIGHT_TRIM * (z - st[i, S_PROF]) * dt
             else:
-                height_bias[i] = 0.0
-            zr = zr - height_bias[i]
+                st[i, S_BIAS] = 0.0
+            zr = zr - st[i, S_BIAS]
         if phase[i] == GO_AROUND:
-            z_ref[i] = min1(z_ref[i] + climb * dt, hold_z)
-            zr = z_ref[i]
-            if z_ref[i] < hold_z:
+            st[i, S_ZREF] = min1(st[i, S_ZREF] + climb * dt, hold_z)
+            zr = st[i, S_ZREF]
+            if st[i, S_ZREF] < hold_z:
                 vr = climb
             else:
                 _to(i, ALIGN, phase, active, events, nev)
         if phase[i] >= TOUCHDOWN:  # on the gear: no more pull toward the deck
             zr = z
         sp_pos[i, 0], sp_pos[i, 1], sp_pos[i, 2] = rabbit[i, 0], rabbit[i, 1], zr
-        sp_vel[i, 0], sp_vel[i, 1], sp_vel[i, 2] = dvel[i, 0], dvel[i, 1], vr
+        sp_vel[i, 0], sp_vel[i, 1], sp_vel[i, 2] = dvel[0], dvel[1], vr
         if phase[i] == APPROACH:
             sp_acc[i, 0], sp_acc[i, 1] = rabbit_acc[i, 0], rabbit_acc[i, 1]
         else:
             sp_acc[i, 0], sp_acc[i, 1] = deck_acc[i, 0], deck_acc[i, 1]
         sp_acc[i, 2] = ar
-        sp_psi[i] = wrap1(dyaw[i])
+        sp_psi[i] = wrap1(dyaw)
     return nabort
+
+
+@kernel
+def _plan(i, t, spot, dvel, w, cfg, st):
+    """Plan simulation i's descent to meet the deck at the next reachable crest, from the
+    measured spot height and vertical speed (its heave phase and amplitude)."""
+    deck_h, hold_z, tds, final, clearance, v_max = cfg[4], cfg[5], cfg[7], cfg[8], cfg[9], \
+        cfg[18]
+    dz = spot[2] - deck_h
+    theta = math.atan2(dz, dvel[2] / w)            # heave phase now
+    amp = math.hypot(dz, dvel[2] / w)
+    z_contact = deck_h + amp + clearance
+    st[i, S_CREST_H] = deck_h + amp
+    drop = hold_z - (z_contact + tds * final)
+    T1 = entry_duration(max(drop, 0.1), tds, v_max)
+    total = T1 + final
+    first = ((math.pi / 2 - theta) % (2 * math.pi)) / w
+    period = 2 * math.pi / w
+    n_wait = max(0, math.ceil((total - first) / period - 1e-9))
+    crest = t + first + n_wait * period
+    st[i, S_T1] = T1
+    st[i, S_CREST] = crest
+    st[i, S_START] = crest - total
+    st[i, S_Z] = z_contact
 
 
 @kernel
@@ -392,56 +428,54 @@ class ShipLanding:
         self.rabbit = np.zeros((n, 2))     # approach setpoint, m
         self.rabbit_vel = np.zeros((n, 2))  # m/s
         self.rabbit_acc = np.zeros((n, 2))  # m/s^2
-        self.z_ref = np.full(n, self.hold_z)
-        self.within_since = np.full(n, np.nan)
-        self.plan_start = np.full(n, np.nan)     # descent start time, s
-        self.plan_crest = np.full(n, np.nan)     # planned contact time, s
-        self.plan_z = np.full(n, np.nan)         # planned vehicle height at contact, m
-        self.plan_T1 = np.full(n, np.nan)
-        self.plan_crest_height = np.full(n, np.nan)  # predicted deck height at the crest, m
+        # the per-simulation scalars of the landing logic, one row per simulation (columns S_*);
+        # the named attributes below are views of its columns
+        self._st = np.full((n, len(STATE)), np.nan)
+        for name, col in STATE.items():
+            setattr(self, name, self._st[:, col])
+        self.z_ref[:] = self.hold_z
+        self._vz_est[:] = 0.0
+        self._prev_z[:] = 0.0
+        self.height_bias[:] = 0.0
+        self._prof_y[:] = 0.0
         self.go_arounds = np.zeros(n, int)
         self.touchdown_at = np.full(n, np.nan)   # weight on gear detected, s
         self.locked_at = np.full(n, np.nan)
         self.creep = np.full(n, np.nan)          # m/s, deck-frame drift before the lock
         self._settle_xy = np.full((n, 2), np.nan)
-        self._vz_est = np.zeros(n)          # filtered vertical speed, m/s
-        self._prev_z = np.zeros(n)
         self._started = False               # setpoint has been called
         self._prev_euler = None
         self._truth_t = None
         self.monitor = TouchdownMonitor(n, scenario.vehicle.mass * 9.81)
         wc = params["sensors.translation_cutoff"]
         dt = scenario.simulation.control_period
-        # the spot's filter (LowPass(omega_c), as the vehicle's position), its state (n, 3)
-        self._a_spot = np.ascontiguousarray(LowPass(wc, dt).a, dtype=float)
+        # the spot's filter (LowPass(omega_c), as the vehicle's position), its state (n, 3); the
+        # height profile's filter (filter_reference) has the same gain
+        self._a_spot[:] = LowPass(wc, dt).a
         self._spot_y = np.zeros((n, 3))
-        # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
-        # profile is commanded that much late so that the true height follows it on time
-        self.filter_lag = 1.0 / wc
         # a controller that filters its reference itself (filter_reference) gets the raw spot
         # and the undelayed profile: compensating here as well would count the lag twice
         self.own_compensation = not scenario.controller.filter_reference
+        # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
+        # profile is commanded that much late so that the true height follows it on time
+        self.filter_lag[:] = 1.0 / wc if self.own_compensation else 0.0 * wc
         # with a filtered reference, the height loop's steady error (vertical drag changes as the
-        # sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out here
-        self._a_prof, self._prof_y = self._a_spot, np.zeros(n)   # the height profile's filter
-        self.height_bias = np.zeros(n)
-        self.amp_est = np.full(n, np.nan)      # heave amplitude estimate, m
+        # sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out (bias)
         self.cull = scenario.simulation.flight_physics   # see CULL_MARGIN
         self.culled = 0      # control steps x simulations stepped in flight physics
-        if not self.own_compensation:
-            self.filter_lag = 0.0 * wc
-        self.filter_lag = np.ascontiguousarray(self.filter_lag, dtype=float)
         c, sh = self.cfg, scenario.ship
         self._cfgv = np.array([dt, c.approach_speed, c.position_tolerance, c.hold_time,
                                sh.deck_height, self.hold_z, np.nan, c.touchdown_speed,
                                c.final_segment, np.nan, c.abort_error, c.abort_height,
                                c.abort_speed, c.decision_error, c.climb_rate, c.max_go_arounds,
-                               float(self.own_compensation), 1.0 - math.exp(-5.0 * dt)])
-        self._work = dict(spot=np.zeros((n, 3)), dvel=np.zeros((n, 3)), dyaw=np.zeros(n),
-                          herr=np.zeros(n), within=np.zeros(n, bool), ready=np.zeros(n, bool),
-                          abort=np.zeros(n, bool), events=np.zeros((n, 8), np.int64),
+                               float(self.own_compensation), 1.0 - math.exp(-5.0 * dt),
+                               c.max_descent_speed])
+        self._work = dict(abort=np.zeros(n, bool), events=np.zeros((n, 8), np.int64),
                           nev=np.zeros(n + 1, np.int64), near=np.zeros(n, bool),
                           coarse=np.zeros(n, bool))
+        self._sp = Setpoint(pos=np.zeros((n, 3)), vel=np.zeros((n, 3)), acc=np.zeros((n, 3)),
+                            psi=np.zeros(n))
+        self.truth = self._truth_buf = ShipState.empty(n)
 
     # --- set-up -------------------------------------------------------------------------------
     def allocate(self, sim: BatchSim, nrec: int) -> None:
@@ -484,60 +518,22 @@ class ShipLanding:
 
     # --- Task protocol --------------------------------------------------------------------------
     def setpoint(self, t: float, obs: Observation) -> Setpoint:
-        st = self.truth = self.ship.state()
+        st = self.truth = self.ship.state(out=self._truth_buf)
         self._truth_t = self.ship.t
-        noise = self._deck_noise.next() * self._dn
         self._euler = obs.euler
-        n, w = self.n, self._work
-        spot, dvel, dyaw, herr = w["spot"], w["dvel"], w["dyaw"], w["herr"]
-        within, ready, events, nev = w["within"], w["ready"], w["events"], w["nev"]
-        active = self.sim.active
-        pos = np.ascontiguousarray(obs.pos)
-        nready = _approach(t, pos, st.pos, st.vel, st.yaw, noise, self._cfgv, self._started,
-                  self._spot_y, self._a_spot, self._vz_est, self._prev_z, self.rabbit,
-                  self.rabbit_vel, self.rabbit_acc, self.phase, active, self.amp_est,
-                  self.ship.freq, self.within_since, spot, dvel, dyaw, herr, within, ready,
-                  events, nev)
-        if nready:
-            self._plan(np.flatnonzero(ready & active), t, spot, dvel)
-        sp = Setpoint(pos=np.empty((n, 3)), vel=np.empty((n, 3)), acc=np.empty((n, 3)),
-                      psi=np.empty(n))
-        abort = w["abort"]
-        nabort = _descend(t, pos, np.ascontiguousarray(obs.euler), st.acc, self._cfgv, self.feet,
-                          spot, dvel, dyaw, herr, within, ready, self.phase, active, self.plan_start,
-                 self.plan_crest, self.plan_z, self.plan_T1, self.plan_crest_height,
-                 self.amp_est, self.filter_lag, self._vz_est, self.go_arounds, self.z_ref,
-                 self._prof_y, self._a_prof, self._started, self.height_bias, self.rabbit,
-                 self.rabbit_acc, events, nev, sp.pos, sp.vel, sp.acc, sp.psi, abort)
+        sp, w = self._sp, self._work
+        nabort = _logic(t, obs.pos, obs.euler, st.pos, st.vel, st.yaw, st.acc,
+                        self._deck_noise.next(), self._dn, self._cfgv, self.feet, self._started,
+                        self.ship.freq, self._st, self.rabbit, self.rabbit_vel, self.rabbit_acc,
+                        self._spot_y, self.phase, self.go_arounds, self.sim.active, w["events"],
+                        w["nev"], sp.pos, sp.vel, sp.acc, sp.psi, w["abort"])
         self._started = True
         self._log(t)
         if nabort:
-            self.sim.finish(abort, ExitStatus.ABORTED,
+            self.sim.finish(w["abort"], ExitStatus.ABORTED,
                             f"gave up after {self.cfg.max_go_arounds} go-arounds",
                             int(round(t / self.sim.dt)) - 1)
         return sp
-
-    def _plan(self, ids: np.ndarray, t: float, spot: np.ndarray, dvel: np.ndarray) -> None:
-        """Plan descents for simulations ids to meet the deck at the next reachable crest."""
-        cfg, ship = self.cfg, self.sc.ship
-        w = self.ship.freq[ids]
-        dz = spot[ids, 2] - ship.deck_height
-        theta = np.arctan2(dz, dvel[ids, 2] / w)            # heave phase now
-        amp = np.hypot(dz, dvel[ids, 2] / w)
-        z_contact = ship.deck_height + amp + self.clearance
-        self.plan_crest_height[ids] = ship.deck_height + amp
-        for j, i in enumerate(ids):
-            drop = self.hold_z - (z_contact[j] + cfg.touchdown_speed * cfg.final_segment)
-            T1 = entry_duration(max(drop, 0.1), cfg.touchdown_speed, cfg.max_descent_speed)
-            total = T1 + cfg.final_segment
-            first = ((np.pi / 2 - theta[j]) % (2 * np.pi)) / w[j]
-            period = 2 * np.pi / w[j]
-            n_wait = max(0, math.ceil((total - first) / period - 1e-9))
-            crest = t + first + n_wait * period
-            self.plan_T1[i] = T1
-            self.plan_crest[i] = crest
-            self.plan_start[i] = crest - total
-            self.plan_z[i] = z_contact[j]
 
     def _log(self, t: float) -> None:
         """Phase changes the kernels made this step into phase_log."""

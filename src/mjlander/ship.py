@@ -31,6 +31,12 @@ class ShipState:
     yaw: np.ndarray
     yaw_rate: np.ndarray
 
+    @classmethod
+    def empty(cls, n: int) -> ShipState:
+        """Zeroed state of n simulations (a buffer for Ship.state(out=))."""
+        return cls(pos=np.zeros((n, 3)), vel=np.zeros((n, 3)), acc=np.zeros((n, 3)),
+                   yaw=np.zeros(n), yaw_rate=np.zeros(n))
+
 
 class Ship:
     """Batched ship motion.
@@ -69,13 +75,12 @@ class Ship:
         z = self.deck_height + self.amp * np.sin(arg)
         return z, self.amp * self.freq * np.cos(arg), -self.amp * self.freq ** 2 * np.sin(arg)
 
-    def state(self) -> ShipState:
-        n = len(self.yaw)
-        pos, vel, acc = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    def state(self, out: ShipState | None = None) -> ShipState:
+        """The deck's kinematics now; into out (overwritten) if given, else a new ShipState."""
+        out = ShipState.empty(len(self.yaw)) if out is None else out
         _state(self.xy, self.yaw, self.speed, self.turn, self.deck_height, self.amp, self.freq,
-               self.phase, self.t, pos, vel, acc)
-        return ShipState(pos=pos, vel=vel, acc=acc, yaw=self.yaw.copy(),
-                         yaw_rate=self.turn.copy())
+               self.phase, self.t, out.pos, out.vel, out.acc, out.yaw, out.yaw_rate)
+        return out
 
     def advance(self, dt: float) -> None:
         """Move the ship on by dt seconds, exactly along its arc."""
@@ -92,9 +97,12 @@ class Ship:
 
 
 @kernel
-def _state(xy, yaw, speed, turn, deck_height, amp, freq, phase, t, pos, vel, acc):
-    """Ship.state into pos, vel, acc (nsim, 3): the spot on its track, heaving (Ship.heave)."""
+def _state(xy, yaw, speed, turn, deck_height, amp, freq, phase, t, pos, vel, acc, yaw_out,
+           rate_out):
+    """Ship.state into pos, vel, acc (nsim, 3), yaw_out and rate_out (nsim,): the spot on its
+    track, heaving (Ship.heave)."""
     for i in range(xy.shape[0]):
+        yaw_out[i], rate_out[i] = yaw[i], turn[i]
         c, s = math.cos(yaw[i]), math.sin(yaw[i])
         arg = freq[i] * t + phase[i]
         sa = math.sin(arg)
