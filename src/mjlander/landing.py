@@ -364,8 +364,8 @@ def _step_plan(qpos, qvel, z_adr, vz_adr, deck_pos, deck_vel, active, phase, fir
                clearance, reach, dt, cull, flags, flags_base, flags_cull, near, coarse):
     """Which simulations step one physics step at a time (near: within NEAR_DECK of the deck
     or touched, not yet landed) and which coarsely; the flight-physics flags of those far above
-    the deck (see CULL_MARGIN). Returns (culled, near, landed coarse) counts."""
-    nfar, nnear, nlanded = 0, 0, 0
+    the deck (see CULL_MARGIN). Returns the counts (culled, near, landed coarse, coarse)."""
+    nfar, nnear, nlanded, ncoarse = 0, 0, 0, 0
     for i in range(qpos.shape[0]):
         touched = math.isfinite(first_contact[i])
         landed = phase[i] >= LANDED
@@ -373,6 +373,7 @@ def _step_plan(qpos, qvel, z_adr, vz_adr, deck_pos, deck_vel, active, phase, fir
         near[i] = active[i] and not landed and (dz - clearance < NEAR_DECK or touched)
         coarse[i] = active[i] and not near[i]
         nnear += near[i]
+        ncoarse += coarse[i]
         nlanded += coarse[i] and landed
         if cull:
             # every foot more than CULL_MARGIN above the deck's top after this control period,
@@ -381,7 +382,7 @@ def _step_plan(qpos, qvel, z_adr, vz_adr, deck_pos, deck_vel, active, phase, fir
             far = (dz - reach - closing > CULL_MARGIN) and not landed and not touched
             flags[i] = flags_cull[i] if far else flags_base[i]
             nfar += far
-    return nfar, nnear, nlanded
+    return nfar, nnear, nlanded, ncoarse
 
 
 @kernel
@@ -504,6 +505,13 @@ class ShipLanding:
         self._flags_base = self._flags.copy()
         self._flags_cull = self._flags_base | CULL_FLAGS[self.cull]
         self._leg_adr = np.asarray(p.leg_qpos_adr, dtype=np.int64)
+        # constants of the per-step calls
+        self._deck_mass = float(m.body_mass[p.deck])
+        self._z_adr, self._vz_adr = p.qpos_adr + 2, p.qvel_adr + 2
+        self._cull_on = self.cull != "off"
+        self._force = rec.extra["contact_force"]
+        self._all = np.arange(self.n)
+        self._near, self._coarse = self._work["near"], self._work["coarse"]
         self._drive_deck(sim)
         sim.batch.forward()
 
@@ -512,8 +520,7 @@ class ShipLanding:
         p = sim.plant
         st = self.truth if self._truth_t == self.ship.t else self.ship.state()
         _drive(sim.qpos, sim.qvel, sim.qfrc_applied, p.deck_qpos_adr, p.deck_qvel_adr,
-               float(sim.plant.model.body_mass[p.deck]), st.pos, st.yaw, st.vel, st.yaw_rate,
-               st.acc, sim.active)
+               self._deck_mass, st.pos, st.yaw, st.vel, st.yaw_rate, st.acc, sim.active)
         self.truth = st
 
     # --- Task protocol --------------------------------------------------------------------------
@@ -575,24 +582,22 @@ class ShipLanding:
     def step(self, t: float, sim: BatchSim, k: int) -> None:
         """Coarse steps in flight and once settled; one physics step at a time from just above
         the deck until settled, so that contact figures are resolved at the physics rate."""
-        p = sim.plant
-        cfg = self.cfg
         mon = self.monitor
-        w = self._work
-        near, coarse_mask = w["near"], w["coarse"]
+        near, coarse_mask = self._near, self._coarse
         # far above the deck (see CULL_MARGIN) the simulation steps in flight physics
-        nfar, nnear, nlanded = _step_plan(
-            sim.qpos, sim.qvel, p.qpos_adr + 2, p.qvel_adr + 2, self.truth.pos, self.truth.vel,
+        nfar, nnear, nlanded, ncoarse = _step_plan(
+            sim.qpos, sim.qvel, self._z_adr, self._vz_adr, self.truth.pos, self.truth.vel,
             sim.active, self.phase, mon.first_contact, self.clearance, self.reach, sim.dt,
-            self.cull != "off", self._flags, self._flags_base, self._flags_cull, near,
-            coarse_mask)
+            self._cull_on, self._flags, self._flags_base, self._flags_cull, near, coarse_mask)
         self.culled += nfar
-        coarse = np.flatnonzero(coarse_mask)
+        coarse = self._all if ncoarse == self.n else np.flatnonzero(coarse_mask)
         sim.step(coarse, sim.substeps, k)
-        force = self.sim.recording.extra["contact_force"]
+        force = self._force
         force[k] = 0.0
         if nnear == 0 and nlanded == 0:
             return
+        p = sim.plant
+        cfg = self.cfg
         a, v = p.deck_qpos_adr, p.deck_qvel_adr
 
         def feed(ids, tt, dt):
