@@ -4,16 +4,17 @@
                                               [--timestep 0.001]
 
 For each nsim, simulated seconds per wall second of the closed loop (sensing, landing logic,
-controller, mixer, wind in numpy between Batch.step calls) beside Batch.step alone on the same
+controller, mixer, wind in compiled kernels between Batch.step calls) beside Batch.step alone on the same
 model with fixed controls and the loop's flight physics (the physics limit), their ratio, and
 Batch.step with full contact and limit handling. --full also times one complete
-landing (real-time factor).
+landing (real-time factor, median of 3) beside Batch.step alone for as many control steps.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import time
 from pathlib import Path
 
@@ -45,28 +46,42 @@ def main() -> None:
     # last column the full contact and limit handling for comparison
     print(f"{'nsim':>6s} {'closed loop sim-s/s':>20s} {'Batch.step sim-s/s':>20s} {'ratio':>7s}"
           f" {'Batch.step, no culling':>23s}")
+    plant = model.load(sc.vehicle, with_deck=True, timestep=sc.simulation.timestep)
+    nctrl = int(round(args.seconds / sc.simulation.control_period))
+
+    def physics(n, cull, nctrl=nctrl):
+        """Batch.step alone, fixed controls from the hover keyframe: wall seconds."""
+        b = mjbatch.Batch(plant.model, n, min(n, cores))
+        b.reset(keyframe=np.zeros(n, np.int32))
+        b.expand("opt.disableflags")[:] |= landing.CULL_FLAGS[cull]
+        t0 = time.perf_counter()
+        for _ in range(nctrl):
+            b.step(nstep=sc.simulation.substeps)
+        return time.perf_counter() - t0
+
+    landing.run_landing(config.override(short, "simulation.duration", 0.1), [0])  # load kernels
     for n in args.sizes:
         seeds = np.arange(n)
+        # the physics limit is timed just before and just after the closed loop, and averaged:
+        # the speed of a shared machine drifts within seconds
+        before = physics(n, "full")
         res, _ = landing.run_landing(short, seeds)
+        after = physics(n, "full")
         loop = n * args.seconds / res.wall_time
-        plant = model.load(sc.vehicle, with_deck=True, timestep=sc.simulation.timestep)
-        nctrl = int(round(args.seconds / sc.simulation.control_period))
-        raw = {}
-        for cull in ("full", "off"):
-            b = mjbatch.Batch(plant.model, n, min(n, cores))
-            b.reset(keyframe=np.zeros(n, np.int32))
-            b.expand("opt.disableflags")[:] |= landing.CULL_FLAGS[cull]
-            t0 = time.perf_counter()
-            for _ in range(nctrl):
-                b.step(nstep=sc.simulation.substeps)
-            raw[cull] = n * args.seconds / (time.perf_counter() - t0)
-        print(f"{n:6d} {loop:20.1f} {raw['full']:20.1f} {loop / raw['full']:7.2f}"
-              f" {raw['off']:23.1f}")
+        raw = n * args.seconds / (0.5 * (before + after))
+        off = n * args.seconds / physics(n, "off")
+        print(f"{n:6d} {loop:20.1f} {raw:20.1f} {loop / raw:7.2f} {off:23.1f}")
     if args.full:
-        res, task = landing.run_landing(sc, [3])
-        t = res.recording.t[res.end_step[0]]
-        print(f"one full landing: {t:.1f} s simulated in {res.wall_time:.1f} s = "
-              f"{t / res.wall_time:.1f}x real time ({res.status[0].name.lower()})")
+        walls, raws = [], []
+        for _ in range(3):
+            res, task = landing.run_landing(sc, [3])
+            t = res.recording.t[res.end_step[0]]
+            walls.append(res.wall_time)
+            raws.append(physics(1, "full", int(round(t / sc.simulation.control_period))))
+        w, r = statistics.median(walls), statistics.median(raws)
+        print(f"one full landing (seed 3, median of 3): {t:.1f} s simulated in {w:.2f} s = "
+              f"{t / w:.1f}x real time ({res.status[0].name.lower()}); Batch.step alone for "
+              f"as many control steps in flight physics: {t / r:.1f}x")
 
 
 if __name__ == "__main__":
