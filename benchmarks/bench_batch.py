@@ -4,7 +4,8 @@
                                               [--timestep 0.001]
 
 For each nsim, simulated seconds per wall second of the closed loop (sensing, landing logic,
-controller, mixer, wind in compiled kernels between Batch.step calls) beside Batch.step alone on the same
+controller, mixer, wind in compiled kernels between Batch.step calls; recording lean, as a
+Monte Carlo or sweep chunk does) beside Batch.step alone on the same
 model with fixed controls and the loop's flight physics (the physics limit), their ratio, and
 Batch.step with full contact and limit handling. --full also times one complete
 landing (real-time factor, median of 3) beside Batch.step alone for as many control steps.
@@ -65,7 +66,7 @@ def main() -> None:
         # the physics limit is timed just before and just after the closed loop, and averaged:
         # the speed of a shared machine drifts within seconds
         before = physics(n, "full")
-        res, _ = landing.run_landing(short, seeds)
+        res, _ = landing.run_landing(short, seeds, lean=True)
         after = physics(n, "full")
         loop = n * args.seconds / res.wall_time
         raw = n * args.seconds / (0.5 * (before + after))

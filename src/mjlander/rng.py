@@ -33,7 +33,7 @@ class BlockStream:
       block: draws per refill.
     """
 
-    def __init__(self, seeds, purpose: str, dim: int, *, kind: str = "normal", block: int = 1024):
+    def __init__(self, seeds, purpose: str, dim: int, *, kind: str = "normal", block: int = 256):
         self._gens = [generators(s, purpose) for s in np.asarray(seeds).ravel()]
         self._dim, self._kind, self._block = dim, kind, block
         self._buf = np.empty((block, len(self._gens), dim))
