@@ -1,0 +1,67 @@
+"""The compiled per-step kernels (mjlander.jit) compute what their Python source says.
+
+numba compiles the same source that NUMBA_DISABLE_JIT=1 runs as plain Python; the two use the
+same libm, so a landing flown both ways must agree to rounding (a wrong translation, say of
+Python's float modulo or of a NaN comparison, would show as a different path). The landing near the ship reaches
+touchdown, so every kernel of the loop runs: sensing, landing logic with its descent plan,
+controller, allocator, deck drive, touchdown monitor, deck lock.
+"""
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+
+from mjlander import config
+from mjlander.landing import run_landing
+
+SCRIPT = textwrap.dedent("""
+    import sys
+    import numpy as np
+    from mjlander import config
+    from mjlander.landing import run_landing
+    sc = config.load_scenario(sys.argv[1])
+    sc = config.override(sc, "ship.start", [30.0, 10.0])
+    sc = config.override(sc, "simulation.duration", float(sys.argv[3]))
+    res, task = run_landing(sc, [4])
+    r = res.recording
+    np.savez(sys.argv[2], qpos=r.qpos, u=r.u, force=r.extra["contact_force"],
+             phase=r.extra["phase"], status=int(res.status[0]))
+""")
+
+
+def fly(scenario, out, duration, jit: bool):
+    env = dict(os.environ)
+    if jit:
+        env.pop("NUMBA_DISABLE_JIT", None)
+    else:
+        env["NUMBA_DISABLE_JIT"] = "1"
+    subprocess.run([sys.executable, "-c", SCRIPT, str(scenario), str(out), str(duration)],
+                   env=env, check=True)
+    return np.load(out)
+
+
+def test_compiled_kernels_match_their_python_source(scenario_dir, tmp_path):
+    scenario = scenario_dir / "ship_landing.yaml"
+    duration = 120.0   # s; it lands, locks and ends at about 47 s
+    py = fly(scenario, tmp_path / "py.npz", duration, jit=False)
+    nb = fly(scenario, tmp_path / "nb.npz", duration, jit=True)
+    # it landed and locked: the touchdown and lock code ran
+    assert py["status"] == nb["status"] == 2, (py["status"], nb["status"])
+    assert py["phase"].max() == 7 and (py["force"] > 0).any()
+    np.testing.assert_array_equal(py["phase"], nb["phase"])
+    # bit for bit through the approach and alignment; in the descent the profile's cubic
+    # (s**3: numba multiplies, Python calls pow) differs in the last bit, which touchdown's
+    # stiff contact amplifies to ~1e-5 m
+    descent = int(np.flatnonzero(py["phase"][:, 0] == 3)[0])
+    np.testing.assert_array_equal(nb["qpos"][:descent], py["qpos"][:descent])
+    np.testing.assert_array_equal(nb["u"][:descent], py["u"][:descent])
+    np.testing.assert_allclose(nb["qpos"], py["qpos"], rtol=0, atol=1e-4)
+    np.testing.assert_allclose(nb["force"], py["force"], rtol=0, atol=1.0)
+    # and the compiled run in this process is the one of the subprocess, bit for bit
+    sc = config.override(config.override(config.load_scenario(scenario), "ship.start",
+                                          [30.0, 10.0]), "simulation.duration", duration)
+    res, _ = run_landing(sc, [4])
+    np.testing.assert_array_equal(res.recording.qpos, nb["qpos"])
