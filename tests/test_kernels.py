@@ -2,9 +2,9 @@
 
 numba compiles the same source that NUMBA_DISABLE_JIT=1 runs as plain Python; the two use the
 same libm, so a landing flown both ways must agree to rounding (a wrong translation, say of
-Python's float modulo or of a NaN comparison, would show as a different path). The landing near the ship reaches
-touchdown, so every kernel of the loop runs: sensing, landing logic with its descent plan,
-controller, allocator, deck drive, touchdown monitor, deck lock.
+Python's float modulo or of a NaN comparison, would show as a different path). The landing near
+the ship reaches touchdown, so every kernel of the loop runs: sensing, landing logic with its
+descent plan, controller, allocator, deck drive, touchdown monitor, deck lock.
 """
 
 import os

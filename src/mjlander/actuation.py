@@ -23,11 +23,10 @@ import math
 
 import numpy as np
 
-from mjlander.jit import clip1, kernel, max1, min1
-from mjlander.rotations import rownorm
-
 from mjlander.config import Vehicle
+from mjlander.jit import clip1, kernel, max1, min1
 from mjlander.model import ROTOR_DIRECTIONS, SPIN
+from mjlander.rotations import rownorm
 
 
 def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
@@ -105,7 +104,8 @@ class Allocator:
         """
         u = np.ascontiguousarray(u, dtype=float)
         n = len(u)
-        motor, rudder, gear, gain = np.empty((n, 4)), np.empty((n, 4)), np.empty(n), np.empty((n, 4))
+        motor, rudder, gear = np.empty((n, 4)), np.empty((n, 4)), np.empty(n)
+        gain = np.empty((n, 4))
         _allocate(u, self.Binv, self._prm, self.mixer == "desaturate", motor, rudder, gear, gain)
         return Allocation(motor=motor, rudder=rudder, thrust_gear=gear, rudder_gain=gain)
 
@@ -172,7 +172,7 @@ def _allocate(u, Bi, prm, desaturate, motor, rudder, gear, gain):
         # planned torque with the thrust the rotors really give
         actual = K * (motor[i, 0] + motor[i, 1] + motor[i, 2] + motor[i, 3])
         refit = tau_rudder / (side * arm * actual) if actual > 0 else 0.0
-        frac = clip1(0.0 if refit != refit else refit, -1.0, 1.0)
+        frac = clip1(0.0 if math.isnan(refit) else refit, -1.0, 1.0)
         keep = 1.0 - loss * frac * frac
         gear[i] = K * keep
         for k in range(4):

@@ -35,13 +35,13 @@ def wrap1(a):
 @kernel
 def max1(a, b):
     """np.maximum for scalars: NaN in either argument gives NaN."""
-    return a if (a >= b or a != a) else b
+    return a if (a >= b or math.isnan(a)) else b
 
 
 @kernel
 def min1(a, b):
     """np.minimum for scalars: NaN in either argument gives NaN."""
-    return a if (a <= b or a != a) else b
+    return a if (a <= b or math.isnan(a)) else b
 
 
 @kernel

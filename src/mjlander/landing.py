@@ -33,7 +33,7 @@ from mjlander.config import Scenario
 from mjlander.jit import clip1, kernel, max1, min1, wrap1
 from mjlander.reference import Setpoint
 from mjlander.rng import BlockStream
-from mjlander.rotations import clip, quat1, rotate1, rownorm
+from mjlander.rotations import quat1, rotate1, rownorm
 from mjlander.sensors import LowPass
 from mjlander.ship import Ship, ShipState
 from mjlander.simulation import BatchSim, ExitStatus, Observation
@@ -164,7 +164,7 @@ def _logic(t, pos, euler, deck_pos, deck_vel, deck_yaw, deck_acc, noise, dn, cfg
     dt, speed, tol, hold_time, deck_h, hold_z = cfg[0], cfg[1], cfg[2], cfg[3], cfg[4], cfg[5]
     foot_r, tds, final, clearance = cfg[6], cfg[7], cfg[8], cfg[9]
     abort_err, abort_h, abort_v, decision = cfg[10], cfg[11], cfg[12], cfg[13]
-    climb, max_ga, own, a_vz, v_max = cfg[14], cfg[15], cfg[16], cfg[17], cfg[18]
+    climb, max_ga, own, a_vz = cfg[14], cfg[15], cfg[16], cfg[17]
     nabort = 0
     spot, dvel = np.empty(3), np.empty(3)
     for i in range(pos.shape[0]):
@@ -247,7 +247,7 @@ def _logic(t, pos, euler, deck_pos, deck_vel, deck_yaw, deck_acc, noise, dn, cfg
             st[i, S_CREST_H] = deck_h + st[i, S_AMP]
             st[i, S_Z] = st[i, S_CREST_H] + foot_r - low
             tau = t - st[i, S_START] - st[i, S_LAG]
-            T1 = st[i, S_T1] if st[i, S_T1] == st[i, S_T1] else 1.0
+            T1 = 1.0 if math.isnan(st[i, S_T1]) else st[i, S_T1]
             end1 = st[i, S_Z] + tds * final
             zc, vc, ac = hermite(tau, T1, hold_z, 0.0, end1, -tds)
             if tau > T1:
@@ -633,7 +633,6 @@ class ShipLanding:
             rec["deck_pos"][kk] = st.pos
             rec["deck_vel"][kk] = st.vel
             rec["deck_yaw"][kk] = st.yaw
-        p = sim.plant
         # weight on gear, from the legs' own compression sensors
         w = self._work
         touched = _weight_on_gear(sim.qpos, self._leg_adr, sim.active, self.phase,
