@@ -89,8 +89,7 @@ class Allocator:
         """Motor speeds (rad/s, (nsim, 4)) for demands u = (u_z, u_theta, u_phi, u_psi), (nsim, 4)."""
         u = np.ascontiguousarray(u, dtype=float)
         out = np.empty_like(u)
-        for i in range(len(u)):
-            _mix(u[i], self.Binv, self.omega_max, self.mixer == "desaturate", out[i])
+        _mix_rows(u, self.Binv, self.omega_max, self.mixer == "desaturate", out)
         return out
 
     def allocate(self, u: np.ndarray) -> Allocation:
@@ -108,6 +107,12 @@ class Allocator:
         gain = np.empty((n, 4))
         _allocate(u, self.Binv, self._prm, self.mixer == "desaturate", motor, rudder, gear, gain)
         return Allocation(motor=motor, rudder=rudder, thrust_gear=gear, rudder_gain=gain)
+
+
+@kernel
+def _mix_rows(u, Bi, wmax, desaturate, out):
+    for i in range(u.shape[0]):
+        _mix(u[i], Bi, wmax, desaturate, out[i])
 
 
 @kernel

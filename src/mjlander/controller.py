@@ -86,7 +86,8 @@ class DisturbanceObserver:
     def update(self, pos: np.ndarray) -> np.ndarray:
         """Advance by one control period with the measured position pos (m, (nsim, 3)); returns
         the disturbance estimate, m/s^2, (nsim, 3)."""
-        for i in range(len(pos)):
+        pos = np.ascontiguousarray(pos, dtype=float)
+        for i in range(len(pos)):   # standalone use (the controller's kernel calls it per row)
             _observer_update(self.state, i, pos, self.started, self.dt, self.l1, self.l2,
                              self.l3, self.d_max)
         self.started = True

@@ -104,9 +104,14 @@ def tilt(q):
     q = np.asarray(q, dtype=float)
     flat = np.ascontiguousarray(q.reshape(-1, 4))
     out = np.empty(len(flat))
-    for i in range(len(flat)):
-        out[i] = tilt1(flat[i, 1], flat[i, 2])
+    _tilt(flat, out)
     return out.reshape(q.shape[:-1])
+
+
+@kernel
+def _tilt(q, out):
+    for i in range(q.shape[0]):
+        out[i] = tilt1(q[i, 1], q[i, 2])
 
 
 @kernel

@@ -31,9 +31,15 @@ def elapsed(since: np.ndarray, t: float) -> np.ndarray:
 def deck_frame(pos: np.ndarray, spot: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     """Horizontal world offsets pos - spot expressed in the deck frame (x along the bow), (nsim, 2)."""
     out = np.empty((len(pos), 2))
-    for i in range(len(pos)):
-        out[i] = deck_frame1(pos[i, 0], pos[i, 1], spot[i, 0], spot[i, 1], yaw[i])
+    _deck_frame(np.asarray(pos, dtype=float), np.asarray(spot, dtype=float),
+                np.asarray(yaw, dtype=float), out)
     return out
+
+
+@kernel
+def _deck_frame(pos, spot, yaw, out):
+    for i in range(pos.shape[0]):
+        out[i, 0], out[i, 1] = deck_frame1(pos[i, 0], pos[i, 1], spot[i, 0], spot[i, 1], yaw[i])
 
 
 @kernel
