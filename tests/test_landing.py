@@ -226,3 +226,33 @@ def test_heavy_vehicle_lands_directly_after_a_go_around_and_after_a_missed_crest
     assert r.extra["deck_vel"][k, 2, 2] < -0.95 * sc.landing.touchdown_speed
     assert not (r.extra["contact_force"][:k + 1, 2] > 0).any()
     assert reps[2]["go_arounds"] >= 1
+
+
+class CutShort(landing.ShipLanding):
+    """Ends simulation 0 (as if it had diverged) 2 s into its descent."""
+
+    def after_step(self, t, sim, status, reason):
+        super().after_step(t, sim, status, reason)
+        if sim.active[0] and self.phase[0] == landing.DESCEND and t > self.plan_start[0] + 2.0:
+            sim.finish(np.arange(self.n) == 0, simulation.ExitStatus.DIVERGED, "cut short",
+                       int(round(t / sim.dt)) - 1)
+            self.at_end = (self.go_arounds[0], self.plan_crest[0], list(self.phase_log[0]))
+
+
+def test_a_simulation_that_ended_mid_descent_keeps_its_landing_state_while_the_batch_flies_on(
+        table5):
+    # its frozen vehicle drifts off the moving deck in the landing logic's eyes: that must not
+    # count go-arounds, replan or log phases for it (its report would differ from a run alone)
+    sc = config.override(table5, "ship.start", [30.0, 10.0])
+    sc = config.override(sc, "simulation.duration", 120.0)
+    seeds = [4, 5]
+    sim = simulation.BatchSim(sc, seeds)
+    task = CutShort(sc, seeds, sim.params)
+    res = sim.run(task)
+    assert res.status[0] == simulation.ExitStatus.DIVERGED and res.reason[0] == "cut short"
+    assert res.status[1] == simulation.ExitStatus.LANDED, res.reason[1]
+    assert res.end_step[1] > res.end_step[0] + 500      # the batch flew on for 5 s or more
+    assert (task.go_arounds[0], task.plan_crest[0], task.phase_log[0]) == task.at_end
+    alone, alone_task = landing.run_landing(sc, [5])
+    assert task.report(1, res.status[1], res.reason[1]) == \
+        alone_task.report(0, alone.status[0], alone.reason[0])
