@@ -17,7 +17,7 @@ from mjlander.jit import clip1, kernel, max1, wrap1
 
 # loop order of the gain arrays
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
-ZXY = [2, 0, 1]   # world axes of the position loops, in LOOPS order
+ZXY = (2, 0, 1)   # world axes of the position loops, in LOOPS order
 GRAVITY = 9.81  # m/s^2, MuJoCo's default
 
 
@@ -264,7 +264,7 @@ def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, kp, ki, k
         theta, phi, psi = euler[i, 0], euler[i, 1], euler[i, 2]
         # position loops, eqs. (24), (26), (27): columns z, x, y of world axes 2, 0, 1
         for c in range(3):
-            ax = (2, 0, 1)[c]
+            ax = ZXY[c]
             yv[c] = pos[i, ax]
             e[c] = pd[ax] - yv[c]
             vref[c] = vd[ax] if (ff and has_vel) else 0.0
