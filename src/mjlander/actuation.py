@@ -105,7 +105,8 @@ class Allocator:
         n = len(u)
         motor, rudder, gear = np.empty((n, 4)), np.empty((n, 4)), np.empty(n)
         gain = np.empty((n, 4))
-        _allocate(u, self.Binv, self._prm, self.mixer == "desaturate", motor, rudder, gear, gain)
+        allocate_rows(u, self.Binv, self._prm, self.mixer == "desaturate", motor, rudder, gear,
+                      gain)
         return Allocation(motor=motor, rudder=rudder, thrust_gear=gear, rudder_gain=gain)
 
 
@@ -153,9 +154,9 @@ def _mix(u, Bi, wmax, desaturate, out):
 
 
 @kernel
-def _allocate(u, Bi, prm, desaturate, motor, rudder, gear, gain):
-    """Allocator.allocate for every row of u; prm: (K, omega_max, k_r, delta_max, side ratio,
-    thrust loss, rudder arm)."""
+def allocate_rows(u, Bi, prm, desaturate, motor, rudder, gear, gain):
+    """Allocator.allocate for every row of u, into motor, rudder, gear, gain; prm: (K,
+    omega_max, k_r, delta_max, side ratio, thrust loss, rudder arm)."""
     K, wmax, k_r, delta_max, side, loss, arm = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], \
         prm[6]
     demand = np.empty(4)

@@ -19,6 +19,12 @@ from mjlander.jit import clip1, kernel, max1, wrap1
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
 ZXY = (2, 0, 1)   # world axes of the position loops, in LOOPS order
 GRAVITY = 9.81  # m/s^2, MuJoCo's default
+# columns of CascadePID's per-simulation state (CascadePID._state), by attribute name
+STATE = dict(integral=slice(0, 6), prev=slice(6, 12), prev_y=slice(12, 18),
+             dfilt=slice(18, 24), prev_att_d=slice(24, 27), _ref_y=slice(27, 30),
+             _vel_y=slice(30, 33), _a_ref=33, _kp=slice(34, 40), _ki=slice(40, 46),
+             _kd=slice(46, 52))
+STATE_COLUMNS = 52
 
 
 @dataclasses.dataclass(frozen=True)
@@ -166,18 +172,16 @@ class CascadePID:
         self.limits = Limits.of(vehicle, cfg.max_tilt_deg)
         lim = self.limits
         self.mass = vehicle.mass
-        self.integral = np.zeros((nsim, 6))
-        self.prev = np.zeros((nsim, 6))
-        self.prev_y = np.zeros((nsim, 6))
-        self.dfilt = np.zeros((nsim, 6))
-        self.prev_att_d = np.zeros((nsim, 3))
+        # the per-simulation state and gains, one row per simulation (columns STATE); the
+        # named attributes are views of its columns
+        self._state = np.zeros((nsim, STATE_COLUMNS))
+        for name, cols in STATE.items():
+            setattr(self, name, self._state[:, cols])
         self.started = False
         self.dom = cfg.derivative_on_measurement
         # filter_reference: the reference position and velocity through LowPass(omega_c)
         wc = 13.0 if translation_cutoff is None else translation_cutoff
-        self._a_ref = np.ascontiguousarray(np.broadcast_to(
-            (1.0 - np.exp(-np.asarray(wc, dtype=float) * dt)).reshape(-1), (nsim,)))
-        self._ref_y, self._vel_y = np.zeros((nsim, 3)), np.zeros((nsim, 3))
+        self._a_ref[:] = (1.0 - np.exp(-np.asarray(wc, dtype=float) * dt)).reshape(-1)
         a_d = 1.0 - math.exp(-cfg.derivative_filter * dt) if cfg.derivative_filter > 0 else 0.0
         omega = cfg.disturbance_observer
         self.observer = DisturbanceObserver(omega, vehicle.mass, nsim, dt) if omega > 0 else None
@@ -188,9 +192,7 @@ class CascadePID:
             self.ki[..., 1:3] = 0.0
         ob = self.observer or DisturbanceObserver(0.0, vehicle.mass, nsim, dt)
         self._obs = ob.state
-        self._kp, self._ki, self._kd = (np.ascontiguousarray(np.broadcast_to(k, (nsim, 6)),
-                                                             dtype=float)
-                                        for k in (self.kp, self.ki, self.kd))
+        self._kp[:], self._ki[:], self._kd[:] = self.kp, self.ki, self.kd
         self._opts = np.array([cfg.feedforward, cfg.gravity_feedforward, self.dom,
                                cfg.derivative_filter > 0, cfg.anti_windup, cfg.filter_reference,
                                self.observer is not None])
@@ -220,18 +222,15 @@ class CascadePID:
         psi_d = psi_d if np.shape(psi_d) == (n,) else np.broadcast_to(psi_d, (n,))
         _cascade(c(pos, float), c(euler, float), c(pos_d, float),
                  c(psi_d, float), c(acc_d, float) if has_acc else z3,
-                 c(vel_d, float) if has_vel else z3, has_acc, has_vel,
-                 self._kp, self._ki, self._kd, self.integral, self.prev, self.prev_y, self.dfilt,
-                 self.prev_att_d, self._ref_y, self._vel_y, self._a_ref, self._obs, self._opts,
-                 self._prm, self.started, u, angle_d, error)
+                 c(vel_d, float) if has_vel else z3, has_acc, has_vel, self._state, self._obs,
+                 self._opts, self._prm, self.started, u, angle_d, error)
         self.started = True
         return Command(u=u, angle_d=angle_d, error=error)
 
 
 @kernel
-def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, kp, ki, kd, integral,
-             prev, prev_y, dfilt, prev_att_d, ref_y, vel_y, a_ref, obs, opts, prm, started,
-             u_out, angle_out, err_out):
+def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, obs, opts, prm,
+             started, u_out, angle_out, err_out):
     """CascadePID.__call__ for every simulation; state arrays are updated in place.
 
     opts: (feedforward, gravity_feedforward, derivative_on_measurement, derivative filter on,
@@ -239,6 +238,9 @@ def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, kp, ki, k
     uz_max N, u_rp_max N m, u_psi_max N m, l1, l2, l3, d_max m/s^2); obs: the observer's
     (p, v, d, a) per simulation, (nsim, 4, 3).
     """
+    integral, prev, prev_y, dfilt = st[:, 0:6], st[:, 6:12], st[:, 12:18], st[:, 18:24]
+    prev_att_d, ref_y, vel_y, a_ref = st[:, 24:27], st[:, 27:30], st[:, 30:33], st[:, 33]
+    kp, ki, kd = st[:, 34:40], st[:, 40:46], st[:, 46:52]
     ff, gff, dom, dfil, aw, fref, observe = (opts[0], opts[1], opts[2], opts[3], opts[4],
                                              opts[5], opts[6])
     dt, mass, a_d, max_tilt = prm[0], prm[1], prm[2], prm[3]

@@ -23,7 +23,7 @@ import numpy as np
 from mujoco import batch as mjbatch
 
 from mjlander import model as model_mod
-from mjlander.actuation import Allocator
+from mjlander.actuation import Allocation, Allocator, allocate_rows
 from mjlander.config import Scenario
 from mjlander.controller import CascadePID
 from mjlander.jit import kernel
@@ -266,6 +266,12 @@ class BatchSim:
         task_step = getattr(task, "step", None)
         qp, qv = self._pos, self._vel
         code = np.zeros(self.nsim, np.int64)
+        n = self.nsim
+        alloc = Allocation(motor=np.zeros((n, 4)), rudder=np.zeros((n, 4)),
+                           thrust_gear=np.zeros(n), rudder_gain=np.zeros((n, 4)))
+        fw = np.zeros((n, 3))
+        Binv, aprm = self.allocator.Binv, self.allocator._prm
+        desaturate = self.allocator.mixer == "desaturate"
         warning = self.batch.warning
         thrust = np.asarray(thrust, np.int64)
         rudder = np.asarray(rudder, np.int64)
@@ -298,10 +304,11 @@ class BatchSim:
             cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel)
             if shape is not None:
                 shape(t, self, cmd)
-            alloc = self.allocator.allocate(cmd.u)
+            # allocation, wind drag and their writes into MuJoCo (held over the substeps)
             air = self.wind.velocity(t)
-            fw = np.empty((self.nsim, 3))
-            drag(self.k_d, vel, air, fw)
+            _actuate(cmd.u, Binv, aprm, desaturate, self.k_d, vel, air, self.ctrl, self.gear,
+                     self.gain, self.xfrc, thrust, rudder, pa.body, alloc.motor, alloc.rudder,
+                     alloc.thrust_gear, alloc.rudder_gain, fw)
             act = self.active
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
@@ -322,9 +329,6 @@ class BatchSim:
             self.end_step[act] = k
             if k == nsteps:
                 break
-            # write commands into MuJoCo
-            _apply(self.ctrl, self.gear, self.gain, self.xfrc, thrust, rudder, pa.body,
-                   alloc.motor, alloc.rudder, alloc.thrust_gear, alloc.rudder_gain, fw)
             task.before_step(t, self)
             if task_step is not None:
                 task_step(t, self, k)
@@ -378,6 +382,17 @@ def _check(qpos, qvel, adr, pos_ref, max_error, cos_tilt, warning, code):
         code[i] = c
         found |= c
     return found
+
+
+@kernel
+def _actuate(u, Binv, aprm, desaturate, k_d, vel, air, ctrl, gear, gain, xfrc, thrust, rudder,
+             body, motor, delta, thrust_gear, rudder_gain, force):
+    """Allocator.allocate of the demands u into motor, delta, thrust_gear, rudder_gain, the
+    wind drag into force, and both written into MuJoCo (_apply)."""
+    allocate_rows(u, Binv, aprm, desaturate, motor, delta, thrust_gear, rudder_gain)
+    drag(k_d, vel, air, force)
+    _apply(ctrl, gear, gain, xfrc, thrust, rudder, body, motor, delta, thrust_gear, rudder_gain,
+           force)
 
 
 @kernel
