@@ -14,6 +14,7 @@ import numpy as np
 
 from mjlander.config import Controller, Vehicle
 from mjlander.jit import clip1, kernel, max1, wrap1
+from mjlander.sensors import lowpass1
 
 # loop order of the gain arrays
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
@@ -258,8 +259,8 @@ def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, obs, 
         if fref:
             for j in range(3):
                 if started:
-                    ref_y[i, j] = ref_y[i, j] + a_ref[i] * (pd[j] - ref_y[i, j])
-                    vel_y[i, j] = vel_y[i, j] + a_ref[i] * (vd[j] - vel_y[i, j])
+                    ref_y[i, j] = lowpass1(ref_y[i, j], pd[j], a_ref[i], False)
+                    vel_y[i, j] = lowpass1(vel_y[i, j], vd[j], a_ref[i], False)
                 else:
                     ref_y[i, j], vel_y[i, j] = pd[j], vd[j]
                 pd[j], vd[j] = ref_y[i, j], vel_y[i, j]

@@ -34,10 +34,10 @@ from mjlander.jit import clip1, kernel, max1, min1, wrap1
 from mjlander.reference import Setpoint
 from mjlander.rng import BlockStream
 from mjlander.rotations import quat1, rotate1, rownorm
-from mjlander.sensors import LowPass
+from mjlander.sensors import LowPass, lowpass1
 from mjlander.ship import Ship, ShipState
 from mjlander.simulation import BatchSim, ExitStatus, Observation
-from mjlander.touchdown import TouchdownMonitor, deck_frame, elapsed
+from mjlander.touchdown import TouchdownMonitor, deck_frame, elapsed, elapsed1, held_for
 from mjlander.variation import parameters
 
 RABBIT_ACCEL = 1.0  # m/s^2, the approach setpoint's acceleration limit
@@ -176,10 +176,8 @@ def _logic(t, pos, euler, deck_pos, deck_vel, deck_yaw, deck_acc, noise, dn, cfg
         dyaw = deck_yaw[i] + noise[i, 6] * dn[6]
         # the same filter as the vehicle's own position: the relative position carries no lag
         for j in range(3):
-            if started:
-                spot_y[i, j] = spot_y[i, j] + st[i, S_A_SPOT] * (spot[j] - spot_y[i, j])
-            else:
-                spot_y[i, j] = spot[j]
+            spot_y[i, j] = lowpass1(spot_y[i, j], spot[j], st[i, S_A_SPOT], False) if started \
+                else spot[j]
         rx, ry = (spot_y[i, 0], spot_y[i, 1]) if own else (spot[0], spot[1])
         z = pos[i, 2]
         if started:
@@ -222,14 +220,7 @@ def _logic(t, pos, euler, deck_pos, deck_vel, deck_yaw, deck_acc, noise, dn, cfg
         within = herr <= tol
         # align -> hold once within tolerance for hold_time; plan the descent then
         al = phase[i] == ALIGN
-        if al and within:
-            if not math.isfinite(st[i, S_WITHIN]):
-                st[i, S_WITHIN] = t
-        else:
-            st[i, S_WITHIN] = np.nan
-        since = st[i, S_WITHIN]
-        if al and within and (t - since if math.isfinite(since) else 0.0) >= hold_time \
-                and active[i]:
+        if held_for(al and within, st[:, S_WITHIN], i, t) >= hold_time and active[i]:
             _plan(i, t, spot, dvel, freq[i], cfg, st)
             _to(i, HOLD, phase, active, events, nev)
         if phase[i] == HOLD and not within:
@@ -272,9 +263,10 @@ def _logic(t, pos, euler, deck_pos, deck_vel, deck_yaw, deck_acc, noise, dn, cfg
                 abort[i] = active[i] and go_arounds[i] > max_ga
                 nabort += abort[i]
         if not own:
-            # with a filtered reference, the height loop's steady error is integrated out
-            st[i, S_PROF] = (st[i, S_PROF] + st[i, S_A_SPOT] * (zr - st[i, S_PROF]) if started
-                             else zr)
+            # with a filtered reference, the height loop's steady error (vertical drag changes as
+            # the sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out
+            st[i, S_PROF] = lowpass1(st[i, S_PROF], zr, st[i, S_A_SPOT], False) if started \
+                else zr
             if phase[i] == DESCEND:
                 st[i, S_BIAS] = st[i, S_BIAS] + HEIGHT_TRIM * (z - st[i, S_PROF]) * dt
             else:
@@ -350,8 +342,7 @@ def _shape(t, euler, prev_euler, started, phase, touchdown_at, prm, u):
         prev_euler[i, 0], prev_euler[i, 1], prev_euler[i, 2] = euler[i, 0], euler[i, 1], euler[i, 2]
         if phase[i] < TOUCHDOWN:
             continue
-        since = touchdown_at[i]
-        s = clip1((t - (since if math.isfinite(since) else t)) / cut, 0.0, 1.0)
+        s = clip1(elapsed1(touchdown_at[i], t) / cut, 0.0, 1.0)
         keep = 1.0 - s
         u[i, 0] *= keep
         u[i, 1] = clip1(-kp_t * euler[i, 0] - kd_t * r0, -lim, lim) * keep
@@ -460,8 +451,6 @@ class ShipLanding:
         # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
         # profile is commanded that much late so that the true height follows it on time
         self.filter_lag[:] = 1.0 / wc if self.own_compensation else 0.0 * wc
-        # with a filtered reference, the height loop's steady error (vertical drag changes as the
-        # sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out (bias)
         self.cull = scenario.simulation.flight_physics   # see CULL_MARGIN
         self.culled = 0      # control steps x simulations stepped in flight physics
         c, sh = self.cfg, scenario.ship
@@ -471,9 +460,11 @@ class ShipLanding:
                                c.abort_speed, c.decision_error, c.climb_rate, c.max_go_arounds,
                                float(self.own_compensation), 1.0 - math.exp(-5.0 * dt),
                                c.max_descent_speed])
-        self._work = dict(abort=np.zeros(n, bool), events=np.zeros((n, 8), np.int64),
-                          nev=np.zeros(n + 1, np.int64), near=np.zeros(n, bool),
-                          coarse=np.zeros(n, bool))
+        # per-step buffers: give-ups, phase changes (events[i, :nev[i]], nev[-1] all of them)
+        # and the step plan's near / coarse masks
+        self._abort = np.zeros(n, bool)
+        self._events, self._nev = np.zeros((n, 8), np.int64), np.zeros(n + 1, np.int64)
+        self._near, self._coarse = np.zeros(n, bool), np.zeros(n, bool)
         self._sp = Setpoint(pos=np.zeros((n, 3)), vel=np.zeros((n, 3)), acc=np.zeros((n, 3)),
                             psi=np.zeros(n))
         self.truth = self._truth_buf = ShipState.empty(n)
@@ -511,7 +502,6 @@ class ShipLanding:
         self._cull_on = self.cull != "off"
         self._force = rec.extra["contact_force"]
         self._all = np.arange(self.n)
-        self._near, self._coarse = self._work["near"], self._work["coarse"]
         self._drive_deck(sim)
         sim.batch.forward()
 
@@ -528,38 +518,35 @@ class ShipLanding:
         st = self.truth = self.ship.state(out=self._truth_buf)
         self._truth_t = self.ship.t
         self._euler = obs.euler
-        sp, w = self._sp, self._work
+        sp = self._sp
         nabort = _logic(t, obs.pos, obs.euler, st.pos, st.vel, st.yaw, st.acc,
                         self._deck_noise.next(), self._dn, self._cfgv, self.feet, self._started,
                         self.ship.freq, self._st, self.rabbit, self.rabbit_vel, self.rabbit_acc,
-                        self._spot_y, self.phase, self.go_arounds, self.sim.active, w["events"],
-                        w["nev"], sp.pos, sp.vel, sp.acc, sp.psi, w["abort"])
+                        self._spot_y, self.phase, self.go_arounds, self.sim.active, self._events,
+                        self._nev, sp.pos, sp.vel, sp.acc, sp.psi, self._abort)
         self._started = True
         self._log(t)
         if nabort:
-            self.sim.finish(w["abort"], ExitStatus.ABORTED,
+            self.sim.finish(self._abort, ExitStatus.ABORTED,
                             f"gave up after {self.cfg.max_go_arounds} go-arounds",
                             int(round(t / self.sim.dt)) - 1)
         return sp
 
     def _log(self, t: float) -> None:
         """Phase changes the kernels made this step into phase_log."""
-        nev = self._work["nev"]
+        nev = self._nev
         if nev[-1]:
-            events = self._work["events"]
+            events = self._events
             for i in np.flatnonzero(nev[:-1]):
                 for ph in events[i, :nev[i]]:
                     self.phase_log[i].append((PHASE_NAMES[ph], round(t, 3)))
             nev[:] = 0
 
     def _to(self, mask: np.ndarray, phase: int, t: float) -> None:
-        if not mask.any():
-            return
-        mask = mask & (self.phase != phase) & self.sim.active
-        name = Phase(phase).name.lower()
+        """The simulations in mask into phase (the kernels' _to), logged."""
         for i in np.flatnonzero(mask):
-            self.phase_log[i].append((name, round(t, 3)))
-        self.phase[mask] = phase
+            _to(i, phase, self.phase, self.sim.active, self._events, self._nev)
+        self._log(t)
 
     def shape_command(self, t: float, sim: BatchSim, cmd) -> None:
         """After touchdown: level the vehicle on its gear while thrust ramps to zero, yaw off."""
@@ -634,10 +621,9 @@ class ShipLanding:
             rec["deck_vel"][kk] = st.vel
             rec["deck_yaw"][kk] = st.yaw
         # weight on gear, from the legs' own compression sensors
-        w = self._work
         touched = _weight_on_gear(sim.qpos, self._leg_adr, sim.active, self.phase,
                                   cfg.contact_compression, self.touchdown_at, t,
-                                  self.monitor.first_contact, w["events"], w["nev"])
+                                  self.monitor.first_contact, self._events, self._nev)
         self._log(t)
         mon = self.monitor
         if not touched:

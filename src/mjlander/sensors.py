@@ -18,20 +18,22 @@ from mjlander.rotations import euler1
 
 
 @kernel
+def lowpass1(y, x, a, angular):
+    """One step of the first-order low-pass (LowPass): y + a (x - y); for an angle the
+    innovation and the result are wrapped to [-pi, pi)."""
+    if angular:
+        return wrap1(y + a * wrap1(x - y))
+    return y + a * (x - y)
+
+
+@kernel
 def lowpass_step(y, x, a, angular, started):
     """One low-pass step in place on y (nsim, dim) with input x (nsim, dim), gains a (nsim,);
     angular (dim,) marks the columns whose innovation and output are wrapped. started False:
     y = x (the first sample)."""
     for i in range(y.shape[0]):
         for j in range(y.shape[1]):
-            if not started:
-                y[i, j] = x[i, j]
-                continue
-            d = x[i, j] - y[i, j]
-            if angular[j]:
-                d = wrap1(d)
-            v = y[i, j] + a[i] * d
-            y[i, j] = wrap1(v) if angular[j] else v
+            y[i, j] = lowpass1(y[i, j], x[i, j], a[i], angular[j]) if started else x[i, j]
 
 
 @kernel
@@ -48,16 +50,11 @@ def _measure(pos, quat, pos_noise, ang_noise, noise, y_pos, y_ang, a_pos, a_ang,
                 ang = ang + ang_noise[i, j]
                 if j == 2:
                     ang = wrap1(ang)
-            if not started:
-                y_pos[i, j] = p
-                y_ang[i, j] = ang
-                continue
-            y_pos[i, j] = y_pos[i, j] + a_pos[i] * (p - y_pos[i, j])
-            d = ang - y_ang[i, j]
-            if j == 2:
-                y_ang[i, j] = wrap1(y_ang[i, j] + a_ang[i] * wrap1(d))
+            if started:
+                y_pos[i, j] = lowpass1(y_pos[i, j], p, a_pos[i], False)
+                y_ang[i, j] = lowpass1(y_ang[i, j], ang, a_ang[i], j == 2)   # psi wraps
             else:
-                y_ang[i, j] = y_ang[i, j] + a_ang[i] * d
+                y_pos[i, j], y_ang[i, j] = p, ang
 
 
 class LowPass:

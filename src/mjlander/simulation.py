@@ -278,7 +278,7 @@ class BatchSim:
         for k in range(nsteps + 1):
             t = k * self.dt
             qpos, qvel = self.qpos.copy(), self.qvel.copy()
-            # divergence checks on the new state (code: 1 non-finite, 2 position error, 3 tilt)
+            # checks of the new state (code bits, see _check)
             found = 0
             if k > 0:
                 found = _check(qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error,

@@ -28,6 +28,24 @@ def elapsed(since: np.ndarray, t: float) -> np.ndarray:
     return t - np.where(np.isfinite(since), since, t)
 
 
+@kernel
+def elapsed1(since, t):
+    """elapsed for one simulation: seconds from since to t, 0 while since is NaN."""
+    return t - since if math.isfinite(since) else 0.0
+
+
+@kernel
+def held_for(cond, since, i, t):
+    """Seconds that cond has held for simulation i at time t, -inf while it does not; since[i]
+    keeps when it began (NaN while it does not hold)."""
+    if not cond:
+        since[i] = np.nan
+        return -np.inf
+    if not math.isfinite(since[i]):
+        since[i] = t
+    return t - since[i]
+
+
 def deck_frame(pos: np.ndarray, spot: np.ndarray, yaw: np.ndarray) -> np.ndarray:
     """Horizontal world offsets pos - spot expressed in the deck frame (x along the bow), (nsim, 2)."""
     out = np.empty((len(pos), 2))
@@ -186,18 +204,10 @@ def _update(ids, t, dt, forces, pos, vel, quat, deck_pos, deck_vel, deck_yaw, de
             off_deck[i] = True
         # grounded: all four feet loaded for GROUNDED_TIME (the deck lock may engage)
         four = nfeet == 4
-        if four:
-            if not math.isfinite(four_since[i]):
-                four_since[i] = t
-            if t - four_since[i] >= GROUNDED_TIME and not math.isfinite(grounded_at[i]):
-                grounded_at[i] = t
-        else:
-            four_since[i] = np.nan
+        if held_for(four, four_since, i, t) >= GROUNDED_TIME and \
+                not math.isfinite(grounded_at[i]):
+            grounded_at[i] = t
         # settled: all four feet loaded and slow relative to the deck for settle_time
-        if four and math.sqrt(relx * relx + rely * rely + relz * relz) < settle_speed:
-            if not math.isfinite(calm_since[i]):
-                calm_since[i] = t
-            if t - calm_since[i] >= settle_time and not math.isfinite(settled_at[i]):
-                settled_at[i] = t
-        else:
-            calm_since[i] = np.nan
+        calm = four and math.sqrt(relx * relx + rely * rely + relz * relz) < settle_speed
+        if held_for(calm, calm_since, i, t) >= settle_time and not math.isfinite(settled_at[i]):
+            settled_at[i] = t
