@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from mjlander.config import ConfigError, dump_yaml, load_scenario, override
+from mjlander.resources import scenarios_dir, shipped_scenarios
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -230,11 +231,22 @@ def cmd_render(args) -> int:
     return EXIT_OK
 
 
+def _scenario_dir(args) -> Path:
+    return Path(args.scenarios) if args.scenarios else scenarios_dir()
+
+
+def cmd_scenarios(args) -> int:
+    """The shipped scenarios, by name, with their descriptions."""
+    for name, path in shipped_scenarios().items():
+        print(f"{name:24s} {load_scenario(path).description}")
+    return EXIT_OK
+
+
 def cmd_reproduce(args) -> int:
     from mjlander.reproduce import reproduce
 
     reproduce(Path(args.out), seeds=range(args.seeds), landing_seed=args.landing_seed,
-              scenario_dir=Path(args.scenarios), video=not args.no_video)
+              scenario_dir=_scenario_dir(args), video=not args.no_video)
     print(f"report: {Path(args.out) / 'README.md'}")
     return EXIT_OK
 
@@ -352,7 +364,7 @@ def cmd_tune(args) -> int:
 def cmd_table4(args) -> int:
     from mjlander.table4 import table4_markdown
 
-    text = table4_markdown(seeds=range(args.seeds), scenario_dir=Path(args.scenarios),
+    text = table4_markdown(seeds=range(args.seeds), scenario_dir=_scenario_dir(args),
                            progress=_Progress("table 4"))
     print(text)
     if args.out:
@@ -367,7 +379,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     r = sub.add_parser("run", help="fly a scenario's reference path; print Table 4 metrics")
-    r.add_argument("scenario", help="scenario YAML")
+    r.add_argument("scenario", help="scenario YAML, or a shipped scenario's name (mjlander "
+                   "scenarios)")
     r.add_argument("--out", help="directory for results.json, config.yaml, timeseries.npz")
     r.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     r.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
@@ -377,13 +390,16 @@ def build_parser() -> argparse.ArgumentParser:
     r.set_defaults(func=cmd_run)
 
     ld = sub.add_parser("land", help="land on the ship; print the touchdown report")
-    ld.add_argument("scenario", help="landing scenario YAML")
+    ld.add_argument("scenario", help="landing scenario YAML, or a shipped scenario's name")
     ld.add_argument("--out", help="directory for touchdown.json, config.yaml, timeseries.npz")
     ld.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     ld.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
     ld.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config key")
     _add_output_options(ld)
     ld.set_defaults(func=cmd_land)
+
+    sc = sub.add_parser("scenarios", help="list the shipped scenarios (run and land take a name)")
+    sc.set_defaults(func=cmd_scenarios)
 
     rd = sub.add_parser("render", help="video of a finished run (its --out directory)")
     rd.add_argument("run_dir", help="directory with config.yaml and timeseries.npz")
@@ -396,7 +412,7 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--seeds", type=int, default=10, help="seeds per Table 4 case (default 10)")
     rp.add_argument("--landing-seed", type=int, default=3)
     rp.add_argument("--no-video", action="store_true")
-    rp.add_argument("--scenarios", default=str(Path(__file__).resolve().parents[2] / "scenarios"))
+    rp.add_argument("--scenarios", help="folder of the paper's scenarios (default: the shipped ones)")
     rp.set_defaults(func=cmd_reproduce)
 
     def batch_options(p):
@@ -446,7 +462,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
     t.add_argument("--seeds", type=int, default=3, help="seeds per case (default 3)")
-    t.add_argument("--scenarios", default=str(Path(__file__).resolve().parents[2] / "scenarios"))
+    t.add_argument("--scenarios", help="folder of the paper's scenarios (default: the shipped ones)")
     t.add_argument("--out", help="also write the table to this file")
     t.set_defaults(func=cmd_table4)
     return p

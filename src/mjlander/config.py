@@ -20,6 +20,8 @@ from typing import Any
 
 import yaml
 
+from mjlander.resources import gains_dir, scenario_path
+
 
 class ConfigError(ValueError):
     """A scenario value that is missing, unknown, of the wrong type or out of range."""
@@ -506,7 +508,6 @@ def _merge(base: dict, top: dict) -> dict:
     return out
 
 
-GAINS_DIR = Path(__file__).resolve().parents[2] / "scenarios" / "gains"
 # what `controller.profile: mjlander` turns on (keys given explicitly still win)
 MJLANDER_PROFILE = {"feedforward": True, "gravity_feedforward": True,
                     "derivative_on_measurement": True, "anti_windup": True,
@@ -553,7 +554,7 @@ def apply_profile(data: Any) -> Any:
     if ctrl.get("profile") != "mjlander":
         return data
     preset = dict(MJLANDER_PROFILE)
-    tuned = GAINS_DIR / "mjlander.yaml"
+    tuned = gains_dir() / "mjlander.yaml"
     if tuned.exists():
         gains = (_read_yaml(tuned) or {}).get("controller", {}).get("gains", {})
         preset["gains"] = gains
@@ -566,13 +567,14 @@ def load_scenario(path: str | Path, *, profile: str | None = None) -> Scenario:
     """Load and validate a scenario YAML file (with its includes and profile).
 
     Args:
-      path: the YAML file.
+      path: the YAML file, or the name of a shipped scenario (``hover``, see
+        mjlander.resources.shipped_scenarios).
       profile: force controller.profile ("paper" or "mjlander") before expanding it.
 
     Raises:
       ConfigError: the file is missing, is not valid YAML, or has a bad value.
     """
-    path = Path(path)
+    path = scenario_path(path)
     data = _read_yaml(path)
     if profile is not None and isinstance(data, dict):
         ctrl = data.get("controller") if isinstance(data.get("controller"), dict) else {}

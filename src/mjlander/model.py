@@ -10,15 +10,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from mjlander.config import Vehicle
+from mjlander.resources import models_dir
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
-SCENE = MODELS / "scene.xml"
 
 NROTOR = 4
 # eq. (10): rotor positions in units of L and the sign of each reaction torque
@@ -68,7 +66,7 @@ class Plant:
 
 def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) -> mujoco.MjSpec:
     """The scene as an MjSpec with the vehicle's parameters written in."""
-    spec = mujoco.MjSpec.from_file(str(SCENE))
+    spec = mujoco.MjSpec.from_file(str(models_dir() / "scene.xml"))
     spec.option.timestep = timestep
     # a flat vehicle sits on the edge of the triangle inequality (J_z = J_x + J_y); the legs'
     # 0.4 g taken off the hub would push it just over: let the compiler balance that

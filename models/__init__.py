@@ -1,0 +1,1 @@
+"""The MJCF models, as package data (mjlander.resources.models_dir)."""

@@ -1,0 +1,87 @@
+"""The package as a user installs it: a wheel, not a checkout.
+
+The wheel is built from a copy of what the sdist would hold (pyproject.toml, README.md, src/,
+models/, scenarios/), installed non-editable into a fresh virtual environment, and flown from a
+folder outside the checkout, so nothing can be found through the checkout's layout.
+"""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _run(cmd, **kw):
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, **kw)
+    assert r.returncode == 0, f"{cmd}\nstdout:\n{r.stdout}\nstderr:\n{r.stderr}"
+    return r
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    """(wheel path, the venv's bin folder, a working folder outside the checkout)."""
+    tmp = tmp_path_factory.mktemp("wheel")
+    src = tmp / "src"
+    src.mkdir()
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, src / name)
+    for name in ("src", "models", "scenarios"):
+        shutil.copytree(ROOT / name, src / name,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.egg-info", "*.nbi",
+                                                      "*.nbc"))
+    dist = tmp / "dist"
+    _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
+          "--disable-pip-version-check", "-q", "-w", str(dist), str(src)])
+    (wheel,) = dist.glob("mjlander-*.whl")
+    venv = tmp / "venv"
+    _run([sys.executable, "-m", "venv", str(venv)])
+    bin_ = venv / "bin"
+    _run([str(bin_ / "python"), "-m", "pip", "install", "--no-deps", "--no-index",
+          "--disable-pip-version-check", "-q", str(wheel)])
+    # the dependencies (mujoco, numba, ...) come from this interpreter's environment, appended
+    # after the venv's own site-packages: a path in a .pth file is not itself scanned for .pth
+    # files, so this environment's editable mjlander stays invisible there
+    site = _run([str(bin_ / "python"), "-c", "import sysconfig; print(sysconfig.get_paths()"
+                 "['purelib'])"]).stdout.strip()
+    Path(site, "zz_deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
+    work = tmp / "elsewhere"
+    work.mkdir()
+    return wheel, bin_, work
+
+
+def test_wheel_carries_models_scenarios_and_gains(installed):
+    wheel, _, _ = installed
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for f in ("models/scene.xml", "models/quadrotor.xml", "models/deck.xml",
+              "scenarios/hover.yaml", "scenarios/ship_landing.yaml",
+              "scenarios/gains/mjlander.yaml", "scenarios/gains/heavy.yaml"):
+        assert f"mjlander/{f}" in names, f
+    assert sum(n.startswith("mjlander/scenarios/") and n.endswith(".yaml") for n in names) == \
+        len(list((ROOT / "scenarios").glob("*.yaml"))) + len(list((ROOT / "scenarios" /
+                                                                    "gains").glob("*.yaml")))
+
+
+def test_installed_wheel_flies_a_shipped_scenario_by_name(installed):
+    _, bin_, work = installed
+    env = dict(os.environ, MUJOCO_GL="osmesa")
+    where = _run([str(bin_ / "python"), "-c", "import mjlander.model as m; print(m.__file__)"],
+                 cwd=work, env=env).stdout.strip()
+    assert Path(where).is_relative_to(bin_.parent), where   # the wheel's copy, not the checkout
+    listed = _run([str(bin_ / "mjlander"), "scenarios"], cwd=work, env=env).stdout
+    assert "hover " in listed and "ship_landing " in listed
+    _run([str(bin_ / "mjlander"), "run", "hover", "--out", "x", "--set",
+          "simulation.duration=2"], cwd=work, env=env)
+    res = json.loads((work / "x" / "results.json").read_text())
+    assert res["status"] == "completed" and res["sim_time"] == pytest.approx(2.0)
+    # the profile's tuned gains come from the package data too
+    _run([str(bin_ / "python"), "-c", "from mjlander.config import load_scenario; "
+          "sc = load_scenario('ship_landing_heavy'); "
+          "assert sc.controller.profile == 'mjlander', sc.controller.profile"], cwd=work, env=env)
