@@ -9,7 +9,8 @@ from mjlander import config, montecarlo
 from mjlander.executor import (DaskExecutor, LocalExecutor, _final_error, auto_chunk,
                                chunk_payloads, run_chunk)
 from mjlander.landing import run_landing
-from mjlander.simulation import Recording, run_flight
+from mjlander.recording import Recording
+from mjlander.simulation import run_flight
 from mjlander.variation import parameters
 
 
@@ -45,6 +46,7 @@ def test_wilson_interval():
     assert montecarlo.wilson(0, 0) == (0.0, 1.0)
 
 
+@pytest.mark.slow
 def test_monte_carlo_run_equals_the_same_seed_alone(tmp_path, near_ship):
     s = montecarlo.monte_carlo(near_ship, 3, 7, tmp_path, executor=LocalExecutor(1), chunk=2,
                                progress=False)
@@ -73,6 +75,7 @@ def test_lean_recording_keeps_the_path_bit_identical_in_a_fifth_of_the_memory(sc
     assert sum(v.nbytes for v in b.values()) < 0.2 * sum(v.nbytes for v in a.values())
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_local_results(near_ship):
     from dask.distributed import Client, LocalCluster
 

@@ -56,7 +56,7 @@ def test_heading_error_wraps_across_north(frm, to, turn):
 
 def test_yaw_controller_takes_the_short_way_from_005_to_345():
     cfg = config.Controller()
-    pid = CascadePID(cfg, config.Vehicle(), 1, 0.01)
+    pid = CascadePID(cfg, config.Vehicle(), 1, 0.01, gravity=9.81)
     euler = np.array([[0.0, 0.0, nautical_to_yaw(5.0)]])
     cmd = pid(np.zeros((1, 3)), euler, np.zeros((1, 3)), np.array([nautical_to_yaw(345.0)]))
     assert math.degrees(cmd.error[0, 5]) == pytest.approx(20.0)   # +20 deg of yaw, not -340
@@ -98,7 +98,7 @@ def test_sensor_noise_has_configured_variance_and_sample_time():
 def test_saturations_hold_under_huge_errors():
     cfg = config.Controller()
     v = config.Vehicle()
-    pid = CascadePID(cfg, v, 3, 0.01)
+    pid = CascadePID(cfg, v, 3, 0.01, gravity=9.81)
     pos = np.array([[0, 0, 0], [1e4, -1e4, 1e4], [-1e3, 1e3, -1e4]], dtype=float)
     euler = np.array([[0.0, 0.0, 0.0], [0.5, -0.5, 3.0], [-1.0, 1.0, -3.0]])
     for k in range(20):
@@ -111,7 +111,7 @@ def test_saturations_hold_under_huge_errors():
 
 def test_desired_angles_rotate_with_heading_eqs_28_29():
     cfg = config.Controller(gains=config.Gains(x=config.PID(kp=0.1), y=config.PID(kp=0.1)))
-    pid = CascadePID(cfg, config.Vehicle(), 1, 0.01)
+    pid = CascadePID(cfg, config.Vehicle(), 1, 0.01, gravity=9.81)
     # facing +y (psi = 90 deg), target 1 m to +y: pitch forward, no roll
     cmd = pid(np.zeros((1, 3)), np.array([[0.0, 0.0, math.pi / 2]]), np.array([[0.0, 1.0, 0.0]]),
               np.array([math.pi / 2]))

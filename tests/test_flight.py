@@ -13,6 +13,7 @@ def short(sc, duration=5.0):
     return sc.replace(simulation=config.Simulation(duration=duration))
 
 
+@pytest.mark.slow
 def test_same_seed_gives_identical_runs_and_other_seeds_differ(scenario_dir):
     sc = short(config.load_scenario(scenario_dir / "lissajous_wind.yaml"))
     a = simulation.run_flight(sc, [4]).recording
@@ -37,6 +38,7 @@ PAPER = {"hover": 0.013, "hover_wind": 0.048, "lissajous": 0.022, "lissajous_win
          "spiral": 0.053, "spiral_wind": 0.055}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", list(PAPER))
 def test_table4_scenario_flies_120_s_without_diverging(scenario_dir, name):
     sc = config.load_scenario(scenario_dir / f"{name}.yaml")

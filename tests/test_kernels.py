@@ -13,6 +13,7 @@ import sys
 import textwrap
 
 import numpy as np
+import pytest
 
 from mjlander import config
 from mjlander.landing import run_landing
@@ -43,6 +44,7 @@ def fly(scenario, out, duration, jit: bool):
     return np.load(out)
 
 
+@pytest.mark.slow
 def test_compiled_kernels_match_their_python_source(scenario_dir, tmp_path):
     scenario = scenario_dir / "ship_landing.yaml"
     duration = 120.0   # s; it lands, locks and ends at about 47 s

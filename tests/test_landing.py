@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 
 from mjlander import cli, config, landing, simulation
+from mjlander.landing.phases import DESCEND, TRANSITIONS, Phase
+from mjlander.landing.touchdown import deck_frame
 from mjlander.rotations import euler_to_quat, tilt
-from mjlander.touchdown import deck_frame
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +29,7 @@ class Parked(landing.ShipLanding):
 
     def allocate(self, sim, nrec):
         super().allocate(sim, nrec)
-        st = self.ship.state()
+        st = self.deck.ship.state()
         p = sim.plant
         a = p.qpos_adr
         sim.qpos[:, a:a + 3] = st.pos + [0.0, 0.0, self.clearance - 0.06]
@@ -37,22 +38,22 @@ class Parked(landing.ShipLanding):
         sim.qvel[:, p.qvel_adr + 5] = st.yaw_rate
         sim.batch.forward()
 
-    def setpoint(self, t, obs):
-        sp = super().setpoint(t, obs)
+    def setpoint(self, t, obs, ends):
+        sp = super().setpoint(t, obs, ends)
         self.phase[:] = landing.Phase.LANDED
         return sp
 
-    def shape_command(self, t, sim, cmd):
+    def shape_command(self, t, cmd):
         cmd.u[:] = 0.0
 
-    def after_step(self, t, sim, status, reason):
-        self.ship.advance(sim.dt)
-        st = self.ship.state()
+    def after_step(self, t, sim, ends):
+        self.deck.advance(sim.dt)
+        st = self.deck.ship.state()
         self.spot_xy.append(deck_frame(sim.pos, st.pos, st.yaw).copy())
         if self.lock_at is not None and abs(t - self.lock_at) < 1e-9:
-            self._engage_lock(np.arange(self.n))
+            self.lock.engage(np.arange(self.n))
 
-    def finalize(self, sim):
+    def finalize(self, sim, ends):
         pass
 
 
@@ -65,6 +66,7 @@ def parked_run(sc, duration, lock_at=None):
     return res, task, np.array(task.spot_xy)[:, 0]
 
 
+@pytest.mark.slow
 def test_parked_vehicle_moves_with_the_turning_heaving_deck_and_the_lock_holds_it(table5):
     res, task, xy = parked_run(table5, 70.0, lock_at=10.0)
     assert res.status[0] == simulation.ExitStatus.COMPLETED, res.reason[0]
@@ -103,6 +105,7 @@ def gentle(table5):
     return task.report(0, res.status[0], res.reason[0])
 
 
+@pytest.mark.slow
 def test_table5_landing_beats_the_papers_touchdown(gentle):
     # paper: 0.110 m position error, 0.963 m/s for a 1 m/s target
     assert gentle["success"], gentle["reason"]
@@ -116,6 +119,7 @@ def test_table5_landing_beats_the_papers_touchdown(gentle):
     assert phases == ["approach", "align", "hold", "descend", "touchdown", "landed", "locked"]
 
 
+@pytest.mark.slow
 def test_flight_physics_far_above_the_deck_changes_nothing_measurable(table5):
     # far above the deck the loop switches MuJoCo's collision detection off (it could find no
     # contact there: bit-identical) and, by default, the legs' joint limits (a leg floats ~1e-6 m
@@ -147,6 +151,7 @@ def test_flight_physics_far_above_the_deck_changes_nothing_measurable(table5):
         assert abs(r["peak_normal_force"] - q["peak_normal_force"]) < 1.0
 
 
+@pytest.mark.slow
 def test_hard_descent_is_reported_as_failed_with_a_higher_peak_force(table5, gentle):
     hard = config.override(table5, "landing.touchdown_speed", 4.0)
     hard = config.override(hard, "landing.max_descent_speed", 5.0)
@@ -164,6 +169,7 @@ def test_land_cli_rejects_a_scenario_without_a_ship(scenario_dir, capsys):
     assert "needs 'ship' and 'landing'" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_default_gear_keeps_a_2_m_s_touchdown_under_3_g(table5):
     fast = config.override(table5, "landing.touchdown_speed", 2.0)
     fast = config.override(fast, "landing.abort_speed", 5.0)
@@ -174,6 +180,7 @@ def test_default_gear_keeps_a_2_m_s_touchdown_under_3_g(table5):
     assert rep["success"], rep["reason"]
 
 
+@pytest.mark.slow
 def test_table5_landing_with_the_mjlander_profile_meets_the_targets(scenario_dir):
     sc = config.load_scenario(scenario_dir / "ship_landing.yaml", profile="mjlander")
     res, task = landing.run_landing(sc, [8])
@@ -184,6 +191,7 @@ def test_table5_landing_with_the_mjlander_profile_meets_the_targets(scenario_dir
     assert abs(rep["deck_vertical_speed"]) < 0.5
 
 
+@pytest.mark.slow
 def test_off_the_spot_below_the_decision_height_goes_around(table5):
     # seed 3 descends about 6 cm off the spot: with a 2 cm decision error it must go around
     # near the deck instead of touching down (and, allowed no go-around, give up)
@@ -199,6 +207,7 @@ def test_off_the_spot_below_the_decision_height_goes_around(table5):
     assert not (r.extra["contact_force"][:k + 1, 0] > 0).any()
 
 
+@pytest.mark.slow
 def test_heavy_vehicle_lands_directly_after_a_go_around_and_after_a_missed_crest(scenario_dir):
     # J = diag(14, 14, 28) kg m^2, 0.1 s motor lag, tuned gains, disturbance observer and a
     # 0.45 m decision error: seed 2 lands on its first descent, seed 7 goes around once (a gust
@@ -226,19 +235,25 @@ def test_heavy_vehicle_lands_directly_after_a_go_around_and_after_a_missed_crest
     assert r.extra["deck_vel"][k, 2, 2] < -0.95 * sc.landing.touchdown_speed
     assert not (r.extra["contact_force"][:k + 1, 2] > 0).any()
     assert reps[2]["go_arounds"] >= 1
+    # every phase change of these landings (go-arounds and a missed crest among them) is an edge
+    # of the phase machine's table
+    edges = {(src, tr.target) for tr in TRANSITIONS for src in tr.sources}
+    for i in range(3):
+        keys = [Phase[p.upper()] for p, _ in task.phase_log[i]]
+        assert set(zip(keys, keys[1:])) <= edges, task.phase_log[i]
 
 
 class CutShort(landing.ShipLanding):
     """Ends simulation 0 (as if it had diverged) 2 s into its descent."""
 
-    def after_step(self, t, sim, status, reason):
-        super().after_step(t, sim, status, reason)
-        if sim.active[0] and self.phase[0] == landing.DESCEND and t > self.plan_start[0] + 2.0:
-            sim.finish(np.arange(self.n) == 0, simulation.ExitStatus.DIVERGED, "cut short",
-                       int(round(t / sim.dt)) - 1)
+    def after_step(self, t, sim, ends):
+        super().after_step(t, sim, ends)
+        if sim.active[0] and self.phase[0] == DESCEND and t > self.plan_start[0] + 2.0:
+            ends.add(np.arange(self.n) == 0, simulation.ExitStatus.DIVERGED, "cut short")
             self.at_end = (self.go_arounds[0], self.plan_crest[0], list(self.phase_log[0]))
 
 
+@pytest.mark.slow
 def test_a_simulation_that_ended_mid_descent_keeps_its_landing_state_while_the_batch_flies_on(
         table5):
     # its frozen vehicle drifts off the moving deck in the landing logic's eyes: that must not

@@ -25,6 +25,7 @@ def test_frame_indices_follow_fps_and_speedup():
     np.testing.assert_allclose(t[frame_indices(t, 10, 1.0)], np.arange(10) * 0.1)
 
 
+@pytest.mark.slow
 def test_short_render_gives_an_mp4_with_the_expected_frames(tmp_path, flight):
     import imageio.v2 as imageio
 

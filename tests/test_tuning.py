@@ -22,6 +22,7 @@ def test_gravity_feedforward_removes_the_initial_altitude_loss(scenario_dir):
     assert ff > -0.1
 
 
+@pytest.mark.slow
 def test_filtering_the_reference_cancels_the_sensor_filter_lag(scenario_dir):
     # the mjlander profile with only this option switched off, then on
     sc = short(config.load_scenario(scenario_dir / "lissajous.yaml", profile="mjlander"), 40.0)
@@ -39,7 +40,7 @@ def test_filtering_the_reference_cancels_the_sensor_filter_lag(scenario_dir):
 
 def cascade(**options):
     cfg = config.Controller(**options)
-    return CascadePID(cfg, config.Vehicle(), 1, 0.01)
+    return CascadePID(cfg, config.Vehicle(), 1, 0.01, gravity=9.81)
 
 
 def test_derivative_on_measurement_has_no_kick_when_the_reference_jumps():
@@ -92,6 +93,7 @@ def test_inner_loop_design_reaches_its_bandwidth_and_phase_margin(scenario_dir):
     assert designs["psi"].gains.kp > 0 and designs["z"].gains.ki > 0
 
 
+@pytest.mark.slow
 def test_tuner_lowers_the_cost_from_the_papers_gains(scenario_dir):
     sc = config.load_scenario(scenario_dir / "lissajous_wind.yaml")
     opt = sc
@@ -107,6 +109,7 @@ def test_tuner_lowers_the_cost_from_the_papers_gains(scenario_dir):
 
 @pytest.mark.parametrize("name", ["hover", "hover_wind", "lissajous", "lissajous_wind",
                                   "spiral", "spiral_wind"])
+@pytest.mark.slow
 def test_mjlander_profile_is_stable_over_many_seeds(scenario_dir, name):
     sc = short(config.load_scenario(scenario_dir / f"{name}.yaml", profile="mjlander"), 40.0)
     res = simulation.run_flight(sc, list(range(100, 108)))
@@ -120,13 +123,13 @@ def test_mjlander_profile_is_stable_over_many_seeds(scenario_dir, name):
 def test_disturbance_observer_converges_to_a_constant_external_acceleration():
     # a point mass pushed by thrust along body z at a fixed attitude plus an unknown constant
     # acceleration d: the estimate converges to d (three poles at -omega_o)
-    from mjlander.controller import GRAVITY, DisturbanceObserver
+    from mjlander.observer import DisturbanceObserver
 
-    dt, m, omega = 0.01, 100.0, 2.0
+    dt, m, omega, g = 0.01, 100.0, 2.0, 9.81
     d_true = np.array([[-3.0, 1.5, 0.8]])
-    obs = DisturbanceObserver(omega, m, 1, dt)
+    obs = DisturbanceObserver(omega, m, 1, dt, gravity=g)
     euler = np.array([[0.1, -0.05, 0.3]])
-    u_z = np.array([m * GRAVITY / (np.cos(0.1) * np.cos(-0.05))])
+    u_z = np.array([m * g / (np.cos(0.1) * np.cos(-0.05))])
     p, v = np.zeros((1, 3)), np.zeros((1, 3))
     for _ in range(int(10.0 / omega / dt)):     # 10 time constants
         est = obs.update(p)
@@ -137,6 +140,7 @@ def test_disturbance_observer_converges_to_a_constant_external_acceleration():
     assert abs(obs.a[0, 2]) < 1e-9             # thrust balances gravity at this attitude
 
 
+@pytest.mark.slow
 def test_disturbance_observer_removes_the_wind_offset_of_a_slow_vehicle(scenario_dir, tmp_path):
     # the heavy vehicle (J = diag(14, 14, 28), 0.1 s motor lag) on its slow tuned gains hovering
     # in 10-20 m/s wind: its integrators take minutes to cancel the drag; the observer seconds

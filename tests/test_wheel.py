@@ -17,6 +17,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+# builds and installs a wheel, flies from it
+pytestmark = pytest.mark.slow
 
 
 def _run(cmd, **kw):
@@ -49,8 +51,8 @@ def installed(tmp_path_factory):
     # the dependencies (mujoco, numba, ...) come from this interpreter's environment, appended
     # after the venv's own site-packages: a path in a .pth file is not itself scanned for .pth
     # files, so this environment's editable mjlander stays invisible there
-    site = _run([str(bin_ / "python"), "-c", "import sysconfig; print(sysconfig.get_paths()"
-                 "['purelib'])"]).stdout.strip()
+    site = _run([str(bin_ / "python"), "-c",
+                 "import sysconfig; print(sysconfig.get_paths()['purelib'])"]).stdout.strip()
     Path(site, "zz_deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
     work = tmp / "elsewhere"
     work.mkdir()
@@ -71,7 +73,9 @@ def test_wheel_carries_models_scenarios_and_gains(installed):
 
 def test_installed_wheel_flies_a_shipped_scenario_by_name(installed):
     _, bin_, work = installed
-    env = dict(os.environ, MUJOCO_GL="osmesa")
+    # the kernels run as plain Python: this checks the packaging, and a fresh install would
+    # otherwise compile every kernel anew (~15 s)
+    env = dict(os.environ, MUJOCO_GL="osmesa", NUMBA_DISABLE_JIT="1")
     where = _run([str(bin_ / "python"), "-c", "import mjlander.model as m; print(m.__file__)"],
                  cwd=work, env=env).stdout.strip()
     assert Path(where).is_relative_to(bin_.parent), where   # the wheel's copy, not the checkout
@@ -81,7 +85,13 @@ def test_installed_wheel_flies_a_shipped_scenario_by_name(installed):
           "simulation.duration=2"], cwd=work, env=env)
     res = json.loads((work / "x" / "results.json").read_text())
     assert res["status"] == "completed" and res["sim_time"] == pytest.approx(2.0)
-    # the profile's tuned gains come from the package data too
-    _run([str(bin_ / "python"), "-c", "from mjlander.config import load_scenario; "
-          "sc = load_scenario('ship_landing_heavy'); "
-          "assert sc.controller.profile == 'mjlander', sc.controller.profile"], cwd=work, env=env)
+    # a shipped scenario's includes and the mjlander profile's tuned gains come from the
+    # package data too
+    import yaml
+
+    gains = yaml.safe_load((ROOT / "scenarios" / "gains" / "heavy.yaml").read_text())
+    check = ("from mjlander.config import load_scenario; "
+             "sc = load_scenario('ship_landing_heavy'); "
+             "print(sc.controller.profile, repr(sc.controller.gains.z.kp))")
+    out = _run([str(bin_ / "python"), "-c", check], cwd=work, env=env).stdout.split()
+    assert out == ["mjlander", repr(gains["controller"]["gains"]["z"]["kp"])]

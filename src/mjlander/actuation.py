@@ -18,13 +18,13 @@ The rudder gains and the thrust loss reach MuJoCo as actuator gain and gear, so 
 
 from __future__ import annotations
 
-import dataclasses
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from mjlander.config import Vehicle
-from mjlander.jit import clip1, kernel, max1, min1
+from mjlander.jit import clip1, kernel, layout, max1, min1
 from mjlander.model import ROTOR_DIRECTIONS, SPIN
 from mjlander.rotations import rownorm
 
@@ -40,9 +40,23 @@ def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
     ])
 
 
-@dataclasses.dataclass
-class Allocation:
-    """Actuator commands for one control step, all (nsim, ...).
+# the allocator's constants (Allocator.prm)
+ALLOCATOR_PARAMS = layout(
+    ("K", "f8"),               # thrust constant, N/(rad/s)
+    ("omega_max", "f8"),       # rad/s
+    ("k_r", "f8"),             # eq. (21)'s yaw gain
+    ("delta_max", "f8"),       # rad, the rudders' deflection limit
+    ("side", "f8"),            # the rudders' lateral force ratio
+    ("loss", "f8"),            # the rudders' thrust loss at full deflection
+    ("arm", "f8"),             # m, the rudders' mean radial arm
+    ("Binv", "f8", (4, 4)),    # the inverse mixer
+    ("desaturate", "?"),       # mixer: desaturate (else clip)
+)
+
+
+class Allocation(NamedTuple):
+    """Actuator commands for one control step, all (nsim, ...); a named tuple, so kernels take
+    it whole.
 
     Attributes:
       motor: motor speeds, rad/s, (nsim, 4).
@@ -55,6 +69,11 @@ class Allocation:
     rudder: np.ndarray
     thrust_gear: np.ndarray
     rudder_gain: np.ndarray
+
+    @classmethod
+    def empty(cls, n: int) -> Allocation:
+        return cls(motor=np.empty((n, 4)), rudder=np.empty((n, 4)), thrust_gear=np.empty(n),
+                   rudder_gain=np.empty((n, 4)))
 
 
 class Allocator:
@@ -80,9 +99,12 @@ class Allocator:
         self.loss = r.thrust_loss
         # radial arm of each rudder's tangential force, m
         self.rudder_arm = vehicle.arm_length * rownorm(ROTOR_DIRECTIONS)
-        self._arm = float(self.rudder_arm.mean())
-        self._prm = np.array([vehicle.thrust_constant, self.omega_max, self.k_r, self.delta_max,
-                              self.side, self.loss, self._arm])
+        self.prm = np.zeros(1, ALLOCATOR_PARAMS)
+        p = self.prm[0]
+        p["K"], p["omega_max"], p["k_r"] = vehicle.thrust_constant, self.omega_max, self.k_r
+        p["delta_max"], p["side"], p["loss"] = self.delta_max, self.side, self.loss
+        p["arm"], p["Binv"], p["desaturate"] = float(self.rudder_arm.mean()), self.Binv, \
+            mixer == "desaturate"
         assert np.allclose(np.abs(SPIN), 1.0)
 
     def mix(self, u: np.ndarray) -> np.ndarray:
@@ -102,12 +124,9 @@ class Allocator:
           The actuator commands.
         """
         u = np.ascontiguousarray(u, dtype=float)
-        n = len(u)
-        motor, rudder, gear = np.empty((n, 4)), np.empty((n, 4)), np.empty(n)
-        gain = np.empty((n, 4))
-        allocate_rows(u, self.Binv, self._prm, self.mixer == "desaturate", motor, rudder, gear,
-                      gain)
-        return Allocation(motor=motor, rudder=rudder, thrust_gear=gear, rudder_gain=gain)
+        out = Allocation.empty(len(u))
+        allocate_rows(u, self.prm, out)
+        return out
 
 
 @kernel
@@ -154,11 +173,13 @@ def _mix(u, Bi, wmax, desaturate, out):
 
 
 @kernel
-def allocate_rows(u, Bi, prm, desaturate, motor, rudder, gear, gain):
-    """Allocator.allocate for every row of u, into motor, rudder, gear, gain; prm: (K,
-    omega_max, k_r, delta_max, side ratio, thrust loss, rudder arm)."""
-    K, wmax, k_r, delta_max, side, loss, arm = prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], \
-        prm[6]
+def allocate_rows(u, prm, out):
+    """Allocator.allocate for every row of u into out (an Allocation); prm: ALLOCATOR_PARAMS."""
+    c = prm[0]
+    K, wmax, k_r, delta_max, side, loss, arm = c.K, c.omega_max, c.k_r, c.delta_max, c.side, \
+        c.loss, c.arm
+    Bi, desaturate = c.Binv, c.desaturate
+    motor, rudder, gear, gain = out.motor, out.rudder, out.thrust_gear, out.rudder_gain
     demand = np.empty(4)
     for i in range(u.shape[0]):
         u_psi = u[i, 3]

@@ -9,23 +9,59 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from mjlander.config import Controller, Vehicle
-from mjlander.jit import clip1, kernel, max1, wrap1
+from mjlander.jit import clip1, kernel, layout, max1, wrap1
+from mjlander.observer import DisturbanceObserver, observer_thrust, observer_update
 from mjlander.sensors import lowpass1
 
 # loop order of the gain arrays
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
 ZXY = (2, 0, 1)   # world axes of the position loops, in LOOPS order
-GRAVITY = 9.81  # m/s^2, MuJoCo's default
-# columns of CascadePID's per-simulation state (CascadePID._state), by attribute name
-STATE = dict(integral=slice(0, 6), prev=slice(6, 12), prev_y=slice(12, 18),
-             dfilt=slice(18, 24), prev_att_d=slice(24, 27), _ref_y=slice(27, 30),
-             _vel_y=slice(30, 33), _a_ref=33, _kp=slice(34, 40), _ki=slice(40, 46),
-             _kd=slice(46, 52))
-STATE_COLUMNS = 52
+NLOOPS = len(LOOPS)
+# eq. (25) divides by cos(theta) cos(phi): floored here so that a tumbling vehicle's thrust
+# demand stays finite (the Table 2 saturation clips it in any case)
+TILT_COMPENSATION_FLOOR = 0.1
+
+# the cascade's per-simulation state (CascadePID.state), one row per simulation
+CONTROLLER_STATE = layout(
+    ("integral", "f8", (NLOOPS,)),     # the loops' error integrals (LOOPS order)
+    ("prev", "f8", (NLOOPS,)),         # last errors
+    ("prev_y", "f8", (NLOOPS,)),       # last measurements
+    ("dfilt", "f8", (NLOOPS,)),        # filtered derivatives
+    ("prev_att_d", "f8", (3,)),        # last desired (theta, phi, psi), rad
+    ("ref_y", "f8", (3,)),             # filtered reference position, m (filter_reference)
+    ("vel_y", "f8", (3,)),             # filtered reference velocity, m/s
+    ("a_ref", "f8"),                   # the reference filter's gain, 1 - exp(-omega_c dt)
+    ("kp", "f8", (NLOOPS,)),           # gains as flown (per simulation: the tuner's search)
+    ("ki", "f8", (NLOOPS,)),
+    ("kd", "f8", (NLOOPS,)),
+    ("observer", "f8", (4, 3)),        # DisturbanceObserver's (p, v, d, a), one row per axis
+)
+
+# the cascade's constants and options (CascadePID.prm)
+CONTROLLER_PARAMS = layout(
+    ("dt", "f8"),                      # s, control period
+    ("mass", "f8"),                    # kg
+    ("gravity", "f8"),                 # m/s^2, from the model
+    ("a_d", "f8"),                     # the derivative filter's gain
+    ("max_tilt", "f8"),                # rad, Table 2
+    ("uz_max", "f8"),                  # N
+    ("u_rp_max", "f8"),                # N m
+    ("u_psi_max", "f8"),               # N m
+    ("l1", "f8"), ("l2", "f8"), ("l3", "f8"),   # the observer's gains
+    ("d_max", "f8"),                   # m/s^2, the observer's bound
+    ("feedforward", "?"),
+    ("gravity_feedforward", "?"),
+    ("derivative_on_measurement", "?"),
+    ("derivative_filter", "?"),
+    ("anti_windup", "?"),
+    ("filter_reference", "?"),
+    ("observer", "?"),
+)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,9 +81,8 @@ class Limits:
                    u_psi_max=2 * K * vehicle.torque_constant * w)
 
 
-@dataclasses.dataclass
-class Command:
-    """One control step's outputs, all (nsim, ...).
+class Command(NamedTuple):
+    """One control step's outputs, all (nsim, ...); a named tuple, so kernels take it whole.
 
     Attributes:
       u: saturated (u_z N, u_theta N m, u_phi N m, u_psi N m), (nsim, 4).
@@ -58,78 +93,6 @@ class Command:
     u: np.ndarray
     angle_d: np.ndarray
     error: np.ndarray
-
-
-class DisturbanceObserver:
-    """Luenberger observer of the external acceleration acting on the vehicle, per world axis.
-
-    Model: p' = v, v' = a_thrust + d, d' = 0, where a_thrust = (u_z / m) z_b(theta, phi, psi) -
-    g e_z is the acceleration the commanded thrust gives at the measured attitude and d the
-    unknown rest (wind and drag, m/s^2). The measurement is the filtered position. The observer's
-    three poles sit at -omega_o (gains 3 omega_o, 3 omega_o^2, omega_o^3), integrated by forward
-    Euler at the control period; the estimate is bounded to +-d_max per axis.
-
-    Args:
-      omega: observer bandwidth omega_o, rad/s.
-      mass: vehicle mass, kg.
-      nsim: number of simulations.
-      dt: control period, s.
-      d_max: bound of the estimate, m/s^2.
-    """
-
-    def __init__(self, omega: float, mass: float, nsim: int, dt: float, d_max: float = GRAVITY):
-        self.l1, self.l2, self.l3 = 3.0 * omega, 3.0 * omega ** 2, omega ** 3
-        self.mass, self.dt, self.d_max = mass, dt, d_max
-        # per simulation: position p m, velocity v m/s, estimate d m/s^2 and the thrust
-        # acceleration a m/s^2 held over the last period, (nsim, 4, 3)
-        self.state = np.zeros((nsim, 4, 3))
-        self.started = False
-
-    p = property(lambda self: self.state[:, 0])
-    v = property(lambda self: self.state[:, 1])
-    d = property(lambda self: self.state[:, 2])
-    a = property(lambda self: self.state[:, 3])
-
-    def update(self, pos: np.ndarray) -> np.ndarray:
-        """Advance by one control period with the measured position pos (m, (nsim, 3)); returns
-        the disturbance estimate, m/s^2, (nsim, 3)."""
-        pos = np.ascontiguousarray(pos, dtype=float)
-        for i in range(len(pos)):   # standalone use (the controller's kernel calls it per row)
-            _observer_update(self.state, i, pos, self.started, self.dt, self.l1, self.l2,
-                             self.l3, self.d_max)
-        self.started = True
-        return self.d.copy()
-
-    def thrust(self, u_z: np.ndarray, euler: np.ndarray) -> None:
-        """Set the thrust acceleration for the coming period from u_z (N, (nsim,)) and the
-        measured (theta, phi, psi) (rad, (nsim, 3)), eqs. (11)-(13)."""
-        for i in range(len(u_z)):
-            _observer_thrust(self.state, i, u_z[i], euler[i, 0], euler[i, 1], euler[i, 2],
-                             self.mass)
-
-
-@kernel
-def _observer_update(obs, i, pos, started, dt, l1, l2, l3, d_max):
-    """DisturbanceObserver.update for simulation i (the first call only takes the position)."""
-    for j in range(3):
-        if started:
-            ej = pos[i, j] - obs[i, 0, j]
-            obs[i, 0, j] = obs[i, 0, j] + dt * (obs[i, 1, j] + l1 * ej)
-            obs[i, 1, j] = obs[i, 1, j] + dt * (obs[i, 3, j] + obs[i, 2, j] + l2 * ej)
-            obs[i, 2, j] = clip1(obs[i, 2, j] + (dt * l3) * ej, -d_max, d_max)
-        else:
-            obs[i, 0, j] = pos[i, j]
-
-
-@kernel
-def _observer_thrust(obs, i, u_z, theta, phi, psi, mass):
-    """DisturbanceObserver.thrust for simulation i."""
-    cphi, sphi, st, sp, cp = (math.cos(phi), math.sin(phi), math.sin(theta), math.sin(psi),
-                              math.cos(psi))
-    f = u_z / mass
-    obs[i, 3, 0] = f * (cphi * st * cp + sphi * sp)
-    obs[i, 3, 1] = f * (cphi * st * sp - sphi * cp)
-    obs[i, 3, 2] = f * (cphi * math.cos(theta)) - GRAVITY
 
 
 class CascadePID:
@@ -156,10 +119,11 @@ class CascadePID:
       gains: optional per-simulation gains, {"kp"|"ki"|"kd": (nsim, 6)} in LOOPS order.
       translation_cutoff: the position filter's omega_c, rad/s, scalar or (nsim, 1), for
         filter_reference.
+      gravity: m/s^2, the model's (mjlander.model.gravity).
     """
 
     def __init__(self, cfg: Controller, vehicle: Vehicle, nsim: int, dt: float,
-                 gains: dict | None = None, translation_cutoff=None):
+                 gains: dict | None = None, translation_cutoff=None, *, gravity: float):
         self.cfg = cfg
         self.dt = dt
         g = cfg.gains
@@ -173,11 +137,11 @@ class CascadePID:
         self.limits = Limits.of(vehicle, cfg.max_tilt_deg)
         lim = self.limits
         self.mass = vehicle.mass
-        # the per-simulation state and gains, one row per simulation (columns STATE); the
-        # named attributes are views of its columns
-        self._state = np.zeros((nsim, STATE_COLUMNS))
-        for name, cols in STATE.items():
-            setattr(self, name, self._state[:, cols])
+        # the per-simulation state and gains, one row per simulation (CONTROLLER_STATE); the
+        # named attributes are views of its fields
+        self.state = np.zeros(nsim, CONTROLLER_STATE)
+        for name in CONTROLLER_STATE.names:
+            setattr(self, name if name in _PUBLIC_STATE else "_" + name, self.state[name])
         self.started = False
         self.dom = cfg.derivative_on_measurement
         # filter_reference: the reference position and velocity through LowPass(omega_c)
@@ -185,21 +149,32 @@ class CascadePID:
         self._a_ref[:] = (1.0 - np.exp(-np.asarray(wc, dtype=float) * dt)).reshape(-1)
         a_d = 1.0 - math.exp(-cfg.derivative_filter * dt) if cfg.derivative_filter > 0 else 0.0
         omega = cfg.disturbance_observer
-        self.observer = DisturbanceObserver(omega, vehicle.mass, nsim, dt) if omega > 0 else None
+        self.observer = (DisturbanceObserver(omega, vehicle.mass, nsim, dt, gravity=gravity)
+                         if omega > 0 else None)
         if self.observer is not None:
             # the observer is the x, y integral action: their integrators, which wind up over
             # a long approach (errors of metres for minutes), are switched off
             self.ki = np.array(self.ki, dtype=float)
             self.ki[..., 1:3] = 0.0
-        ob = self.observer or DisturbanceObserver(0.0, vehicle.mass, nsim, dt)
-        self._obs = ob.state
+            self.observer.state = self._observer   # the observer's rows live in self.state
+        ob = self.observer or DisturbanceObserver(0.0, vehicle.mass, nsim, dt, gravity=gravity)
         self._kp[:], self._ki[:], self._kd[:] = self.kp, self.ki, self.kd
-        self._opts = np.array([cfg.feedforward, cfg.gravity_feedforward, self.dom,
-                               cfg.derivative_filter > 0, cfg.anti_windup, cfg.filter_reference,
-                               self.observer is not None])
-        self._prm = np.array([dt, vehicle.mass, a_d, lim.max_tilt, lim.uz_max, lim.u_rp_max,
-                              lim.u_psi_max, ob.l1, ob.l2, ob.l3, ob.d_max])
+        self.prm = np.zeros(1, CONTROLLER_PARAMS)
+        p = self.prm[0]
+        p["dt"], p["mass"], p["gravity"], p["a_d"] = dt, vehicle.mass, gravity, a_d
+        p["max_tilt"], p["uz_max"] = lim.max_tilt, lim.uz_max
+        p["u_rp_max"], p["u_psi_max"] = lim.u_rp_max, lim.u_psi_max
+        p["l1"], p["l2"], p["l3"], p["d_max"] = ob.l1, ob.l2, ob.l3, ob.d_max
+        p["feedforward"], p["gravity_feedforward"] = cfg.feedforward, cfg.gravity_feedforward
+        p["derivative_on_measurement"] = self.dom
+        p["derivative_filter"] = cfg.derivative_filter > 0
+        p["anti_windup"], p["filter_reference"] = cfg.anti_windup, cfg.filter_reference
+        p["observer"] = self.observer is not None
         self._zero3 = np.zeros((nsim, 3))
+
+    def attitude_gains(self) -> tuple[np.ndarray, np.ndarray]:
+        """The theta and phi loops' (kp, kd) per simulation, each (nsim, 2), as flown."""
+        return (np.ascontiguousarray(self._kp[:, 3:5]), np.ascontiguousarray(self._kd[:, 3:5]))
 
     def __call__(self, pos: np.ndarray, euler: np.ndarray, pos_d: np.ndarray,
                  psi_d: np.ndarray, acc_d: np.ndarray | None = None,
@@ -223,30 +198,24 @@ class CascadePID:
         psi_d = psi_d if np.shape(psi_d) == (n,) else np.broadcast_to(psi_d, (n,))
         _cascade(c(pos, float), c(euler, float), c(pos_d, float),
                  c(psi_d, float), c(acc_d, float) if has_acc else z3,
-                 c(vel_d, float) if has_vel else z3, has_acc, has_vel, self._state, self._obs,
-                 self._opts, self._prm, self.started, u, angle_d, error)
+                 c(vel_d, float) if has_vel else z3, has_acc, has_vel, self.state, self.prm,
+                 self.started, Command(u=u, angle_d=angle_d, error=error))
         self.started = True
         return Command(u=u, angle_d=angle_d, error=error)
 
 
-@kernel
-def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, obs, opts, prm,
-             started, u_out, angle_out, err_out):
-    """CascadePID.__call__ for every simulation; state arrays are updated in place.
+# the state fields that are public attributes of CascadePID (the rest: _name)
+_PUBLIC_STATE = ("integral", "prev", "prev_y", "dfilt", "prev_att_d")
 
-    opts: (feedforward, gravity_feedforward, derivative_on_measurement, derivative filter on,
-    anti_windup, filter_reference, observer on); prm: (dt s, mass kg, a_d, max_tilt rad,
-    uz_max N, u_rp_max N m, u_psi_max N m, l1, l2, l3, d_max m/s^2); obs: the observer's
-    (p, v, d, a) per simulation, (nsim, 4, 3).
-    """
-    integral, prev, prev_y, dfilt = st[:, 0:6], st[:, 6:12], st[:, 12:18], st[:, 18:24]
-    prev_att_d, ref_y, vel_y, a_ref = st[:, 24:27], st[:, 27:30], st[:, 30:33], st[:, 33]
-    kp, ki, kd = st[:, 34:40], st[:, 40:46], st[:, 46:52]
-    ff, gff, dom, dfil, aw, fref, observe = (opts[0], opts[1], opts[2], opts[3], opts[4],
-                                             opts[5], opts[6])
-    dt, mass, a_d, max_tilt = prm[0], prm[1], prm[2], prm[3]
-    uz_max, u_rp_max, u_psi_max = prm[4], prm[5], prm[6]
-    l1, l2, l3, d_max = prm[7], prm[8], prm[9], prm[10]
+
+@kernel
+def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, prm, started, cmd):
+    """CascadePID.__call__ for every simulation: st (CONTROLLER_STATE, (nsim,)) is updated in
+    place, prm (CONTROLLER_PARAMS, (1,)) holds the constants and options, the outputs go into
+    cmd (a Command of preallocated arrays)."""
+    c = prm[0]
+    ff, dom, dt, mass, g = c.feedforward, c.derivative_on_measurement, c.dt, c.mass, c.gravity
+    max_tilt, uz_max, u_rp_max, u_psi_max = c.max_tilt, c.uz_max, c.u_rp_max, c.u_psi_max
     e = np.empty(6)
     yv = np.empty(6)
     vref = np.zeros(6)
@@ -254,39 +223,33 @@ def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, obs, 
     pd = np.empty(3)
     vd = np.empty(3)
     for i in range(pos.shape[0]):
+        r = st[i]
         for j in range(3):
             pd[j], vd[j] = pos_d[i, j], vel_d[i, j]
-        if fref:
-            for j in range(3):
-                if started:
-                    ref_y[i, j] = lowpass1(ref_y[i, j], pd[j], a_ref[i], False)
-                    vel_y[i, j] = lowpass1(vel_y[i, j], vd[j], a_ref[i], False)
-                else:
-                    ref_y[i, j], vel_y[i, j] = pd[j], vd[j]
-                pd[j], vd[j] = ref_y[i, j], vel_y[i, j]
+        if c.filter_reference:
+            _filter_reference(r, pd, vd, started)
         theta, phi, psi = euler[i, 0], euler[i, 1], euler[i, 2]
         # position loops, eqs. (24), (26), (27): columns z, x, y of world axes 2, 0, 1
-        for c in range(3):
-            ax = ZXY[c]
-            yv[c] = pos[i, ax]
-            e[c] = pd[ax] - yv[c]
-            vref[c] = vd[ax] if (ff and has_vel) else 0.0
-        _pid(i, 0, e, yv, vref, ff and has_vel, kp, ki, kd, integral, prev, prev_y, dfilt,
-             started, dom, dfil, a_d, dt, out)
+        for k in range(3):
+            ax = ZXY[k]
+            yv[k] = pos[i, ax]
+            e[k] = pd[ax] - yv[k]
+            vref[k] = vd[ax] if (ff and has_vel) else 0.0
+        _pid(r, 0, e, yv, vref, ff and has_vel, started, c, out)
         u_zb, u_x, u_y = out[0], out[1], out[2]
-        if gff:
-            u_zb = u_zb + mass * GRAVITY
+        if c.gravity_feedforward:
+            u_zb = u_zb + mass * g
         if ff and has_acc:
             u_zb = u_zb + mass * acc_d[i, 2]
-            u_x = u_x + acc_d[i, 0] / GRAVITY
-            u_y = u_y + acc_d[i, 1] / GRAVITY
-        if observe:
-            _observer_update(obs, i, pos, started, dt, l1, l2, l3, d_max)
-            u_zb = u_zb - mass * obs[i, 2, 2]
-            u_x = u_x - obs[i, 2, 0] / GRAVITY
-            u_y = u_y - obs[i, 2, 1] / GRAVITY
+            u_x = u_x + acc_d[i, 0] / g
+            u_y = u_y + acc_d[i, 1] / g
+        if c.observer:
+            observer_update(r.observer, pos[i], started, dt, c.l1, c.l2, c.l3, c.d_max)
+            u_zb = u_zb - mass * r.observer[2, 2]
+            u_x = u_x - r.observer[2, 0] / g
+            u_y = u_y - r.observer[2, 1] / g
         # tilt compensation, eq. (25)
-        u_z_raw = u_zb / max1(math.cos(theta) * math.cos(phi), 0.1)
+        u_z_raw = u_zb / max1(math.cos(theta) * math.cos(phi), TILT_COMPENSATION_FLOOR)
         u_z = clip1(u_z_raw, 0.0, uz_max)
         # desired angles, eqs. (28)-(29), saturated at +-pi/4 (Table 2)
         cs, sn = math.cos(psi), math.sin(psi)
@@ -294,67 +257,89 @@ def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, obs, 
         theta_d = clip1(theta_raw, -max_tilt, max_tilt)
         phi_d = clip1(phi_raw, -max_tilt, max_tilt)
         # attitude loops, eqs. (30)-(34)
+        # the yaw error the shorter way round, eqs. (33)-(34)
         e[3], e[4], e[5] = theta_d - theta, phi_d - phi, wrap1(psi_d[i] - psi)
         yv[3], yv[4], yv[5] = theta, phi, psi
         has_aref = ff and dom and started
         if ff and dom:
             # the desired attitude's rate into the derivative term (finite difference)
             if started:
-                vref[3] = (theta_d - prev_att_d[i, 0]) / dt
-                vref[4] = (phi_d - prev_att_d[i, 1]) / dt
-                vref[5] = wrap1(psi_d[i] - prev_att_d[i, 2]) / dt
-            prev_att_d[i, 0], prev_att_d[i, 1], prev_att_d[i, 2] = theta_d, phi_d, psi_d[i]
-        _pid(i, 3, e, yv, vref, has_aref, kp, ki, kd, integral, prev, prev_y, dfilt,
-             started, dom, dfil, a_d, dt, out)
-        u_out[i, 0] = u_z
-        u_out[i, 1] = clip1(out[3], -u_rp_max, u_rp_max)
-        u_out[i, 2] = clip1(out[4], -u_rp_max, u_rp_max)
-        u_out[i, 3] = clip1(out[5], -u_psi_max, u_psi_max)
-        if aw:
-            # an integrator's step is undone where its loop's output is saturated by its error
-            ez = e[0]
-            if ((u_z_raw >= uz_max) and (ez > 0)) or ((u_z_raw <= 0) and (ez < 0)):
-                integral[i, 0] -= ez * dt
-            if abs(theta_raw) > max_tilt or abs(phi_raw) > max_tilt:
-                integral[i, 1] -= e[1] * dt
-                integral[i, 2] -= e[2] * dt
-            for c in range(3, 6):
-                m = u_psi_max if c == 5 else u_rp_max
-                if abs(out[c]) > m and out[c] * e[c] > 0:
-                    integral[i, c] -= e[c] * dt
-        if observe:
-            _observer_thrust(obs, i, u_z, theta, phi, psi, mass)
-        angle_out[i, 0], angle_out[i, 1] = theta_d, phi_d
-        for c in range(6):
-            err_out[i, c] = e[c]
+                vref[3] = (theta_d - r.prev_att_d[0]) / dt
+                vref[4] = (phi_d - r.prev_att_d[1]) / dt
+                vref[5] = wrap1(psi_d[i] - r.prev_att_d[2]) / dt
+            r.prev_att_d[0], r.prev_att_d[1], r.prev_att_d[2] = theta_d, phi_d, psi_d[i]
+        _pid(r, 3, e, yv, vref, has_aref, started, c, out)
+        cmd.u[i, 0] = u_z
+        cmd.u[i, 1] = clip1(out[3], -u_rp_max, u_rp_max)
+        cmd.u[i, 2] = clip1(out[4], -u_rp_max, u_rp_max)
+        cmd.u[i, 3] = clip1(out[5], -u_psi_max, u_psi_max)
+        if c.anti_windup:
+            _anti_windup(r, c, e, out, u_z_raw, theta_raw, phi_raw)
+        if c.observer:
+            observer_thrust(r.observer, u_z, theta, phi, psi, mass, g)
+        cmd.angle_d[i, 0], cmd.angle_d[i, 1] = theta_d, phi_d
+        for k in range(6):
+            cmd.error[i, k] = e[k]
 
 
 @kernel
-def _pid(i, c0, e, y, vref, has_vref, kp, ki, kd, integral, prev, prev_y, dfilt, started, dom,
-         dfil, a_d, dt, out):
-    """Three PID loops, columns c0..c0+2 of simulation i (derivative on the error or on the
-    measurement, optionally filtered); the last attitude column (psi) differences wrapped."""
+def _filter_reference(r, pd, vd, started):
+    """filter_reference: the desired position pd and velocity vd (3,) through LowPass(omega_c),
+    in place (row r's filter state)."""
+    for j in range(3):
+        if started:
+            r.ref_y[j] = lowpass1(r.ref_y[j], pd[j], r.a_ref, False)
+            r.vel_y[j] = lowpass1(r.vel_y[j], vd[j], r.a_ref, False)
+        else:
+            r.ref_y[j], r.vel_y[j] = pd[j], vd[j]
+        pd[j], vd[j] = r.ref_y[j], r.vel_y[j]
+
+
+@kernel
+def _anti_windup(r, c, e, out, u_z_raw, theta_raw, phi_raw):
+    """anti_windup: an integrator's step (row r) is undone where its loop's output is saturated
+    by its error (e, the loops' errors; out, the PID outputs; the unsaturated thrust N and tilt
+    demands rad)."""
+    dt = c.dt
+    ez = e[0]
+    if ((u_z_raw >= c.uz_max) and (ez > 0)) or ((u_z_raw <= 0) and (ez < 0)):
+        r.integral[0] -= ez * dt
+    if abs(theta_raw) > c.max_tilt or abs(phi_raw) > c.max_tilt:
+        r.integral[1] -= e[1] * dt
+        r.integral[2] -= e[2] * dt
+    for k in range(3, 6):
+        m = c.u_psi_max if k == 5 else c.u_rp_max
+        if abs(out[k]) > m and out[k] * e[k] > 0:
+            r.integral[k] -= e[k] * dt
+
+
+@kernel
+def _pid(r, c0, e, y, vref, has_vref, started, prm, out):
+    """Three PID loops, columns c0..c0+2 of one simulation's state r (a CONTROLLER_STATE row;
+    derivative on the error or on the measurement, optionally filtered); the last attitude
+    column (psi) differences wrapped. prm: a CONTROLLER_PARAMS row."""
+    dt = prm.dt
     for c in range(c0, c0 + 3):
-        integral[i, c] += e[c] * dt
+        r.integral[c] += e[c] * dt
         if not started:
             d = 0.0
-        elif dom:
-            d = y[c] - prev_y[i, c]
+        elif prm.derivative_on_measurement:
+            d = y[c] - r.prev_y[c]
             if c == 5:
                 d = wrap1(d)
             d = d / -dt
             if has_vref:
                 d = d + vref[c]
         else:
-            d = e[c] - prev[i, c]
+            d = e[c] - r.prev[c]
             if c == 5:   # psi: the difference of wrapped errors, wrapped
                 d = wrap1(d)
             d = d / dt
-        prev[i, c] = e[c]
-        prev_y[i, c] = y[c]
-        if dfil:
-            f = dfilt[i, c]
-            f = f + (a_d * (d - f) if started else d - f)
-            dfilt[i, c] = f
+        r.prev[c] = e[c]
+        r.prev_y[c] = y[c]
+        if prm.derivative_filter:
+            f = r.dfilt[c]
+            f = f + (prm.a_d * (d - f) if started else d - f)
+            r.dfilt[c] = f
             d = f
-        out[c] = kp[i, c] * e[c] + ki[i, c] * integral[i, c] + kd[i, c] * d
+        out[c] = r.kp[c] * e[c] + r.ki[c] * r.integral[c] + r.kd[c] * d

@@ -28,7 +28,8 @@ def kernel(fn):
 
 @kernel
 def wrap1(a):
-    """Angle wrapped to [-pi, pi), rad (scalar; the same maths as rotations.wrap)."""
+    """Angle wrapped to [-pi, pi), rad: the shorter way round, eqs. (33)-(34) (scalar; the same
+    maths as rotations.wrap for arrays)."""
     return (a + PI) % TWO_PI - PI
 
 
@@ -48,3 +49,28 @@ def min1(a, b):
 def clip1(x, lo, hi):
     """min(max(x, lo), hi), scalar, as rotations.clip."""
     return min1(max1(x, lo), hi)
+
+
+@kernel
+def held_since(cond, since, t):
+    """A timer of how long cond has held: (s since it began at t, -inf while it does not hold;
+    when it began, s, NaN while it does not). Call it every step with the since it returned."""
+    if not cond:
+        return -math.inf, math.nan
+    if not math.isfinite(since):
+        since = t
+    return t - since, since
+
+
+def layout(*fields):
+    """A named structure for kernels: one definition per layout, fields read by name.
+
+    fields: (name, dtype) or (name, dtype, shape) tuples, as numpy's structured dtypes take.
+    Kernels take an array of the structure: (nsim,) for per-simulation state (``st[i].name``),
+    (1,) for a batch's constants (``prm[0].name``); Python sees each field as a column view
+    (``st["name"]``). Adding a field is one edit here.
+    """
+    import numpy
+
+    # np.record elements: attribute access in plain Python (NUMBA_DISABLE_JIT=1) as in numba
+    return numpy.dtype((numpy.record, numpy.dtype(list(fields), align=True)))

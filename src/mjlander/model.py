@@ -17,7 +17,6 @@ import numpy as np
 from mjlander.config import Vehicle
 from mjlander.resources import models_dir
 
-
 NROTOR = 4
 # eq. (10): rotor positions in units of L and the sign of each reaction torque
 ROTOR_DIRECTIONS = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
@@ -59,9 +58,10 @@ class Plant:
     touch_adr: np.ndarray
     lock: int
 
-    @property
-    def has_deck(self) -> bool:
-        return self.deck >= 0
+
+def gravity(model: mujoco.MjModel) -> float:
+    """The model's gravitational acceleration, m/s^2 (positive; MuJoCo's gravity points down)."""
+    return float(-model.opt.gravity[2])
 
 
 def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) -> mujoco.MjSpec:
@@ -72,6 +72,7 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
     # 0.4 g taken off the hub would push it just over: let the compiler balance that
     spec.compiler.balanceinertia = True
     L, K, Kpsi = vehicle.arm_length, vehicle.thrust_constant, vehicle.torque_constant
+    g = float(-spec.option.gravity[2])   # m/s^2, the scene's
 
     body = spec.body("quadrotor")
     legs = [spec.body(f"leg{i}") for i in range(1, 5)]
@@ -102,7 +103,7 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
         rud = spec.actuator(f"rudder{i}")
         dmax = math.radians(vehicle.rudder.max_deflection_deg)
         rud.ctrlrange = [-dmax, dmax]
-        hover_thrust = vehicle.mass * 9.81 / NROTOR
+        hover_thrust = vehicle.mass * g / NROTOR
         rud.gainprm[0] = vehicle.rudder.lateral_force_ratio * hover_thrust / dmax
 
     gear = vehicle.gear
@@ -114,7 +115,7 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
         spec.geom(f"foot{i}").friction[0] = gear.friction
 
     key = spec.key("hover")
-    hover = vehicle.mass * 9.81 / NROTOR / K
+    hover = vehicle.mass * g / NROTOR / K
     key.ctrl = [hover] * NROTOR + [0.0] * NROTOR
     if vehicle.motor_time_constant > 0:
         key.act = [hover] * NROTOR   # rotors already spinning at hover speed

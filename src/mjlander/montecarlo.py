@@ -10,15 +10,13 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 from mjlander.config import ConfigError, Scenario, override
 from mjlander.executor import LocalExecutor, auto_chunk, chunk_payloads, run_chunk
+from mjlander.outputs import Progress, atomic, atomic_write
 from mjlander.variation import VECTOR_KEYS
 
 
@@ -33,50 +31,27 @@ def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
     return (max(0.0, c - h), min(1.0, c + h))
 
 
-class Progress:
-    """runs done, success so far, ETA, on stderr."""
-
-    def __init__(self, total: int, label: str, enabled: bool | None = None):
-        self.total, self.label = total, label
-        self.enabled = sys.stderr.isatty() if enabled is None else enabled
-        self.t0 = time.perf_counter()
-
-    def __call__(self, done: int, ok: int) -> None:
-        if not self.enabled:
-            return
-        el = time.perf_counter() - self.t0
-        eta = el / max(done, 1) * (self.total - done)
-        pct = 100 * done / max(self.total, 1)
-        bar = "#" * int(pct // 4) + "-" * (25 - int(pct // 4))
-        sys.stderr.write(f"\r{self.label} [{bar}] {done}/{self.total} runs, "
-                         f"success {ok}/{done}, ETA {eta:5.0f} s ")
-        if done >= self.total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-
 def write_csv(path: Path, records: list[dict]) -> None:
     keys: list[str] = []
     for r in records:
         keys += [k for k in r if k not in keys]
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w", newline="") as f:
+    with atomic(path) as tmp, open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in sorted(records, key=lambda r: r["index"]):
             w.writerow(r)
-    os.replace(tmp, path)
 
 
 def _collect(executor, payloads, total, out: Path, label: str, progress=True) -> tuple[list, bool]:
     records: list[dict] = []
-    bar = Progress(total, label, None if progress else False)
+    bar = Progress(label, None if progress else False)
     interrupted = False
     try:
         for recs in executor.map(run_chunk, payloads):
             records += recs
             write_csv(out / "runs.csv", records)
-            bar(len(records), sum(bool(r["success"]) for r in records))
+            ok = sum(bool(r["success"]) for r in records)
+            bar(len(records), total, f"{len(records)}/{total} runs, success {ok}/{len(records)}")
     except KeyboardInterrupt:
         interrupted = True
     return records, interrupted
@@ -118,17 +93,16 @@ def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None,
         "failures": [{"seed": r["seed"], "status": r["status"], "reason": r["reason"]}
                      for r in sorted(records, key=lambda r: r["seed"]) if not r["success"]],
     }
-    tmp = out / "summary.json.tmp"
-    tmp.write_text(json.dumps(summary, indent=2))
-    os.replace(tmp, out / "summary.json")
+    atomic_write(out / "summary.json", json.dumps(summary, indent=2))
     if records:
         histograms(records, out / "histograms.png", sc.name)
     return summary
 
 
 def histograms(records: list[dict], path: Path, name: str) -> None:
-    from mjlander.plots import save_figure  # sets the Agg backend first
     import matplotlib.pyplot as plt  # noqa: I001
+
+    from mjlander.plots import save_figure  # sets the Agg backend first
 
     fig, axes = plt.subplots(1, len(MC_FIELDS), figsize=(4 * len(MC_FIELDS), 3.2))
     for ax, (key, label) in zip(axes, MC_FIELDS):
@@ -249,17 +223,16 @@ def summarize_sweep(records: list[dict], grids: list[tuple[str, np.ndarray]], se
             result["best_touchdown"] = {**cell(bt), "position_error": float(td[bt]),
                                         "mean_error_final10": float(err[bt]),
                                         "time_to_land": float(ttl[bt])}
-    tmp = out / "sweep.json.tmp"
-    tmp.write_text(json.dumps(result, indent=2))
-    os.replace(tmp, out / "sweep.json")
+    atomic_write(out / "sweep.json", json.dumps(result, indent=2))
     heatmaps(grids, err, ttl, out / "sweep.png", name, touchdown=td)
     return result
 
 
 def heatmaps(grids, err, ttl, path: Path, name: str, touchdown=None) -> None:
     """Figure 12: final-10 % error and time to land per cell (and touchdown error, if given)."""
-    from mjlander.plots import save_figure  # sets the Agg backend first
     import matplotlib.pyplot as plt  # noqa: I001
+
+    from mjlander.plots import save_figure  # sets the Agg backend first
 
     panels = [(np.minimum(err, 3.0), "mean 3D error, final 10 %, m (cap 3)"),
               (ttl, "time to land, s")]

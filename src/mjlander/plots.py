@@ -14,8 +14,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-PHASE_NAMES = ("approach", "align", "hold", "descend", "go-around", "touchdown", "landed",
-               "locked")
+from mjlander.landing.phases import Phase  # noqa: E402
+from mjlander.outputs import atomic  # noqa: E402
+
+PHASE_NAMES = tuple(p.title for p in Phase)
 PHASE_COLORS = ("#dddddd", "#c6dbef", "#9ecae1", "#fdd0a2", "#fc9272", "#a1d99b", "#74c476",
                 "#31a354")
 
@@ -120,12 +122,12 @@ def plot_contact_force(ax, s: dict, report: dict | None = None, weight: float | 
 def save_figure(fig, path: Path, dpi: int = 110) -> Path:
     """Lay out, write atomically (a temporary name, then rename) and close a figure."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    tmp = path.with_name(path.stem + ".tmp.png")
-    fig.savefig(tmp, dpi=dpi)
-    plt.close(fig)
-    tmp.replace(path)
+    try:
+        with atomic(path) as tmp:
+            fig.savefig(tmp, dpi=dpi)
+    finally:
+        plt.close(fig)
     return path
 
 

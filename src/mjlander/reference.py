@@ -7,8 +7,7 @@ y = cy + r (1 - cos(w t)), z = cz + vz t. Heading fixed (nautical degrees) or fa
 
 from __future__ import annotations
 
-import dataclasses
-from typing import Protocol
+from typing import NamedTuple
 
 import numpy as np
 
@@ -16,18 +15,14 @@ from mjlander.config import Reference as ReferenceConfig
 from mjlander.rotations import nautical_to_yaw
 
 
-@dataclasses.dataclass
-class Setpoint:
-    """Desired state, all (nsim, ...): position m, velocity m/s, acceleration m/s^2, yaw rad."""
+class Setpoint(NamedTuple):
+    """Desired state, all (nsim, ...): position m, velocity m/s, acceleration m/s^2, yaw rad; a
+    named tuple, so kernels take it whole."""
 
     pos: np.ndarray
     vel: np.ndarray
     acc: np.ndarray
     psi: np.ndarray
-
-
-class Reference(Protocol):
-    def __call__(self, t: float) -> Setpoint: ...
 
 
 class PathReference:

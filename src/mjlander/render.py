@@ -14,7 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-PHASES = ("approach", "align", "hold", "descend", "go-around", "touchdown", "landed", "locked")
+from mjlander.landing.phases import Phase
+from mjlander.outputs import atomic
+
+PHASES = tuple(p.title for p in Phase)
 
 
 class RenderError(RuntimeError):
@@ -157,48 +160,54 @@ def render_video(plant, series: dict, path: str | Path, *, width: int = 640, hei
     idx = frame_indices(t, fps, speedup)
     r = _renderer(m, height, width)
     cam = Camera(camera)
-    landing = "deck_pos" in series
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.stem + ".tmp" + path.suffix)
-    writer = imageio.get_writer(tmp, fps=fps, codec="libx264", quality=7,
-                                pixelformat="yuv420p", macro_block_size=8)
-    try:
-        for n, k in enumerate(idx):
-            d.qpos[:] = series["qpos"][k]
-            mujoco.mj_forward(m, d)
-            veh = d.xpos[plant.body].copy()
-            deck = series["deck_pos"][k] if landing else None
-            dyaw = float(series["deck_yaw"][k]) if landing else None
-            cam.update(veh, deck, dyaw)
-            r.update_scene(d, cam.cam)
-            wind = series["wind"][k]
-            speed = float(np.linalg.norm(wind))
-            if speed > 0:
-                tip = veh + np.array([0.0, 0.0, 1.5])
-                _add_arrow(r.scene, tip, tip + wind * (2.5 / max(speed, 1.0)) * min(speed, 30) / 10,
-                           (0.1, 0.8, 1.0, 1.0))
-            _add_marker(r.scene, series["pos_ref"][k], (1.0, 0.2, 0.2, 0.8))   # setpoint
-            img = r.render()
-            lines = [f"t = {t[k]:7.2f} s"]
-            if landing:
-                ph = PHASES[int(series["phase"][k])]
-                hgt = veh[2] - deck[2]
-                rel = series["vel"][k][2] - series["deck_vel"][k][2]
-                lines[0] += f"   phase: {ph}"
-                lines.append(f"height above deck {hgt:6.2f} m   rel. vz {rel:+5.2f} m/s")
-            else:
-                err = float(np.linalg.norm(series["pos"][k] - series["pos_ref"][k]))
-                lines.append(f"position error {err:6.3f} m")
-            if speed > 0:
-                # nautical direction the wind blows from (world x north, y west)
-                frm = math.degrees(math.atan2(wind[1], -wind[0])) % 360
-                lines.append(f"wind {speed:5.1f} m/s from {frm:03.0f} deg (arrow: toward)")
-            writer.append_data(_overlay(img, lines))
-            if progress:
-                progress(n + 1, len(idx))
-    finally:
-        writer.close()
-        r.close()
-    os.replace(tmp, path)
+    with atomic(path) as tmp:
+        writer = imageio.get_writer(tmp, fps=fps, codec="libx264", quality=7,
+                                    pixelformat="yuv420p", macro_block_size=8)
+        try:
+            for n, k in enumerate(idx):
+                writer.append_data(_frame(r, m, d, plant, cam, series, k))
+                if progress:
+                    progress(n + 1, len(idx))
+        finally:
+            writer.close()
+            r.close()
     return len(idx)
+
+
+def _frame(r, m, d, plant, cam, series: dict, k: int) -> np.ndarray:
+    """Row k of a recording drawn: the scene from cam, the wind arrow, the setpoint marker and
+    the text overlay."""
+    import mujoco
+
+    t = series["t"]
+    landing = "deck_pos" in series
+    d.qpos[:] = series["qpos"][k]
+    mujoco.mj_forward(m, d)
+    veh = d.xpos[plant.body].copy()
+    deck = series["deck_pos"][k] if landing else None
+    dyaw = float(series["deck_yaw"][k]) if landing else None
+    cam.update(veh, deck, dyaw)
+    r.update_scene(d, cam.cam)
+    wind = series["wind"][k]
+    speed = float(np.linalg.norm(wind))
+    if speed > 0:
+        tip = veh + np.array([0.0, 0.0, 1.5])
+        _add_arrow(r.scene, tip, tip + wind * (2.5 / max(speed, 1.0)) * min(speed, 30) / 10,
+                   (0.1, 0.8, 1.0, 1.0))
+    _add_marker(r.scene, series["pos_ref"][k], (1.0, 0.2, 0.2, 0.8))   # setpoint
+    img = r.render()
+    lines = [f"t = {t[k]:7.2f} s"]
+    if landing:
+        ph = PHASES[int(series["phase"][k])]
+        hgt = veh[2] - deck[2]
+        rel = series["vel"][k][2] - series["deck_vel"][k][2]
+        lines[0] += f"   phase: {ph}"
+        lines.append(f"height above deck {hgt:6.2f} m   rel. vz {rel:+5.2f} m/s")
+    else:
+        err = float(np.linalg.norm(series["pos"][k] - series["pos_ref"][k]))
+        lines.append(f"position error {err:6.3f} m")
+    if speed > 0:
+        # nautical direction the wind blows from (world x north, y west)
+        frm = math.degrees(math.atan2(wind[1], -wind[0])) % 360
+        lines.append(f"wind {speed:5.1f} m/s from {frm:03.0f} deg (arrow: toward)")
+    return _overlay(img, lines)

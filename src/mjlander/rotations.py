@@ -16,7 +16,7 @@ from mjlander.jit import clip1, kernel
 
 
 def wrap(angle):
-    """Angle wrapped to [-pi, pi), rad. Eqs. (33)-(34): the shorter way round."""
+    """Angle wrapped to [-pi, pi), rad, for arrays (jit.wrap1 is the scalar kernel)."""
     return (np.asarray(angle) + np.pi) % (2.0 * np.pi) - np.pi
 
 
@@ -73,30 +73,12 @@ def _euler_to_quat(theta, phi, psi, out):
         out[i, 0], out[i, 1], out[i, 2], out[i, 3] = quat1(theta[i], phi[i], psi[i])
 
 
-def quat_rotate(q, v):
-    """Rotate vectors v (..., 3) from body to world by quaternions q (..., 4)."""
-    q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
-    shape = np.broadcast_shapes(q.shape[:-1], v.shape[:-1])
-    q = np.ascontiguousarray(np.broadcast_to(q, shape + (4,))).reshape(-1, 4)
-    v = np.ascontiguousarray(np.broadcast_to(v, shape + (3,))).reshape(-1, 3)
-    out = np.empty(v.shape)
-    _quat_rotate(q, v, out)
-    return out.reshape(shape + (3,))
-
-
 @kernel
 def rotate1(w, x, y, z, vx, vy, vz):
     """v + w t + u x t with t = 2 u x v, u = (x, y, z): v rotated by one quaternion."""
     tx, ty, tz = 2.0 * (y * vz - z * vy), 2.0 * (z * vx - x * vz), 2.0 * (x * vy - y * vx)
     return (vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz),
             vz + w * tz + (x * ty - y * tx))
-
-
-@kernel
-def _quat_rotate(q, v, out):
-    for i in range(q.shape[0]):
-        out[i, 0], out[i, 1], out[i, 2] = rotate1(q[i, 0], q[i, 1], q[i, 2], q[i, 3],
-                                                  v[i, 0], v[i, 1], v[i, 2])
 
 
 def tilt(q):
@@ -123,16 +105,6 @@ def tilt1(x, y):
 def nautical_to_yaw(heading_deg):
     """Yaw psi (rad, about +z, world x north, y west) of a nautical heading (deg clockwise from N)."""
     return wrap(-np.radians(heading_deg))
-
-
-def yaw_to_nautical(psi):
-    """Nautical heading in deg [0, 360) of a yaw angle in rad."""
-    return np.degrees(-np.asarray(psi)) % 360.0
-
-
-def clip(x, lo, hi):
-    """np.clip(x, lo, hi) for lo <= hi, with less call overhead (same values, bit for bit)."""
-    return np.minimum(np.maximum(x, lo), hi)
 
 
 def rownorm(x):

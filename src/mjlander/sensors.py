@@ -79,9 +79,6 @@ class LowPass:
         self.angular = angular
         self.y = None
 
-    def reset(self) -> None:
-        self.y = None
-
     def __call__(self, x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         x2 = x.reshape(len(x), -1) if x.ndim else x.reshape(1, 1)

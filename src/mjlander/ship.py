@@ -8,18 +8,29 @@ starboard).
 
 from __future__ import annotations
 
-import dataclasses
 import math
+from typing import NamedTuple
 
 import numpy as np
 
-from mjlander.jit import kernel
+from mjlander.jit import kernel, layout
 from mjlander.rotations import nautical_to_yaw
 
 
-@dataclasses.dataclass
-class ShipState:
-    """Deck kinematics at one instant, all (nsim, ...).
+SHIP_STATE = layout(
+    ("xy", "f8", (2,)),      # m, the landing spot's horizontal position
+    ("yaw", "f8"),           # rad, the deck's yaw (psi = -heading)
+    ("speed", "f8"),         # m/s
+    ("turn", "f8"),          # rad/s, yaw rate
+    ("deck_height", "f8"),   # m, mean
+    ("amp", "f8"),           # m, heave amplitude
+    ("freq", "f8"),          # rad/s, heave frequency
+    ("phase", "f8"),         # rad, heave phase at t = 0
+)
+
+
+class ShipState(NamedTuple):
+    """Deck kinematics at one instant, all (nsim, ...); a named tuple, so kernels take it whole.
 
     pos: landing spot position, m, (nsim, 3); vel: m/s, (nsim, 3); acc: m/s^2, (nsim, 3);
     yaw: rad, (nsim,); yaw_rate: rad/s, (nsim,).
@@ -54,32 +65,38 @@ class Ship:
 
     def __init__(self, start, heading_deg, speed, turn_rate_deg, deck_height, wave_amplitude,
                  wave_frequency, wave_phase, changes=()):
-        self.xy = np.array(start, dtype=float).reshape(-1, 2)
-        n = len(self.xy)
+        xy = np.array(start, dtype=float).reshape(-1, 2)
+        n = len(xy)
 
         def col(v):
-            return np.broadcast_to(np.asarray(v, dtype=float), (n,)).copy()
+            return np.broadcast_to(np.asarray(v, dtype=float), (n,))
 
-        self.yaw = col(nautical_to_yaw(np.asarray(heading_deg, dtype=float)))
-        self.speed = col(speed)
-        self.turn = -np.radians(col(turn_rate_deg))   # yaw rate, rad/s (clockwise = -psi)
-        self.deck_height = col(deck_height)
-        self.amp, self.freq, self.phase = col(wave_amplitude), col(wave_frequency), col(wave_phase)
+        # the per-simulation state, one row per simulation (SHIP_STATE); the named attributes
+        # are views of its fields
+        self.rows = np.zeros(n, SHIP_STATE)
+        for name in SHIP_STATE.names:
+            setattr(self, name, self.rows[name])
+        self.xy[:] = xy
+        self.yaw[:] = col(nautical_to_yaw(np.asarray(heading_deg, dtype=float)))
+        self.speed[:] = col(speed)
+        self.turn[:] = -np.radians(col(turn_rate_deg))   # yaw rate, rad/s (clockwise = -psi)
+        self.deck_height[:] = col(deck_height)
+        self.amp[:], self.freq[:] = col(wave_amplitude), col(wave_frequency)
+        self.phase[:] = col(wave_phase)
         self.changes = sorted(changes, key=lambda c: c[0])
         self._next_change = 0
         self.t = 0.0
 
     def heave(self, t: float):
         """Deck height z (m), its rate (m/s) and acceleration (m/s^2) at t, each (nsim,)."""
-        arg = self.freq * t + self.phase
-        z = self.deck_height + self.amp * np.sin(arg)
-        return z, self.amp * self.freq * np.cos(arg), -self.amp * self.freq ** 2 * np.sin(arg)
+        out = ShipState.empty(len(self.yaw))
+        _state(self.rows, float(t), out)
+        return out.pos[:, 2], out.vel[:, 2], out.acc[:, 2]
 
     def state(self, out: ShipState | None = None) -> ShipState:
         """The deck's kinematics now; into out (overwritten) if given, else a new ShipState."""
         out = ShipState.empty(len(self.yaw)) if out is None else out
-        _state(self.xy, self.yaw, self.speed, self.turn, self.deck_height, self.amp, self.freq,
-               self.phase, self.t, out.pos, out.vel, out.acc, out.yaw, out.yaw_rate)
+        _state(self.rows, self.t, out)
         return out
 
     def advance(self, dt: float) -> None:
@@ -92,39 +109,40 @@ class Ship:
             if r is not None:
                 self.turn[:] = -np.radians(r)
             self._next_change += 1
-        _advance(self.xy, self.yaw, self.speed, self.turn, dt)
+        _advance(self.rows, dt)
         self.t += dt
 
 
 @kernel
-def _state(xy, yaw, speed, turn, deck_height, amp, freq, phase, t, pos, vel, acc, yaw_out,
-           rate_out):
-    """Ship.state into pos, vel, acc (nsim, 3), yaw_out and rate_out (nsim,): the spot on its
-    track, heaving (Ship.heave)."""
-    for i in range(xy.shape[0]):
-        yaw_out[i], rate_out[i] = yaw[i], turn[i]
-        c, s = math.cos(yaw[i]), math.sin(yaw[i])
-        arg = freq[i] * t + phase[i]
+def _state(ship, t, out):
+    """Ship.state of every row of ship (SHIP_STATE) at t s into out (a ShipState): the spot on
+    its track, heaving (Ship.heave)."""
+    for i in range(ship.shape[0]):
+        r = ship[i]
+        out.yaw[i], out.yaw_rate[i] = r.yaw, r.turn
+        c, s = math.cos(r.yaw), math.sin(r.yaw)
+        arg = r.freq * t + r.phase
         sa = math.sin(arg)
-        pos[i, 0], pos[i, 1], pos[i, 2] = xy[i, 0], xy[i, 1], deck_height[i] + amp[i] * sa
-        vel[i, 0], vel[i, 1] = speed[i] * c, speed[i] * s
-        vel[i, 2] = amp[i] * freq[i] * math.cos(arg)
-        vt = speed[i] * turn[i]
-        acc[i, 0], acc[i, 1], acc[i, 2] = -vt * s, vt * c, -amp[i] * freq[i] ** 2 * sa
+        out.pos[i, 0], out.pos[i, 1], out.pos[i, 2] = r.xy[0], r.xy[1], r.deck_height + r.amp * sa
+        out.vel[i, 0], out.vel[i, 1] = r.speed * c, r.speed * s
+        out.vel[i, 2] = r.amp * r.freq * math.cos(arg)
+        vt = r.speed * r.turn
+        out.acc[i, 0], out.acc[i, 1], out.acc[i, 2] = -vt * s, vt * c, -r.amp * r.freq ** 2 * sa
 
 
 @kernel
-def _advance(xy, yaw, speed, turn, dt):
-    """Ship.advance's arc, in place on xy (nsim, 2) and yaw (nsim,)."""
-    for i in range(xy.shape[0]):
-        w = turn[i]
-        yaw1 = yaw[i] + w * dt
+def _advance(ship, dt):
+    """Ship.advance's arc, in place on every row of ship (SHIP_STATE)."""
+    for i in range(ship.shape[0]):
+        r = ship[i]
+        w = r.turn
+        yaw1 = r.yaw + w * dt
         if abs(w) < 1e-9:
-            dx = speed[i] * math.cos(yaw[i]) * dt
-            dy = speed[i] * math.sin(yaw[i]) * dt
+            dx = r.speed * math.cos(r.yaw) * dt
+            dy = r.speed * math.sin(r.yaw) * dt
         else:
-            dx = speed[i] / w * (math.sin(yaw1) - math.sin(yaw[i]))
-            dy = speed[i] / w * (math.cos(yaw[i]) - math.cos(yaw1))
-        xy[i, 0] += dx
-        xy[i, 1] += dy
-        yaw[i] = yaw1
+            dx = r.speed / w * (math.sin(yaw1) - math.sin(r.yaw))
+            dy = r.speed / w * (math.cos(r.yaw) - math.cos(yaw1))
+        r.xy[0] += dx
+        r.xy[1] += dy
+        r.yaw = yaw1

@@ -13,12 +13,13 @@ bit-identical to one MjData per simulation.
 
 from __future__ import annotations
 
-import dataclasses
 import enum
 import math
 import os
-from typing import Protocol
+import time as _time
+from typing import NamedTuple
 
+import mujoco
 import numpy as np
 from mujoco import batch as mjbatch
 
@@ -27,118 +28,38 @@ from mjlander.actuation import Allocation, Allocator, allocate_rows
 from mjlander.config import Scenario
 from mjlander.controller import CascadePID
 from mjlander.jit import kernel
+from mjlander.recording import BatchResult, Recording
 from mjlander.reference import PathReference, Setpoint
 from mjlander.sensors import SensorSuite
+from mjlander.task import Ends, ExitStatus, Observation, StepPlan, Task
 from mjlander.variation import parameters
 from mjlander.wind import WindField, drag, drag_coefficient
 
-
-class ExitStatus(enum.IntEnum):
-    """How a simulation ended."""
-
-    RUNNING = 0
-    COMPLETED = 1     # ran its full duration
-    LANDED = 2
-    DIVERGED = 3      # non-finite state or error beyond bound
-    UNSTABLE = 4      # MuJoCo raised a warning (e.g. bad qacc) or an error
-    TUMBLED = 5       # tilt beyond the divergence limit in flight
-    CRASHED = 6
-    TIPPED_OVER = 7
-    SLID_OFF = 8
-    TIMED_OUT = 9
-    ABORTED = 10
-
-    @property
-    def ok(self) -> bool:
-        return self in (ExitStatus.COMPLETED, ExitStatus.LANDED)
+# Flight physics (simulation.flight_physics), for the simulations a task's StepPlan marks as
+# unable to touch anything before the next control step:
+#   "contact": collision detection off. It finds nothing there: bit-identical, ~17 % of a step.
+#   "full" (default): also the joint limits off. In flight a leg rests at its lower stop with no
+#     load (its spring is relaxed there, its mass 0.1 g): the stop only toggles a constraint on
+#     and off at |q| ~ 1e-6 m and costs ~25 % of a step. Without it a leg floats ~1e-6 m about
+#     the stop; the stops are back before any foot can touch the deck. Landings differ from
+#     "off" by ~1e-9 m at touchdown; only where the outcome is chaotic anyway (filter cut-offs at
+#     the tumble or divergence edge of Figure 12) can that flip it.
+#   "off": every step with full contact and limit handling.
+FLIGHT_PHYSICS = {"off": 0, "contact": int(mujoco.mjtDisableBit.mjDSBL_CONTACT),
+                  "full": int(mujoco.mjtDisableBit.mjDSBL_CONTACT
+                              | mujoco.mjtDisableBit.mjDSBL_LIMIT)}
 
 
-class Task(Protocol):
-    """What a scenario asks of the vehicle: its setpoint, and when it is over."""
+class Check(enum.IntFlag):
+    """What the loop's check of a new state found, per simulation (the kernel _check's bits)."""
 
-    def setpoint(self, t: float, obs: Observation) -> Setpoint: ...
-
-    def before_step(self, t: float, sim: BatchSim) -> None: ...
-
-    def after_step(self, t: float, sim: BatchSim, status: np.ndarray,
-                   reason: np.ndarray) -> None: ...
+    NONFINITE = 1    # a non-finite qpos or qvel
+    FAR = 2          # the position more than divergence.max_error from the last reference
+    TILT = 4         # tilt beyond divergence.max_tilt_deg
+    WARNING = 8      # a MuJoCo warning
 
 
-@dataclasses.dataclass
-class Observation:
-    """What the controller knows, all (nsim, ...): filtered sensors."""
-
-    pos: np.ndarray     # m, world
-    euler: np.ndarray   # (theta, phi, psi), rad
-
-
-@dataclasses.dataclass
-class Recording:
-    """Time-major records at the control rate, index k at t = k * control_period.
-
-    State arrays hold the state at t_k; command arrays hold what was applied over [t_k, t_k+1).
-    Rows past a simulation's end repeat its last state.
-    """
-
-    t: np.ndarray            # s, (n,)
-    pos: np.ndarray          # m, (n, nsim, 3)
-    quat: np.ndarray         # (n, nsim, 4)
-    vel: np.ndarray          # m/s, world, (n, nsim, 3)
-    angvel: np.ndarray       # rad/s, body, (n, nsim, 3)
-    pos_meas: np.ndarray     # filtered, m, (n, nsim, 3)
-    euler_meas: np.ndarray   # filtered, rad, (n, nsim, 3)
-    pos_ref: np.ndarray      # m, (n, nsim, 3)
-    psi_ref: np.ndarray      # rad, (n, nsim)
-    u: np.ndarray            # (u_z, u_theta, u_phi, u_psi), (n, nsim, 4)
-    motor: np.ndarray        # rad/s, (n, nsim, 4)
-    rudder: np.ndarray       # rad, (n, nsim)
-    wind: np.ndarray         # air velocity, m/s, (n, nsim, 3)
-    wind_force: np.ndarray   # N, (n, nsim, 3)
-    qpos: np.ndarray         # full MuJoCo qpos, for replay, (n, nsim, nq)
-    qvel: np.ndarray         # full MuJoCo qvel, (n, nsim, nv)
-    extra: dict = dataclasses.field(default_factory=dict)
-    lean: bool = False       # only t, pos and pos_ref (and the task's lean extras) recorded
-
-    # what a lean recording keeps: enough for the tracking and final-10 % errors of a sweep or
-    # Monte Carlo run (the touchdown figures come from the task's monitor, not the recording)
-    LEAN = ("t", "pos", "pos_ref")
-
-    @classmethod
-    def allocate(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> Recording:
-        """Zeroed records for n control steps; lean: the fields not in LEAN get no rows."""
-        shapes = dict(t=(n,), pos=(n, nsim, 3), quat=(n, nsim, 4), vel=(n, nsim, 3),
-                      angvel=(n, nsim, 3), pos_meas=(n, nsim, 3), euler_meas=(n, nsim, 3),
-                      pos_ref=(n, nsim, 3), psi_ref=(n, nsim), u=(n, nsim, 4),
-                      motor=(n, nsim, 4), rudder=(n, nsim), wind=(n, nsim, 3),
-                      wind_force=(n, nsim, 3), qpos=(n, nsim, nq), qvel=(n, nsim, nv))
-        return cls(**{k: np.zeros((0,) + s[1:] if lean and k not in cls.LEAN else s)
-                      for k, s in shapes.items()}, lean=lean)
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
-               if f.name not in ("extra", "lean")}
-        out.update(self.extra)
-        return out
-
-    def select(self, i: int, end: int) -> dict[str, np.ndarray]:
-        """Simulation i's records up to step end (inclusive), its axis dropped."""
-        out = {}
-        for k, v in self.arrays().items():
-            out[k] = v[: end + 1] if v.ndim == 1 else v[: end + 1, i]
-        return out
-
-
-@dataclasses.dataclass
-class BatchResult:
-    scenario: Scenario
-    seeds: np.ndarray
-    status: np.ndarray       # ExitStatus per simulation, (nsim,)
-    reason: np.ndarray       # text per simulation, (nsim,)
-    end_step: np.ndarray     # last recorded step per simulation, (nsim,)
-    recording: Recording
-    wall_time: float
-    task: object = None
-    params: dict = dataclasses.field(default_factory=dict)  # per-simulation values, (nsim,)
+NONFINITE, FAR, TILT, WARNING = (int(c) for c in Check)
 
 
 class BatchSim:
@@ -186,18 +107,28 @@ class BatchSim:
         self.k_d = drag_coefficient(scenario.vehicle, scenario.wind.air_density)
         self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt,
                                      gains=gains,
-                                     translation_cutoff=prm["sensors.translation_cutoff"][:, None])
+                                     translation_cutoff=prm["sensors.translation_cutoff"][:, None],
+                                     gravity=model_mod.gravity(m))
         self.allocator = Allocator(scenario.vehicle, scenario.controller.mixer)
         self.status = np.full(n, ExitStatus.RUNNING, dtype=object)
         self.reason = np.full(n, "", dtype=object)
         self.end_step = np.zeros(n, dtype=int)
         self.active = np.ones(n, dtype=bool)
         self.nactive = n      # active.sum(), kept by finish()
+        self._all = np.arange(n)
+        self._flags = None    # MuJoCo's disable flags per simulation, for flight physics
         p = self.plant
         self._pos = slice(p.qpos_adr, p.qpos_adr + 3)
         self._quat = slice(p.qpos_adr + 3, p.qpos_adr + 7)
         self._vel = slice(p.qvel_adr, p.qvel_adr + 3)
         self._angvel = slice(p.qvel_adr + 3, p.qvel_adr + 6)
+        # the allocation's buffers and where it goes in MuJoCo
+        self._alloc = Allocation(motor=np.zeros((n, 4)), rudder=np.zeros((n, 4)),
+                                 thrust_gear=np.zeros(n), rudder_gain=np.zeros((n, 4)))
+        self._wind_force = np.zeros((n, 3))
+        self._actuators = Actuators(ctrl=self.ctrl, gear=self.gear, gain=self.gain,
+                                    xfrc=self.xfrc, thrust=np.asarray(p.thrust_ids, np.int64),
+                                    rudder=np.asarray(p.rudder_ids, np.int64), body=p.body)
 
     # --- state views --------------------------------------------------------------------------
     @property
@@ -240,6 +171,12 @@ class BatchSim:
         self.active &= ~mask
         self.nactive = int(self.active.sum())
 
+    def end(self, ends: Ends, step: int) -> None:
+        """End what a task asked to end (Ends), at recorded step `step`."""
+        for mask, status, reason in ends.items:
+            self.finish(mask, status, reason, step)
+        ends.clear()
+
     def run(self, task: Task, duration: float | None = None, *,
             progress=None, lean: bool = False) -> BatchResult:
         """Run until every simulation has ended or the duration has passed.
@@ -247,72 +184,48 @@ class BatchSim:
         lean: record only what the batch summaries need (Recording.LEAN): about a fifth of the
         memory of a full recording (600 s of 1024 landings: ~3 GB instead of ~30 GB).
         """
-        import time as _time
-
         duration = self.scenario.simulation.duration if duration is None else duration
         nsteps = int(round(duration / self.dt))
         rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq,
                                  self.plant.model.nv, lean=lean)
         self.recording = rec
-        if hasattr(task, "allocate"):
-            task.allocate(self, nsteps + 1)
+        task.allocate(self, nsteps + 1)
+        ends = Ends(self.active)
         pa = self.plant
-        thrust, rudder = pa.thrust_ids, pa.rudder_ids
         div = self.scenario.divergence
-        max_tilt = np.radians(div.max_tilt_deg)
         t0 = _time.perf_counter()
-        cos_tilt = np.cos(max_tilt)
-        shape = getattr(task, "shape_command", None)
-        task_step = getattr(task, "step", None)
+        cos_tilt = np.cos(np.radians(div.max_tilt_deg))
         qp, qv = self._pos, self._vel
         code = np.zeros(self.nsim, np.int64)
-        n = self.nsim
-        alloc = Allocation(motor=np.zeros((n, 4)), rudder=np.zeros((n, 4)),
-                           thrust_gear=np.zeros(n), rudder_gain=np.zeros((n, 4)))
-        fw = np.zeros((n, 3))
-        Binv, aprm = self.allocator.Binv, self.allocator._prm
-        desaturate = self.allocator.mixer == "desaturate"
+        alloc, fw, aprm, targets = self._alloc, self._wind_force, self.allocator.prm, \
+            self._actuators
         warning = self.batch.warning
-        thrust = np.asarray(thrust, np.int64)
-        rudder = np.asarray(rudder, np.int64)
         for k in range(nsteps + 1):
             t = k * self.dt
             qpos, qvel = self.qpos.copy(), self.qvel.copy()
-            # checks of the new state (code bits, see _check)
+            # checks of the new state (Check)
             found = 0
             if k > 0:
                 found = _check(qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error,
                                cos_tilt, warning, code)
-                if found & 1:
-                    self.finish(code & 1 > 0, ExitStatus.DIVERGED, "non-finite MuJoCo state",
-                                k - 1)
+                if found & NONFINITE:
                     qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
-                if found & 8:
-                    self.finish(code & 8 > 0, ExitStatus.UNSTABLE, "MuJoCo instability warning",
-                                k - 1)
+                self._end_failed(found & (NONFINITE | WARNING), code, k - 1)
                 if found and not self.nactive:
                     break
             pos, quat, vel = qpos[:, qp], qpos[:, self._quat], qvel[:, qv]
             pos_f, euler_f = self.sensors.measure(t, pos, quat)
             obs = Observation(pos=pos_f, euler=euler_f)
-            sp = task.setpoint(t, obs)
-            if found & 6:
-                self.finish(code & 2 > 0, ExitStatus.DIVERGED,
-                            f"position error above {div.max_error:g} m", k - 1)
-                self.finish(code & 4 > 0, ExitStatus.TUMBLED,
-                            f"tilt above {div.max_tilt_deg:g} deg", k - 1)
+            sp = task.setpoint(t, obs, ends)
+            self.end(ends, k - 1)
+            self._end_failed(found & (FAR | TILT), code, k - 1)
             cmd = self.controller(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel)
-            if shape is not None:
-                shape(t, self, cmd)
+            task.shape_command(t, cmd)
             # allocation, wind drag and their writes into MuJoCo (held over the substeps)
             air = self.wind.velocity(t)
-            _actuate(cmd.u, Binv, aprm, desaturate, self.k_d, vel, air, self.ctrl, self.gear,
-                     self.gain, self.xfrc, thrust, rudder, pa.body, alloc.motor, alloc.rudder,
-                     alloc.thrust_gear, alloc.rudder_gain, fw)
-            act = self.active
+            _actuate(cmd.u, aprm, self.k_d, vel, air, targets, alloc, fw)
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
-            every = k == 0 or self.nactive == self.nsim
             if lean:
                 pairs = ((rec.pos, pos), (rec.pos_ref, sp.pos))
             else:
@@ -320,38 +233,72 @@ class BatchSim:
                          (rec.euler_meas, euler_f), (rec.pos_ref, sp.pos), (rec.u, cmd.u),
                          (rec.motor, alloc.motor), (rec.wind, air), (rec.wind_force, fw),
                          (rec.psi_ref, sp.psi), (rec.rudder, alloc.rudder[:, 0]))
-            for arr, value in pairs:
-                if every:
-                    arr[k] = value
-                else:
-                    arr[k] = np.where(act.reshape((-1,) + (1,) * (value.ndim - 1)), value,
-                                      arr[k - 1])
-            self.end_step[act] = k
+            rec.write(k, pairs, None if k == 0 or self.nactive == self.nsim else self.active)
+            self.end_step[self.active] = k
             if k == nsteps:
                 break
             task.before_step(t, self)
-            if task_step is not None:
-                task_step(t, self, k)
-            else:
-                self.step(np.flatnonzero(self.active), self.substeps, k)
-            task.after_step(t + self.dt, self, self.status, self.reason)
+            self._advance(task, task.plan_step(t, self, k), t, k)
+            task.after_step(t + self.dt, self, ends)
+            self.end(ends, k)
             if progress is not None:
                 progress(k + 1, nsteps)
             if not self.nactive:
                 break
         if not lean:  # the vehicle's pose and velocity, from the recorded MuJoCo state
-            rec.pos[:] = rec.qpos[:, :, qp]
-            rec.quat[:] = rec.qpos[:, :, self._quat]
-            rec.vel[:] = rec.qvel[:, :, qv]
-            rec.angvel[:] = rec.qvel[:, :, self._angvel]
-        if hasattr(task, "finalize"):
-            task.finalize(self)
-        still = self.active.copy()
-        self.finish(still, ExitStatus.COMPLETED, "ran the full duration", int(self.end_step.max()))
+            rec.vehicle_from_state(qp, self._quat, qv, self._angvel)
+        last = int(self.end_step.max())
+        task.finalize(self, ends)
+        self.end(ends, last)
+        self.finish(self.active.copy(), ExitStatus.COMPLETED, "ran the full duration", last)
         wall = _time.perf_counter() - t0
         return BatchResult(scenario=self.scenario, seeds=self.seeds, status=self.status.copy(),
                            reason=self.reason.copy(), end_step=self.end_step.copy(),
                            recording=rec, wall_time=wall, task=task, params=self.params)
+
+    def _end_failed(self, found: int, code: np.ndarray, step: int) -> None:
+        """End the simulations whose state check (code, Check bits) found what found names."""
+        div = self.scenario.divergence
+        for check, status, reason in (
+                (NONFINITE, ExitStatus.DIVERGED, "non-finite MuJoCo state"),
+                (WARNING, ExitStatus.UNSTABLE, "MuJoCo instability warning"),
+                (FAR, ExitStatus.DIVERGED, f"position error above {div.max_error:g} m"),
+                (TILT, ExitStatus.TUMBLED, f"tilt above {div.max_tilt_deg:g} deg")):
+            if found & check:
+                self.finish(code & check > 0, status, reason, step)
+
+    def _advance(self, task: Task, plan: StepPlan | None, t: float, k: int) -> None:
+        """One control period of physics as the task's plan says (None: all coarsely)."""
+        if plan is None:
+            self.step(np.flatnonzero(self.active), self.substeps, k)
+            return
+        if plan.flight is not None:
+            if self._flags is None:   # per-simulation options, made on first use
+                self._flags = self.batch.expand("opt.disableflags")
+                self._flags_base = self._flags.copy()
+                self._flags_flight = self._flags_base | FLIGHT_PHYSICS[
+                    self.scenario.simulation.flight_physics]
+            _flight_flags(self._flags, self._flags_base, self._flags_flight, plan.flight)
+        coarse = plan.coarse
+        self.step(self._all if coarse.all() else np.flatnonzero(coarse), self.substeps, k)
+        watch = np.flatnonzero(plan.watch & self.active)
+        if len(watch):
+            task.observe_contact(watch, t + self.dt, self.dt, k)
+        ids = np.flatnonzero(plan.fine)
+        h = self.batch.model.opt.timestep
+        for j in range(self.substeps if len(ids) else 0):
+            self.step(ids, 1, k)
+            ids = ids[self.active[ids]]
+            if len(ids) == 0:
+                break
+            task.observe_contact(ids, t + (j + 1) * h, h, k)
+
+
+@kernel
+def _flight_flags(flags, base, flight_flags, flight):
+    """MuJoCo's disable flags per simulation: flight physics where flight, else the model's."""
+    for i in range(flags.shape[0]):
+        flags[i] = flight_flags[i] if flight[i] else base[i]
 
 
 @kernel
@@ -384,47 +331,47 @@ def _check(qpos, qvel, adr, pos_ref, max_error, cos_tilt, warning, code):
     return found
 
 
+class Actuators(NamedTuple):
+    """Where the allocation goes in MuJoCo: the bound ctrl (nsim, nu), actuator_gear (nsim, nu,
+    6), actuator_gainprm (nsim, nu, 10) and xfrc_applied (nsim, nbody, 6), the thrust and rudder
+    actuator ids (4,) and the vehicle's body id."""
+
+    ctrl: np.ndarray
+    gear: np.ndarray
+    gain: np.ndarray
+    xfrc: np.ndarray
+    thrust: np.ndarray
+    rudder: np.ndarray
+    body: int
+
+
 @kernel
-def _actuate(u, Binv, aprm, desaturate, k_d, vel, air, ctrl, gear, gain, xfrc, thrust, rudder,
-             body, motor, delta, thrust_gear, rudder_gain, force):
-    """Allocator.allocate of the demands u into motor, delta, thrust_gear, rudder_gain, the
-    wind drag into force, and both written into MuJoCo (_apply)."""
-    allocate_rows(u, Binv, aprm, desaturate, motor, delta, thrust_gear, rudder_gain)
+def _actuate(u, aprm, k_d, vel, air, mj, alloc, force):
+    """Allocator.allocate of the demands u (nsim, 4) into alloc (an Allocation), the wind drag
+    (k_d, the vehicle's velocity and the air's, m/s) into force N, and both written into MuJoCo
+    (mj, an Actuators): motor speeds and rudder angles as controls, the thrust actuators' gear z
+    (thrust loss), the rudders' gain, and the wind force on the body."""
+    allocate_rows(u, aprm, alloc)
     drag(k_d, vel, air, force)
-    _apply(ctrl, gear, gain, xfrc, thrust, rudder, body, motor, delta, thrust_gear, rudder_gain,
-           force)
-
-
-@kernel
-def _apply(ctrl, gear, gain, xfrc, thrust, rudder, body, motor, delta, thrust_gear, rudder_gain,
-           force):
-    """The allocation into MuJoCo: motor speeds and rudder angles as controls, the thrust
-    actuators' gear z (thrust loss), the rudders' gain, and the wind force on the body."""
-    for i in range(ctrl.shape[0]):
-        for j in range(thrust.shape[0]):
-            ctrl[i, thrust[j]] = motor[i, j]
-            gear[i, thrust[j], 2] = thrust_gear[i]
-        for j in range(rudder.shape[0]):
-            ctrl[i, rudder[j]] = delta[i, j]
-            gain[i, rudder[j], 0] = rudder_gain[i, j]
+    for i in range(mj.ctrl.shape[0]):
+        for j in range(mj.thrust.shape[0]):
+            mj.ctrl[i, mj.thrust[j]] = alloc.motor[i, j]
+            mj.gear[i, mj.thrust[j], 2] = alloc.thrust_gear[i]
+        for j in range(mj.rudder.shape[0]):
+            mj.ctrl[i, mj.rudder[j]] = alloc.rudder[i, j]
+            mj.gain[i, mj.rudder[j], 0] = alloc.rudder_gain[i, j]
         for j in range(3):
-            xfrc[i, body, j] = force[i, j]
+            mj.xfrc[i, mj.body, j] = force[i, j]
 
 
-class PathTask:
+class PathTask(Task):
     """Follow the scenario's reference path for the whole duration (Table 4 scenarios)."""
 
     def __init__(self, scenario: Scenario, nsim: int):
         self.reference = PathReference(scenario.reference, nsim)
 
-    def setpoint(self, t: float, obs: Observation) -> Setpoint:
+    def setpoint(self, t: float, obs: Observation, ends: Ends) -> Setpoint:
         return self.reference(t)
-
-    def before_step(self, t: float, sim: BatchSim) -> None:
-        pass
-
-    def after_step(self, t: float, sim: BatchSim, status, reason) -> None:
-        pass
 
 
 def run_flight(scenario: Scenario, seeds, *, nthread: int | None = None,

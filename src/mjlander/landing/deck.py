@@ -1,0 +1,113 @@
+"""The ship's deck: its motion (the ship model of mjlander.ship), its drive in MuJoCo and the
+landing controller's noisy measurement of it.
+
+A mocap body has no velocity for the contact solver, so the deck rides on four driven joints
+(x, y, z, yaw) whose positions and velocities are set to the ship's every control step, with its
+acceleration applied as a force (gravity compensated). What moves the ship lives here alone: a
+new sea or ship model replaces Deck.ship and nothing else.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mjlander.config import Scenario
+from mjlander.jit import kernel
+from mjlander.rng import BlockStream
+from mjlander.ship import Ship, ShipState
+
+# what the deck measurement reports, one noise channel each: spot position (3), velocity (3),
+# heading
+MEASUREMENT_CHANNELS = 7
+
+
+def ship_from_config(sc: Scenario, params: dict) -> Ship:
+    """The batch's ship, with the per-simulation values of mjlander.variation."""
+    s = sc.ship
+    n = len(params["ship.speed"])
+    return Ship(start=np.broadcast_to(s.start, (n, 2)), heading_deg=params["ship.heading_deg"],
+                speed=params["ship.speed"], turn_rate_deg=params["ship.turn_rate_deg"],
+                deck_height=s.deck_height, wave_amplitude=params["ship.wave_amplitude"],
+                wave_frequency=params["ship.wave_frequency"], wave_phase=params["ship.wave_phase"],
+                changes=[(c[0], c[1], c[2]) for c in s.changes])
+
+
+def measurement_std(sc: Scenario) -> np.ndarray:
+    """The deck measurement's noise per channel: position m (3), velocity m/s (3), yaw rad."""
+    dn = sc.ship.deck_noise
+    return np.array([dn.position_std] * 3 + [dn.velocity_std] * 3
+                    + [math.radians(dn.heading_std_deg)])
+
+
+class Deck:
+    """The batch's deck: true state, drive into MuJoCo, measurement noise.
+
+    Args:
+      scenario: a scenario with a ship section.
+      seeds: per-simulation seeds, (nsim,).
+      params: the per-simulation values of mjlander.variation.
+    """
+
+    def __init__(self, scenario: Scenario, seeds, params: dict):
+        self.ship = ship_from_config(scenario, params)
+        self.noise = BlockStream(seeds, "deck_noise", MEASUREMENT_CHANNELS)
+        self.truth = ShipState.empty(len(np.atleast_1d(seeds)))
+        self._truth_t: float | None = None
+
+    @property
+    def wave_frequency(self) -> np.ndarray:
+        """The dominant wave frequency the landing controller is told, rad/s, (nsim,)."""
+        return self.ship.freq
+
+    def state(self) -> ShipState:
+        """The deck's true state now (self.truth, computed once per ship time)."""
+        if self._truth_t != self.ship.t:
+            self.ship.state(out=self.truth)
+            self._truth_t = self.ship.t
+        return self.truth
+
+    def bind(self, sim) -> None:
+        """The deck's joints and mass in sim's model."""
+        p = sim.plant
+        self._sim = sim
+        self._mass = float(p.model.body_mass[p.deck])
+        self._qpos_adr, self._qvel_adr = p.deck_qpos_adr, p.deck_qvel_adr
+
+    def drive(self) -> None:
+        """Write the ship's state now into the deck joints of the active simulations, and its
+        acceleration as a force."""
+        sim = self._sim
+        _drive(sim.qpos, sim.qvel, sim.qfrc_applied, self._qpos_adr, self._qvel_adr, self._mass,
+               self.state(), sim.active)
+
+    def advance(self, dt: float) -> None:
+        """Move the ship on by dt s."""
+        self.ship.advance(dt)
+
+
+@kernel
+def _drive(qpos, qvel, qfrc, a, v, mass, deck, active):
+    """The deck joints (x, y, z, yaw at qpos[a:a+4], qvel[v:v+4]) of the active simulations
+    set to the ship's state deck (ShipState), and its acceleration applied as a force (gravity
+    compensated)."""
+    for i in range(qpos.shape[0]):
+        if not active[i]:
+            continue
+        for j in range(3):
+            qpos[i, a + j] = deck.pos[i, j]
+            qvel[i, v + j] = deck.vel[i, j]
+            qfrc[i, v + j] = mass * deck.acc[i, j]
+        qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = deck.yaw[i], deck.yaw_rate[i], 0.0
+
+
+@kernel
+def measure(i, deck, noise, std, spot, dvel):
+    """The landing controller's noisy measurement of simulation i's deck (ShipState deck; noise
+    (nsim, 7) standard normal draws, std (7,)): the spot's position m into spot (3,), the
+    deck's velocity m/s into dvel (3,); returns the measured yaw, rad."""
+    for j in range(3):
+        spot[j] = deck.pos[i, j] + noise[i, j] * std[j]
+        dvel[j] = deck.vel[i, j] + noise[i, 3 + j] * std[3 + j]
+    return deck.yaw[i] + noise[i, 6] * std[6]

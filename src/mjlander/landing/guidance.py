@@ -1,0 +1,230 @@
+"""The landing controller's step: from the filtered vehicle state and the noisy deck
+measurement to the setpoint, through the phase machine (mjlander.landing.phases).
+
+Per simulation and control step, in this order: the deck measurement (landing.deck), the spot's
+filter, the vertical speed estimate and the heave amplitude (landing.estimator), the approach
+setpoint (landing.approach), the flight guards and, on entering hold, the descent plan
+(landing.planner), the height reference (hold, descent profile with its abort test, go-around
+climb) and the setpoint.
+
+The kernel takes two named structures: LANDING_PARAMS (the batch's constants) and
+LANDING_STATE (one row per simulation).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mjlander.jit import held_since, kernel, layout, min1, wrap1
+from mjlander.landing.approach import rabbit_ride, rabbit_start, rabbit_step
+from mjlander.landing.deck import MEASUREMENT_CHANNELS, measure
+from mjlander.landing.estimator import heave_phase_amplitude, update_amplitude, update_sink_rate
+from mjlander.landing.phases import (
+    ALIGN,
+    APPROACH,
+    DESCEND,
+    GO_AROUND,
+    HOLD,
+    TOUCHDOWN,
+    abort,
+    arrived,
+    climbed,
+    drifted,
+    due,
+    enter,
+    steady,
+)
+from mjlander.landing.planner import descent_profile, plan_descent
+from mjlander.rotations import quat1, rotate1
+from mjlander.sensors import lowpass1
+
+HEIGHT_TRIM = 1.0   # 1/s, integral gain of the descent's height trim (filter_reference only)
+NFEET = 4
+
+LANDING_PARAMS = layout(
+    ("dt", "f8"),                  # s, control period
+    ("approach_speed", "f8"),      # m/s
+    ("position_tolerance", "f8"),  # m
+    ("hold_time", "f8"),           # s
+    ("deck_height", "f8"),         # m, the deck's mean height
+    ("hold_z", "f8"),              # m, the holding altitude's height
+    ("foot_radius", "f8"),         # m
+    ("clearance", "f8"),           # m, from the vehicle's origin down to its soles (legs out)
+    ("touchdown_speed", "f8"),     # m/s
+    ("final_segment", "f8"),       # s
+    ("abort_error", "f8"),         # m
+    ("abort_height", "f8"),        # m
+    ("abort_speed", "f8"),         # m/s
+    ("decision_error", "f8"),      # m
+    ("climb_rate", "f8"),          # m/s
+    ("max_descent_speed", "f8"),   # m/s
+    ("max_go_arounds", "i8"),
+    ("own_compensation", "?"),     # the landing compensates the position filter's lag itself
+    ("sink_rate_gain", "f8"),      # estimator.sink_rate_gain(dt)
+    ("amplitude_gain", "f8"),      # estimator.amplitude_gain(dt)
+    ("deck_noise", "f8", (MEASUREMENT_CHANNELS,)),  # deck.measurement_std
+    ("feet", "f8", (NFEET, 3)),    # m, foot centres in the vehicle frame, legs extended
+)
+
+LANDING_STATE = layout(
+    ("within_since", "f8"),        # s, since when within position_tolerance (NaN: not)
+    ("plan_start", "f8"),          # s, descent start time
+    ("plan_crest", "f8"),          # s, planned contact time
+    ("plan_z", "f8"),              # m, planned vehicle height at contact
+    ("plan_T1", "f8"),             # s, duration of the descent's cubic
+    ("plan_crest_height", "f8"),   # m, predicted deck height at the crest
+    ("amp_est", "f8"),             # m, heave amplitude estimate
+    ("z_ref", "f8"),               # m, go-around height reference
+    ("height_bias", "f8"),         # m, the descent's height trim (filter_reference)
+    ("filter_lag", "f8"),          # s, the height profile's delay (1 / omega_c)
+    ("vz_est", "f8"),              # m/s, filtered vertical speed
+    ("prev_z", "f8"),              # m, last measured height
+    ("prof_y", "f8"),              # m, the height profile's filter state
+    ("a_spot", "f8"),              # the spot's and the profile's filter gain, 1 - exp(-w_c dt)
+    ("wave_frequency", "f8"),      # rad/s, the dominant wave frequency the controller is told
+    ("spot_y", "f8", (3,)),        # m, the filtered spot
+    ("rabbit", "f8", (2,)),        # m, the approach setpoint
+    ("rabbit_vel", "f8", (2,)),    # m/s
+    ("rabbit_acc", "f8", (2,)),    # m/s^2
+    ("go_arounds", "i8"),
+    ("gave_up", "?"),              # this step: more than max_go_arounds go-arounds
+)
+
+
+@kernel
+def lowest_foot(prm, theta, phi, psi):
+    """The height of the lowest foot centre below the vehicle's origin at attitude (theta, phi,
+    psi) rad, m (negative)."""
+    qw, qx, qy, qz = quat1(theta, phi, psi)
+    low = np.inf
+    for k in range(prm.feet.shape[0]):
+        low = min1(low, rotate1(qw, qx, qy, qz, prm.feet[k, 0], prm.feet[k, 1],
+                                prm.feet[k, 2])[2])
+    return low
+
+
+@kernel
+def plan(r, prm, t, spot_z, deck_vz):
+    """Plan row r's descent onto the next reachable crest from the measured spot height m and
+    vertical speed m/s (the heave's phase and amplitude now)."""
+    w = r.wave_frequency
+    theta, amp = heave_phase_amplitude(spot_z - prm.deck_height, deck_vz, w)
+    r.plan_crest_height = prm.deck_height + amp
+    r.plan_T1, r.plan_crest, r.plan_start, r.plan_z = plan_descent(
+        t, prm.deck_height + amp, theta, w, prm.hold_z, prm.clearance, prm.touchdown_speed,
+        prm.final_segment, prm.max_descent_speed)
+
+
+@kernel
+def guidance_step(t, pos, euler, deck, noise, started, prm, st, ph, sp):
+    """The landing controller's step for every simulation (see the module docstring).
+
+    pos, euler: the filtered vehicle position m and (theta, phi, psi) rad, (nsim, 3); deck: the
+    true deck (ShipState); noise: the deck measurement's draws (nsim, 7); started: not the first
+    step; prm: LANDING_PARAMS (1,); st: LANDING_STATE (nsim,); ph: Phases; sp: the Setpoint
+    written (pos, vel, acc, psi). Returns how many simulations gave up (st.gave_up: more than
+    max_go_arounds go-arounds)."""
+    c = prm[0]
+    nabort = 0
+    spot, dvel = np.empty(3), np.empty(3)
+    for i in range(pos.shape[0]):
+        r = st[i]
+        r.gave_up = False
+        dyaw = _horizontal(i, r, c, pos, deck, noise, started, ph, spot, dvel)
+        zr, vr, ar = _vertical(i, r, c, t, pos, euler, started, ph, spot, dvel)
+        nabort += r.gave_up
+        sp.pos[i, 0], sp.pos[i, 1], sp.pos[i, 2] = r.rabbit[0], r.rabbit[1], zr
+        sp.vel[i, 0], sp.vel[i, 1], sp.vel[i, 2] = dvel[0], dvel[1], vr
+        if ph.phase[i] == APPROACH:
+            sp.acc[i, 0], sp.acc[i, 1] = r.rabbit_acc[0], r.rabbit_acc[1]
+        else:
+            sp.acc[i, 0], sp.acc[i, 1] = deck.acc[i, 0], deck.acc[i, 1]
+        sp.acc[i, 2] = ar
+        sp.psi[i] = wrap1(dyaw)
+    return nabort
+
+
+@kernel
+def _horizontal(i, r, c, pos, deck, noise, started, ph, spot, dvel):
+    """Simulation i's deck measurement (into spot, dvel), the spot's filter, the vertical
+    speed estimate, the approach setpoint and the heave amplitude; returns the measured deck
+    yaw, rad."""
+    dyaw = measure(i, deck, noise, c.deck_noise, spot, dvel)
+    # the same filter as the vehicle's own position: the relative position carries no lag
+    for j in range(3):
+        r.spot_y[j] = lowpass1(r.spot_y[j], spot[j], r.a_spot, False) if started else spot[j]
+    own = c.own_compensation
+    rx, ry = (r.spot_y[0], r.spot_y[1]) if own else (spot[0], spot[1])
+    z = pos[i, 2]
+    r.vz_est = update_sink_rate(r.vz_est, r.prev_z, z, c.dt, c.sink_rate_gain, started)
+    r.prev_z = z
+    # horizontal: the approach setpoint, then the spot
+    if not started:
+        rabbit_start(r, pos[i, 0], pos[i, 1])
+    app = ph.phase[i] == APPROACH
+    dist, speed_error = rabbit_step(r, rx, ry, dvel, c.approach_speed, c.dt)
+    if app and arrived(dist, speed_error):
+        enter(i, ALIGN, ph)
+    if ph.phase[i] != APPROACH:
+        rabbit_ride(r, rx, ry, dvel)
+    # heave amplitude, averaged from the deck measurements since alignment began
+    if ph.phase[i] >= ALIGN:
+        r.amp_est = update_amplitude(r.amp_est, spot[2] - c.deck_height, dvel[2],
+                                     r.wave_frequency, c.amplitude_gain)
+    return dyaw
+
+
+@kernel
+def _vertical(i, r, c, t, pos, euler, started, ph, spot, dvel):
+    """Simulation i's align -> hold -> descend guards, the descent plan, the height reference
+    (hold, descent profile with its abort test, go-around climb): (z m, vz m/s, az m/s^2)."""
+    dt, hold_z, z = c.dt, c.hold_z, pos[i, 2]
+    hx, hy = pos[i, 0] - r.spot_y[0], pos[i, 1] - r.spot_y[1]
+    herr = math.sqrt(hx * hx + hy * hy)
+    within = herr <= c.position_tolerance
+    held, r.within_since = held_since(ph.phase[i] == ALIGN and within, r.within_since, t)
+    if steady(held, c.hold_time, ph.active[i]):
+        plan(r, c, t, spot[2], dvel[2])
+        enter(i, HOLD, ph)
+    if ph.phase[i] == HOLD and drifted(within):
+        enter(i, ALIGN, ph)
+    if ph.phase[i] == HOLD and due(t, r.plan_start):
+        enter(i, DESCEND, ph)
+    zr, vr, ar = hold_z, 0.0, 0.0
+    if ph.phase[i] == DESCEND:
+        # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
+        low = lowest_foot(c, euler[i, 0], euler[i, 1], euler[i, 2])
+        r.plan_crest_height = c.deck_height + r.amp_est
+        r.plan_z = r.plan_crest_height + c.foot_radius - low
+        tau = t - r.plan_start - r.filter_lag
+        T1 = 1.0 if math.isnan(r.plan_T1) else r.plan_T1
+        zr, vr, ar = descent_profile(tau, T1, hold_z, r.plan_z, c.touchdown_speed,
+                                     c.final_segment)
+        height = z - spot[2] - c.clearance
+        if abort(herr, z, zr, t, r.plan_crest, dvel[2], height, -r.vz_est, c):
+            if ph.active[i]:
+                r.go_arounds += 1
+            r.z_ref = zr
+            enter(i, GO_AROUND, ph)
+            r.gave_up = ph.active[i] and r.go_arounds > c.max_go_arounds
+    if not c.own_compensation:
+        # with a filtered reference, the height loop's steady error (vertical drag changes as
+        # the sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out
+        r.prof_y = lowpass1(r.prof_y, zr, r.a_spot, False) if started else zr
+        if ph.phase[i] == DESCEND:
+            r.height_bias = r.height_bias + HEIGHT_TRIM * (z - r.prof_y) * dt
+        else:
+            r.height_bias = 0.0
+        zr = zr - r.height_bias
+    if ph.phase[i] == GO_AROUND:
+        r.z_ref = min1(r.z_ref + c.climb_rate * dt, hold_z)
+        zr = r.z_ref
+        if climbed(r.z_ref, hold_z):
+            enter(i, ALIGN, ph)
+        else:
+            vr = c.climb_rate
+    if ph.phase[i] >= TOUCHDOWN:  # on the gear: no more pull toward the deck
+        zr = z
+    return zr, vr, ar

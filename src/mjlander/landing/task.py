@@ -1,0 +1,282 @@
+"""ShipLanding: the landing as a task of the loop (mjlander.task), tying the deck, the landing
+controller (guidance), the step plan near the deck, the touchdown monitor, the lock and the
+judging together. Each of those lives in its own module of this package."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mjlander.config import Scenario
+from mjlander.landing.contact import DeckLock, level_on_gear, step_plan, weight_on_gear
+from mjlander.landing.deck import Deck, measurement_std
+from mjlander.landing.estimator import amplitude_gain, sink_rate_gain
+from mjlander.landing.guidance import LANDING_PARAMS, LANDING_STATE, guidance_step
+from mjlander.landing.judge import judge, touchdown_report
+from mjlander.landing.phases import APPROACH, KEYS, LANDED, LOCKED, Phases, enter
+from mjlander.landing.touchdown import Body, DeckPose, TouchdownMonitor, deck_frame, elapsed
+from mjlander.reference import Setpoint
+from mjlander.rotations import rownorm
+from mjlander.sensors import LowPass
+from mjlander.simulation import BatchSim
+from mjlander.task import Ends, ExitStatus, Observation, StepPlan, Task
+from mjlander.variation import parameters
+
+
+class ShipLanding(Task):
+    """The landing task for a batch (see mjlander.landing).
+
+    Args:
+      scenario: a scenario with ship and landing sections.
+      seeds: per-simulation seeds, (nsim,).
+      params: the per-simulation values of mjlander.variation (default: from the seeds).
+    """
+
+    def __init__(self, scenario: Scenario, seeds, params: dict | None = None):
+        if scenario.ship is None or scenario.landing is None:
+            raise ValueError("a landing scenario needs ship and landing sections")
+        self.sc = scenario
+        self.cfg = c = scenario.landing
+        self.seeds = np.atleast_1d(seeds)
+        n = self.n = len(self.seeds)
+        params = parameters(scenario, self.seeds) if params is None else params
+        self.deck = Deck(scenario, self.seeds, params)
+        self.phase = np.full(n, APPROACH, dtype=int)
+        self.phase_log: list[list[tuple[str, float]]] = [[(KEYS[APPROACH], 0.0)]
+                                                         for _ in range(n)]
+        dt = scenario.simulation.control_period
+        self.hold_z = scenario.ship.deck_height + c.holding_altitude
+        # a controller that filters its reference itself (filter_reference) gets the raw spot
+        # and the undelayed profile: compensating here as well would count the lag twice
+        self.own_compensation = not scenario.controller.filter_reference
+        # the batch's constants (the vehicle's feet are filled in by allocate)
+        self.prm = np.zeros(1, LANDING_PARAMS)
+        p = self.prm[0]
+        p["dt"], p["approach_speed"] = dt, c.approach_speed
+        p["position_tolerance"], p["hold_time"] = c.position_tolerance, c.hold_time
+        p["deck_height"], p["hold_z"] = scenario.ship.deck_height, self.hold_z
+        p["touchdown_speed"], p["final_segment"] = c.touchdown_speed, c.final_segment
+        p["abort_error"], p["abort_height"] = c.abort_error, c.abort_height
+        p["abort_speed"], p["decision_error"] = c.abort_speed, c.decision_error
+        p["climb_rate"], p["max_descent_speed"] = c.climb_rate, c.max_descent_speed
+        p["max_go_arounds"], p["own_compensation"] = c.max_go_arounds, self.own_compensation
+        p["sink_rate_gain"], p["amplitude_gain"] = sink_rate_gain(dt), amplitude_gain(dt)
+        p["deck_noise"] = measurement_std(scenario)
+        # the per-simulation state, one row per simulation; the named attributes are views of
+        # its fields (task.plan_crest, task.go_arounds, ...)
+        self.state = np.zeros(n, LANDING_STATE)
+        for name in LANDING_STATE.names:
+            if LANDING_STATE[name] == np.float64:
+                self.state[name] = np.nan
+            setattr(self, name, self.state[name])
+        self.z_ref[:] = self.hold_z
+        self.vz_est[:] = 0.0
+        self.prev_z[:] = 0.0
+        self.height_bias[:] = 0.0
+        self.prof_y[:] = 0.0
+        wc = params["sensors.translation_cutoff"]
+        # the spot's filter (LowPass(omega_c), as the vehicle's position); the height profile's
+        # filter (filter_reference) has the same gain
+        self.a_spot[:] = LowPass(wc, dt).a
+        # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
+        # profile is commanded that much late so that the true height follows it on time
+        self.filter_lag[:] = 1.0 / wc if self.own_compensation else 0.0 * wc
+        self.wave_frequency[:] = self.deck.wave_frequency
+        self.touchdown_at = np.full(n, np.nan)   # weight on gear detected, s
+        self.locked_at = np.full(n, np.nan)
+        self.creep = np.full(n, np.nan)          # m/s, deck-frame drift before the lock
+        self._settle_xy = np.full((n, 2), np.nan)
+        self._started = False               # setpoint has been called
+        self._prev_euler = None
+        self.monitor = None   # TouchdownMonitor, made by allocate (it needs the model)
+        self.cull = scenario.simulation.flight_physics != "off"
+        self.culled = 0      # control steps x simulations stepped in flight physics
+        self._sp = Setpoint(pos=np.zeros((n, 3)), vel=np.zeros((n, 3)), acc=np.zeros((n, 3)),
+                            psi=np.zeros(n))
+        self._plan = StepPlan(coarse=np.zeros(n, bool), fine=np.zeros(n, bool),
+                              flight=np.zeros(n, bool), watch=np.zeros(n, bool))
+
+    @property
+    def truth(self):
+        """The deck's true state at the current control step's start (ShipState)."""
+        return self.deck.truth
+
+    # --- the loop's hooks ------------------------------------------------------------------------
+    def allocate(self, sim: BatchSim, nrec: int) -> None:
+        p = sim.plant
+        m = p.model
+        self.sim = sim
+        fb = m.geom_bodyid[p.foot_geoms]
+        # foot centres in the vehicle frame (legs extended) and their radius, m
+        self.feet = np.ascontiguousarray(m.body_pos[fb] + m.geom_pos[p.foot_geoms], dtype=float)
+        self.foot_radius = float(m.geom_size[p.foot_geoms[0], 0])
+        self.clearance = float(-self.feet[:, 2].max() + self.foot_radius)
+        prm = self.prm[0]
+        prm["feet"], prm["foot_radius"], prm["clearance"] = self.feet, self.foot_radius, \
+            self.clearance
+        rec = sim.recording
+        # a lean recording (batch summaries) keeps the contact force, not the deck's track
+        rows = 0 if rec.lean else nrec
+        rec.extra.update(phase=np.zeros((rows, self.n), np.int8),
+                         deck_pos=np.zeros((rows, self.n, 3)),
+                         deck_vel=np.zeros((rows, self.n, 3)), deck_yaw=np.zeros((rows, self.n)),
+                         contact_force=np.zeros((nrec, self.n)))
+        self.sensordata = sim.batch.bind("sensordata")
+        self._ph = Phases.of(self.phase, sim.active)   # phase changes in kernels, logged
+        self.lock = DeckLock(sim)
+        # radius of the sphere about the vehicle's origin that holds every foot, any attitude
+        self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
+        self._leg_adr = np.asarray(p.leg_qpos_adr, dtype=np.int64)
+        self._z_adr, self._vz_adr = p.qpos_adr + 2, p.qvel_adr + 2
+        self._force = rec.extra["contact_force"]
+        self.monitor = TouchdownMonitor.of(p, self.n, self.sc.vehicle.mass, self.cfg)
+        self.deck.bind(sim)
+        self.deck.drive()
+        sim.batch.forward()
+
+    def setpoint(self, t: float, obs: Observation, ends: Ends) -> Setpoint:
+        self._euler = obs.euler
+        nabort = guidance_step(t, obs.pos, obs.euler, self.deck.state(), self.deck.noise.next(),
+                               self._started, self.prm, self.state, self._ph, self._sp)
+        self._started = True
+        self._log(t)
+        if nabort:
+            ends.add(self.gave_up, ExitStatus.ABORTED,
+                     f"gave up after {self.cfg.max_go_arounds} go-arounds")
+        return self._sp
+
+    def shape_command(self, t: float, cmd) -> None:
+        """After touchdown: level the vehicle on its gear while thrust ramps to zero, yaw off."""
+        started = self._prev_euler is not None
+        if not started:
+            ctrl = self.sim.controller
+            self._prev_euler = np.empty((self.n, 3))
+            self._level_kp, self._level_kd = ctrl.attitude_gains()
+            self._level_lim = ctrl.limits.u_rp_max
+        level_on_gear(t, np.ascontiguousarray(self._euler), self._prev_euler, started,
+                      self.phase, self.touchdown_at, self.cfg.thrust_cut_time, self._level_kp,
+                      self._level_kd, self._level_lim, self.sim.dt, cmd.u)
+
+    def before_step(self, t: float, sim: BatchSim) -> None:
+        self.deck.drive()
+
+    def plan_step(self, t: float, sim: BatchSim, k: int) -> StepPlan:
+        """Coarse steps in flight and once settled; one physics step at a time from just above
+        the deck until settled, so that contact figures are resolved at the physics rate."""
+        self._force[k] = 0.0
+        plan = self._plan
+        nfar = step_plan(sim.qpos, sim.qvel, self._z_adr, self._vz_adr, self.deck.truth,
+                         sim.active, self.phase, self.monitor.first_contact, self.clearance,
+                         self.reach, sim.dt, plan)
+        if not self.cull:
+            return plan._replace(flight=None)
+        self.culled += nfar
+        return plan
+
+    def observe_contact(self, ids: np.ndarray, t: float, dt: float, k: int) -> None:
+        """Feed the touchdown monitor and the contact force record."""
+        sim, p = self.sim, self.sim.plant
+        a, v = p.deck_qpos_adr, p.deck_qvel_adr
+        f = self.sensordata[ids][:, p.touch_adr]
+        self._force[k, ids] = np.maximum(self._force[k, ids], f.sum(axis=1))
+        q, qd = sim.qpos[ids], sim.qvel[ids]
+        vehicle = Body(pos=q[:, p.qpos_adr:p.qpos_adr + 3], vel=qd[:, p.qvel_adr:p.qvel_adr + 3],
+                       quat=q[:, p.qpos_adr + 3:p.qpos_adr + 7])
+        deck = DeckPose(pos=q[:, a:a + 3], vel=qd[:, v:v + 3], yaw=q[:, a + 3],
+                        yaw_rate=qd[:, v + 3])
+        self.monitor.update(ids, t, dt, f, vehicle, deck)
+
+    def after_step(self, t: float, sim: BatchSim, ends: Ends) -> None:
+        cfg = self.cfg
+        self.deck.advance(sim.dt)
+        k = int(round(t / sim.dt)) - 1    # the control step just taken
+        rec = sim.recording.extra
+        st = self.deck.truth      # the deck at the step's start, t - dt
+        if not sim.recording.lean:
+            rec["phase"][k] = self.phase
+            rec["deck_pos"][k] = st.pos
+            rec["deck_vel"][k] = st.vel
+            rec["deck_yaw"][k] = st.yaw
+        mon = self.monitor
+        touched = weight_on_gear(sim.qpos, self._leg_adr, self._ph, cfg.contact_compression,
+                                 self.touchdown_at, t, mon.first_contact)
+        self._log(t)
+        if not touched:
+            return   # everything below concerns simulations that have touched the deck
+        self._judge_contact(t, sim, ends, st)
+
+    def _judge_contact(self, t, sim, ends, st) -> None:
+        """Failures after contact; landed -> locked; the end of a landing, judged."""
+        cfg, mon = self.cfg, self.monitor
+        s = cfg.success
+        dead = sim.active & mon.touched
+        ends.add(dead & (mon.max_tilt > math.radians(s.max_tilt_deg)), ExitStatus.TIPPED_OVER,
+                 f"tipped over: tilt above {s.max_tilt_deg:g} deg")
+        ends.add(dead & mon.off_deck, ExitStatus.SLID_OFF, "slid off the deck")
+        late = dead & ~np.isfinite(mon.settled_at) & (t - mon.first_contact > s.settle_within)
+        ends.add(late, ExitStatus.CRASHED,
+                 f"did not settle within {s.settle_within:g} s of first contact")
+        # on all four feet inside the grid -> landed; measure creep, then lock
+        alive = ends.alive
+        grounded = alive & np.isfinite(mon.grounded_at) & (self.phase < LANDED)
+        if grounded.any():
+            self._enter(grounded, LANDED, t)
+            self._settle_xy[grounded] = deck_frame(sim.pos, st.pos, st.yaw)[grounded]
+        lock_now = alive & (self.phase == LANDED) & \
+            (elapsed(mon.grounded_at, t) >= cfg.lock_delay)
+        if lock_now.any():
+            xy = deck_frame(sim.pos, st.pos, st.yaw)
+            self.creep[lock_now] = (rownorm(xy - self._settle_xy)
+                                    / max(cfg.lock_delay, 1e-9))[lock_now]
+            if cfg.lock:
+                self.lock.engage(np.flatnonzero(lock_now))
+                self.locked_at[lock_now] = t
+                self._enter(lock_now, LOCKED, t)
+            else:
+                self.locked_at[lock_now] = t
+        done = alive & np.isfinite(self.locked_at) & \
+            (t >= self.locked_at + cfg.post_landing_time - 1e-9)
+        for i in np.flatnonzero(done):
+            ok, why = self.judge(i)
+            ends.add(np.arange(self.n) == i, ExitStatus.LANDED if ok else ExitStatus.CRASHED,
+                     why)
+
+    def finalize(self, sim: BatchSim, ends: Ends) -> None:
+        ends.add(sim.active.copy(), ExitStatus.TIMED_OUT,
+                 f"never landed within {self.sc.simulation.duration:g} s")
+
+    def judge(self, i: int) -> tuple[bool, str]:
+        return judge(self.cfg.success, self.monitor, i)
+
+    def report(self, i: int, status: ExitStatus, reason: str) -> dict:
+        return touchdown_report(self, i, status, reason)
+
+    # --- the phase log ------------------------------------------------------------------------
+    def _log(self, t: float) -> None:
+        """Phase changes the kernels made this step into phase_log."""
+        nev = self._ph.nev
+        if nev[-1]:
+            events = self._ph.events
+            for i in np.flatnonzero(nev[:-1]):
+                for ph in events[i, :nev[i]]:
+                    self.phase_log[i].append((KEYS[ph], round(t, 3)))
+            nev[:] = 0
+
+    def _enter(self, mask: np.ndarray, phase: int, t: float) -> None:
+        """The simulations in mask into phase (the kernels' enter), logged."""
+        for i in np.flatnonzero(mask):
+            enter(i, phase, self._ph)
+        self._log(t)
+
+
+def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None,
+                overrides: dict | None = None, lean: bool = False):
+    """Land nsim = len(seeds) simulations; return the BatchResult and the task (its reports).
+
+    lean: a lean recording (mjlander.recording.Recording.LEAN), for batch summaries."""
+    seeds = np.atleast_1d(seeds)
+    sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides)
+    task = ShipLanding(scenario, seeds, sim.params)
+    res = sim.run(task, progress=progress, lean=lean)
+    return res, task

@@ -1,0 +1,95 @@
+"""What a run records: time-major arrays at the control rate, and a batch's result."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from mjlander.config import Scenario
+
+
+@dataclasses.dataclass
+class Recording:
+    """Time-major records at the control rate, index k at t = k * control_period.
+
+    State arrays hold the state at t_k; command arrays hold what was applied over [t_k, t_k+1).
+    Rows past a simulation's end repeat its last state.
+    """
+
+    t: np.ndarray            # s, (n,)
+    pos: np.ndarray          # m, (n, nsim, 3)
+    quat: np.ndarray         # (n, nsim, 4)
+    vel: np.ndarray          # m/s, world, (n, nsim, 3)
+    angvel: np.ndarray       # rad/s, body, (n, nsim, 3)
+    pos_meas: np.ndarray     # filtered, m, (n, nsim, 3)
+    euler_meas: np.ndarray   # filtered, rad, (n, nsim, 3)
+    pos_ref: np.ndarray      # m, (n, nsim, 3)
+    psi_ref: np.ndarray      # rad, (n, nsim)
+    u: np.ndarray            # (u_z, u_theta, u_phi, u_psi), (n, nsim, 4)
+    motor: np.ndarray        # rad/s, (n, nsim, 4)
+    rudder: np.ndarray       # rad, (n, nsim)
+    wind: np.ndarray         # air velocity, m/s, (n, nsim, 3)
+    wind_force: np.ndarray   # N, (n, nsim, 3)
+    qpos: np.ndarray         # full MuJoCo qpos, for replay, (n, nsim, nq)
+    qvel: np.ndarray         # full MuJoCo qvel, (n, nsim, nv)
+    extra: dict = dataclasses.field(default_factory=dict)
+    lean: bool = False       # only t, pos and pos_ref (and the task's lean extras) recorded
+
+    # what a lean recording keeps: enough for the tracking and final-10 % errors of a sweep or
+    # Monte Carlo run (the touchdown figures come from the task's monitor, not the recording)
+    LEAN = ("t", "pos", "pos_ref")
+
+    @classmethod
+    def allocate(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> Recording:
+        """Zeroed records for n control steps; lean: the fields not in LEAN get no rows."""
+        shapes = dict(t=(n,), pos=(n, nsim, 3), quat=(n, nsim, 4), vel=(n, nsim, 3),
+                      angvel=(n, nsim, 3), pos_meas=(n, nsim, 3), euler_meas=(n, nsim, 3),
+                      pos_ref=(n, nsim, 3), psi_ref=(n, nsim), u=(n, nsim, 4),
+                      motor=(n, nsim, 4), rudder=(n, nsim), wind=(n, nsim, 3),
+                      wind_force=(n, nsim, 3), qpos=(n, nsim, nq), qvel=(n, nsim, nv))
+        return cls(**{k: np.zeros((0,) + s[1:] if lean and k not in cls.LEAN else s)
+                      for k, s in shapes.items()}, lean=lean)
+
+    def write(self, k: int, pairs, active: np.ndarray | None) -> None:
+        """Row k of each (record, value) pair; active (nsim,): only those simulations, the
+        others repeat their last row (None: all)."""
+        for arr, value in pairs:
+            if active is None:
+                arr[k] = value
+            else:
+                arr[k] = np.where(active.reshape((-1,) + (1,) * (value.ndim - 1)), value,
+                                  arr[k - 1])
+
+    def vehicle_from_state(self, pos: slice, quat: slice, vel: slice, angvel: slice) -> None:
+        """pos, quat, vel, angvel from the recorded qpos and qvel (their slices there)."""
+        self.pos[:] = self.qpos[:, :, pos]
+        self.quat[:] = self.qpos[:, :, quat]
+        self.vel[:] = self.qvel[:, :, vel]
+        self.angvel[:] = self.qvel[:, :, angvel]
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        out = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+               if f.name not in ("extra", "lean")}
+        out.update(self.extra)
+        return out
+
+    def select(self, i: int, end: int) -> dict[str, np.ndarray]:
+        """Simulation i's records up to step end (inclusive), its axis dropped."""
+        out = {}
+        for k, v in self.arrays().items():
+            out[k] = v[: end + 1] if v.ndim == 1 else v[: end + 1, i]
+        return out
+
+
+@dataclasses.dataclass
+class BatchResult:
+    scenario: Scenario
+    seeds: np.ndarray
+    status: np.ndarray       # ExitStatus per simulation, (nsim,)
+    reason: np.ndarray       # text per simulation, (nsim,)
+    end_step: np.ndarray     # last recorded step per simulation, (nsim,)
+    recording: Recording
+    wall_time: float
+    task: object = None
+    params: dict = dataclasses.field(default_factory=dict)  # per-simulation values, (nsim,)
