@@ -33,7 +33,8 @@ def test_short_render_gives_an_mp4_with_the_expected_frames(tmp_path, flight):
     plant = model.load(sc.vehicle, with_deck=False)
     path = tmp_path / "flight.mp4"
     try:
-        n = render_video(plant, series, path, width=320, height=240, fps=30)
+        n = render_video(plant, series, path, width=320, height=240, fps=30,
+                         still=(0.5, tmp_path / "still.png"))
     except RenderError as e:
         pytest.skip(f"no OpenGL backend here: {e}")
     reader = imageio.get_reader(path)
@@ -44,6 +45,11 @@ def test_short_render_gives_an_mp4_with_the_expected_frames(tmp_path, flight):
     assert np.abs(frames[0].astype(int) - frames[-1]).mean() > 0.5   # not all identical
     # replaying never changed the recording
     assert np.array_equal(series["qpos"], flight[1]["qpos"])
+    # the still is the video's frame at 0.5 s (frame 15; the video's is H.264-compressed)
+    still = imageio.imread(tmp_path / "still.png")
+    assert still.shape == (240, 320, 3)
+    errs = [np.abs(still.astype(int) - f).mean() for f in frames]
+    assert int(np.argmin(errs)) == 15 and errs[15] < 3.0
 
 
 def test_render_command_rejects_a_directory_without_a_run(tmp_path, capsys):

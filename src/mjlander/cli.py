@@ -81,7 +81,9 @@ def build_parser() -> argparse.ArgumentParser:
     rd.set_defaults(func=cmd_render)
 
     rp = sub.add_parser("reproduce", help="the paper's scenarios: tables, figures, landing video")
-    rp.add_argument("--out", default="renders/report")
+    rp.add_argument("--out", default="out/report",
+                    help="output directory (default out/report; the committed report is "
+                    "renders/report)")
     rp.add_argument("--seeds", type=int, default=10, help="seeds per Table 4 case (default 10)")
     rp.add_argument("--landing-seed", type=int, default=3)
     rp.add_argument("--no-video", action="store_true")

@@ -137,7 +137,7 @@ def _overlay(img: np.ndarray, lines: list[str]) -> np.ndarray:
 
 def render_video(plant, series: dict, path: str | Path, *, width: int = 640, height: int = 360,
                  fps: float = 30.0, speedup: float = 1.0, camera: str = "chase",
-                 progress=None) -> int:
+                 progress=None, still: tuple[float, str | Path] | None = None) -> int:
     """Write an H.264 MP4 of one recorded run; return the number of frames.
 
     Args:
@@ -148,6 +148,7 @@ def render_video(plant, series: dict, path: str | Path, *, width: int = 640, hei
       width, height: pixels. fps: frames per second of the video. speedup: simulated seconds per
         video second.
       camera: "chase" or "wide".
+      still: (t s, path.png): also write the video's frame nearest to t as a PNG.
     """
     import imageio.v2 as imageio
     import mujoco
@@ -164,8 +165,14 @@ def render_video(plant, series: dict, path: str | Path, *, width: int = 640, hei
         writer = imageio.get_writer(tmp, fps=fps, codec="libx264", quality=7,
                                     pixelformat="yuv420p", macro_block_size=8)
         try:
+            k_still = None if still is None else \
+                int(idx[np.argmin(np.abs(t[idx] - still[0]))])
             for n, k in enumerate(idx):
-                writer.append_data(_frame(r, m, d, plant, cam, series, k))
+                img = _frame(r, m, d, plant, cam, series, k)
+                writer.append_data(img)
+                if k == k_still:
+                    with atomic(still[1]) as png:
+                        imageio.imwrite(png, img)
                 if progress:
                     progress(n + 1, len(idx))
         finally:

@@ -1,7 +1,8 @@
 """`mjlander reproduce`: the paper's scenarios, our figures beside its numbers, in one report.
 
 Writes into the output directory: README.md (the tables), the figures of every Table 4 case
-(seed 0) and of the Table 5 landing, the touchdown report (JSON) and the landing video.
+(seed 0) and of the Table 5 landing, the touchdown report (JSON), the landing video and a still
+of it.
 """
 
 from __future__ import annotations
@@ -51,7 +52,9 @@ def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
         clip = {k: v[keep] for k, v in series.items()}
         plant = model_mod.load(sc.vehicle, with_deck=True, timestep=sc.simulation.timestep)
         video_name = "ship_landing.mp4"
-        render_video(plant, clip, out / video_name, width=640, height=360, fps=25, speedup=1.0)
+        # and its frame 1.5 s before first contact as a still (the README's picture)
+        render_video(plant, clip, out / video_name, width=640, height=360, fps=25, speedup=1.0,
+                     still=(tc - 1.5, out / "ship_landing.png"))
 
     def v(key, fmt="{:.3f}"):
         x = rep.get(key)
@@ -86,7 +89,7 @@ def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
     ]
     if video_name:
         lines += [f"Video (the last 30 s before touchdown and 6 s after): [{video_name}]({video_name})",
-                  ""]
+                  "", "![the landing, 1.5 s before first contact](ship_landing.png)", ""]
     lines += ["## Figures", ""]
     for p in landing_figs:
         lines.append(f"![{p.stem}]({p.name})")
