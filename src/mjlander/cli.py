@@ -98,7 +98,8 @@ def _add_study_commands(sub) -> None:
     """montecarlo, sweep, tune, table4: the commands that run many simulations."""
 
     def batch_options(p):
-        p.add_argument("--out", help="output directory")
+        p.add_argument("--out",
+                       help="output directory (default out/montecarlo_NAME, out/sweep_NAME)")
         p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
         p.add_argument("--chunk", type=int, help="simulations per batch (default: about four "
                        "chunks per worker, at most 256)")

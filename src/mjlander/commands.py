@@ -203,7 +203,7 @@ def cmd_montecarlo(args) -> int:
     sc = _load(args.scenario, args.set, args.mixer)
     if args.n < 1 or (args.chunk is not None and args.chunk < 1):
         raise ConfigError("--n and --chunk must be >= 1")
-    out = Path(args.out or f"renders/montecarlo_{sc.name}")
+    out = Path(args.out or f"out/montecarlo_{sc.name}")
     s = monte_carlo(sc, args.n, args.seed, out, executor=_executor(args), chunk=args.chunk)
     lo, hi = s["ci95"]
     print(f"{sc.name}: {s['successes']}/{s['runs']} succeeded = {100 * s['success_rate']:.1f} % "
@@ -218,7 +218,7 @@ def cmd_montecarlo(args) -> int:
     for f in s["failures"]:
         print(f"  failed seed {f['seed']}: {f['status']} - {f['reason']}\n"
               f"    rerun: mjlander land {args.scenario} --seed {f['seed']} "
-              f"--video renders/seed{f['seed']}.mp4")
+              f"--video out/seed{f['seed']}.mp4")
     print(f"  wrote {out}/runs.csv, summary.json, histograms.png")
     return 130 if s["interrupted"] else EXIT_OK
 
@@ -230,7 +230,7 @@ def cmd_sweep(args) -> int:
     grids = [parse_grid(g) for g in args.grid]
     if args.seeds < 1 or (args.chunk is not None and args.chunk < 1):
         raise ConfigError("--seeds and --chunk must be >= 1")
-    out = Path(args.out or f"renders/sweep_{sc.name}")
+    out = Path(args.out or f"out/sweep_{sc.name}")
     r = sweep(sc, grids, args.seeds, args.seed, out, executor=_executor(args), chunk=args.chunk)
     def where(b: dict) -> str:
         return ", ".join(f"{k} = {b[k]:g}" for k in r["keys"])

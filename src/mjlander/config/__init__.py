@@ -1,0 +1,25 @@
+"""Scenario configuration: frozen dataclasses loaded from YAML.
+
+Every value is SI (m, s, kg, rad, N) unless its name says otherwise (``*_deg``: degrees). Loading
+rejects unknown keys, wrong types, non-finite numbers and values out of range with a
+:class:`ConfigError` whose message names the key, its unit and the value.
+
+The defaults are the paper's: Table 1 (vehicle), Table 2 (limits), Table 3 (gains), Table 5
+(sensors, ship, landing).
+
+  fields   the field machinery: param (unit and checks), the checks, ConfigError
+  schema   the sections, from Vehicle to Scenario
+  load     YAML in and out, includes, the mjlander profile, overrides
+"""
+
+from mjlander.config.fields import ConfigError, param
+from mjlander.config.load import (MJLANDER_PROFILE, apply_profile, dump_yaml, from_dict,
+                                  load_scenario, override, to_dict)
+from mjlander.config.schema import (PID, Controller, DeckNoise, Divergence, Gains, Gear, Landing,
+                                    Metrics, Randomize, Reference, Rudder, Scenario, Sensors,
+                                    Ship, Simulation, Success, Vehicle, Wind)
+
+__all__ = ["MJLANDER_PROFILE", "PID", "ConfigError", "Controller", "DeckNoise", "Divergence",
+           "Gains", "Gear", "Landing", "Metrics", "Randomize", "Reference", "Rudder", "Scenario",
+           "Sensors", "Ship", "Simulation", "Success", "Vehicle", "Wind", "apply_profile",
+           "dump_yaml", "from_dict", "load_scenario", "override", "param", "to_dict"]
