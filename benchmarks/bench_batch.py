@@ -23,6 +23,7 @@ import numpy as np
 from mujoco import batch as mjbatch
 
 from mjlander import config, landing, model
+from mjlander.simulation import FLIGHT_PHYSICS
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -43,8 +44,8 @@ def main() -> None:
     print(f"Table 5 landing, first {args.seconds:g} s, {cores} cores, physics step "
           f"{1e3 * sc.simulation.timestep:g} ms, control {1e3 * sc.simulation.control_period:g} ms")
     # the first seconds are flown high above the deck, where the loop steps every simulation
-    # in flight physics (landing.CULL_FLAGS["full"]); the physics limit uses the same, and the
-    # last column the full contact and limit handling for comparison
+    # in flight physics (simulation.FLIGHT_PHYSICS["full"]); the physics limit uses the same,
+    # and the last column the full contact and limit handling for comparison
     print(f"{'nsim':>6s} {'closed loop sim-s/s':>20s} {'Batch.step sim-s/s':>20s} {'ratio':>7s}"
           f" {'Batch.step, no culling':>23s}")
     plant = model.load(sc.vehicle, with_deck=True, timestep=sc.simulation.timestep)
@@ -54,7 +55,7 @@ def main() -> None:
         """Batch.step alone, fixed controls from the hover keyframe: wall seconds."""
         b = mjbatch.Batch(plant.model, n, min(n, cores))
         b.reset(keyframe=np.zeros(n, np.int32))
-        b.expand("opt.disableflags")[:] |= landing.CULL_FLAGS[cull]
+        b.expand("opt.disableflags")[:] |= FLIGHT_PHYSICS[cull]
         t0 = time.perf_counter()
         for _ in range(nctrl):
             b.step(nstep=sc.simulation.substeps)

@@ -45,44 +45,16 @@ class ShipLanding(Task):
         self.phase = np.full(n, APPROACH, dtype=int)
         self.phase_log: list[list[tuple[str, float]]] = [[(KEYS[APPROACH], 0.0)]
                                                          for _ in range(n)]
-        dt = scenario.simulation.control_period
         self.hold_z = scenario.ship.deck_height + c.holding_altitude
         # a controller that filters its reference itself (filter_reference) gets the raw spot
         # and the undelayed profile: compensating here as well would count the lag twice
         self.own_compensation = not scenario.controller.filter_reference
-        # the batch's constants (the vehicle's feet are filled in by allocate)
-        self.prm = np.zeros(1, LANDING_PARAMS)
-        p = self.prm[0]
-        p["dt"], p["approach_speed"] = dt, c.approach_speed
-        p["position_tolerance"], p["hold_time"] = c.position_tolerance, c.hold_time
-        p["deck_height"], p["hold_z"] = scenario.ship.deck_height, self.hold_z
-        p["touchdown_speed"], p["final_segment"] = c.touchdown_speed, c.final_segment
-        p["abort_error"], p["abort_height"] = c.abort_error, c.abort_height
-        p["abort_speed"], p["decision_error"] = c.abort_speed, c.decision_error
-        p["climb_rate"], p["max_descent_speed"] = c.climb_rate, c.max_descent_speed
-        p["max_go_arounds"], p["own_compensation"] = c.max_go_arounds, self.own_compensation
-        p["sink_rate_gain"], p["amplitude_gain"] = sink_rate_gain(dt), amplitude_gain(dt)
-        p["deck_noise"] = measurement_std(scenario)
+        self.prm = landing_params(scenario)   # the vehicle's feet are filled in by allocate
         # the per-simulation state, one row per simulation; the named attributes are views of
         # its fields (task.plan_crest, task.go_arounds, ...)
-        self.state = np.zeros(n, LANDING_STATE)
+        self.state = initial_state(scenario, params, self.deck.wave_frequency)
         for name in LANDING_STATE.names:
-            if LANDING_STATE[name] == np.float64:
-                self.state[name] = np.nan
             setattr(self, name, self.state[name])
-        self.z_ref[:] = self.hold_z
-        self.vz_est[:] = 0.0
-        self.prev_z[:] = 0.0
-        self.height_bias[:] = 0.0
-        self.prof_y[:] = 0.0
-        wc = params["sensors.translation_cutoff"]
-        # the spot's filter (LowPass(omega_c), as the vehicle's position); the height profile's
-        # filter (filter_reference) has the same gain
-        self.a_spot[:] = LowPass(wc, dt).a
-        # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
-        # profile is commanded that much late so that the true height follows it on time
-        self.filter_lag[:] = 1.0 / wc if self.own_compensation else 0.0 * wc
-        self.wave_frequency[:] = self.deck.wave_frequency
         self.touchdown_at = np.full(n, np.nan)   # weight on gear detected, s
         self.locked_at = np.full(n, np.nan)
         self.creep = np.full(n, np.nan)          # m/s, deck-frame drift before the lock
@@ -268,6 +240,47 @@ class ShipLanding(Task):
         for i in np.flatnonzero(mask):
             enter(i, phase, self._ph)
         self._log(t)
+
+
+def landing_params(sc: Scenario) -> np.ndarray:
+    """The landing's constants (LANDING_PARAMS, (1,)), but the vehicle's feet."""
+    c, dt = sc.landing, sc.simulation.control_period
+    prm = np.zeros(1, LANDING_PARAMS)
+    p = prm[0]
+    p["dt"], p["approach_speed"] = dt, c.approach_speed
+    p["position_tolerance"], p["hold_time"] = c.position_tolerance, c.hold_time
+    p["deck_height"], p["hold_z"] = sc.ship.deck_height, sc.ship.deck_height + c.holding_altitude
+    p["touchdown_speed"], p["final_segment"] = c.touchdown_speed, c.final_segment
+    p["abort_error"], p["abort_height"] = c.abort_error, c.abort_height
+    p["abort_speed"], p["decision_error"] = c.abort_speed, c.decision_error
+    p["climb_rate"], p["max_descent_speed"] = c.climb_rate, c.max_descent_speed
+    p["max_go_arounds"] = c.max_go_arounds
+    p["own_compensation"] = not sc.controller.filter_reference
+    p["sink_rate_gain"], p["amplitude_gain"] = sink_rate_gain(dt), amplitude_gain(dt)
+    p["deck_noise"] = measurement_std(sc)
+    return prm
+
+
+def initial_state(sc: Scenario, params: dict, wave_frequency: np.ndarray) -> np.ndarray:
+    """The landing's per-simulation state at the start (LANDING_STATE, (nsim,))."""
+    n, dt = len(wave_frequency), sc.simulation.control_period
+    st = np.zeros(n, LANDING_STATE)
+    for name in LANDING_STATE.names:
+        if LANDING_STATE[name] == np.float64:
+            st[name] = np.nan
+    st["z_ref"] = sc.ship.deck_height + sc.landing.holding_altitude
+    for name in ("vz_est", "prev_z", "height_bias", "prof_y"):
+        st[name] = 0.0
+    wc = params["sensors.translation_cutoff"]
+    # the spot's filter (LowPass(omega_c), as the vehicle's position); the height profile's
+    # filter (filter_reference) has the same gain
+    st["a_spot"] = LowPass(wc, dt).a
+    # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
+    # profile is commanded that much late so that the true height follows it on time (a
+    # controller with filter_reference does this itself)
+    st["filter_lag"] = 0.0 * wc if sc.controller.filter_reference else 1.0 / wc
+    st["wave_frequency"] = wave_frequency
+    return st
 
 
 def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None,
