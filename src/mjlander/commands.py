@@ -149,7 +149,7 @@ def cmd_land(args) -> int:
         from mjlander.plots import write_landing_plots
 
         for p in write_landing_plots(Path(args.plots), series, sc.name, rep,
-                                     sc.vehicle.mass * 9.81):
+                                     task.monitor.weight):
             print(f"  plot: {p}")
     if args.video:
         _write_video(args, sc, series)

@@ -41,7 +41,7 @@ def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
     rep = task.report(0, res.status[0], res.reason[0])
     (out / "ship_landing_touchdown.json").write_text(json.dumps(rep, indent=2))
     series = res.recording.select(0, int(res.end_step[0]))
-    landing_figs = write_landing_plots(out, series, sc.name, rep, sc.vehicle.mass * 9.81)
+    landing_figs = write_landing_plots(out, series, sc.name, rep, task.monitor.weight)
     video_name = None
     if video and rep["first_contact_time"] is not None:
         from mjlander import model as model_mod

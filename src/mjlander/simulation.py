@@ -1,13 +1,15 @@
 """The simulation loop: nsim simulations of one scenario stepped together with mujoco.batch.
 
-The loop owns time. Every control period (default 10 ms, the paper's sensor sample time) it reads
-MuJoCo's state, runs sensing, reference/task logic, the controller and the allocator in numpy for
-all simulations at once, writes controls, actuator parameters and the wind force, and advances
-the active simulations by ``control_period / timestep`` physics steps with ``Batch.step(nstep=)``.
-Wind force and actuator commands are held over the substeps.
+The loop owns time, steps MuJoCo and ends simulations. Every control period (default 10 ms, the
+paper's sensor sample time) it checks and reads MuJoCo's state, runs sensing, asks the task for
+its setpoint (mjlander.task: the hooks and their order), runs the controller and the allocator
+for all simulations at once (compiled kernels, mjlander.jit), writes controls, actuator
+parameters and the wind force, and advances the active simulations by ``control_period /
+timestep`` physics steps with ``Batch.step(nstep=)``, or as the task's StepPlan says. Wind force
+and actuator commands are held over the substeps.
 
 Simulation i of a batch with seed s is bit-identical to a run of that seed alone: every random
-stream is per simulation (mjlander.rng), the numpy maths is row-wise, and mujoco.batch is
+stream is per simulation (mjlander.rng), the kernels compute row by row, and mujoco.batch is
 bit-identical to one MjData per simulation.
 """
 

@@ -60,10 +60,11 @@ def linearize(sc: Scenario):
     return A, B, plant, d
 
 
-def output_columns(sc: Scenario, B: np.ndarray) -> np.ndarray:
-    """B for each controller output (u_z, u_theta, u_phi, u_psi) through the real allocator."""
+def output_columns(sc: Scenario, B: np.ndarray, g: float) -> np.ndarray:
+    """B for each controller output (u_z, u_theta, u_phi, u_psi) through the real allocator, about
+    hover at gravity g m/s^2."""
     alloc = Allocator(sc.vehicle, sc.controller.mixer)
-    w = sc.vehicle.mass * 9.81
+    w = sc.vehicle.mass * g
     u0 = np.array([[w, 0.0, 0.0, 0.0]])
     a0 = alloc.allocate(u0)
     cols = []
@@ -135,8 +136,8 @@ def margins(G: np.ndarray, w: np.ndarray, pid: PID, wf: float = 0.0):
 
 def loop_responses(sc: Scenario):
     """Frequencies (rad/s) and each inner loop's plant response G(jw) on the linearisation."""
-    A, B, _, _ = linearize(sc)
-    cols = output_columns(sc, B)
+    A, B, plant, _ = linearize(sc)
+    cols = output_columns(sc, B, model_mod.gravity(plant.model))
     w = np.logspace(-2, 2.3, 600)
     out = {}
     for loop in INNER:
@@ -239,9 +240,10 @@ def tune(sc: Scenario, *, seed: int = 0, seeds_per_candidate: int = 3, candidate
     seeds = np.arange(seed, seed + seeds_per_candidate)
     # outer loop start: crossover near a third of the attitude bandwidth, 60 deg margin, on
     # x'' = g theta
+    g = model_mod.gravity(model_mod.load(sc.vehicle, with_deck=False).model)
     wo = inner[1].bandwidth / 3 if math.isfinite(inner[1].bandwidth) else 2.0
-    kp0 = wo ** 2 * math.cos(math.radians(60)) / 9.81
-    kd0 = wo * math.sin(math.radians(60)) / 9.81
+    kp0 = wo ** 2 * math.cos(math.radians(60)) / g
+    kd0 = wo * math.sin(math.radians(60)) / g
     centre = np.log(np.array([kp0, kp0 * wo / 3, kd0]))
     spread0 = np.log(8.0)   # each cycle's first round: gains within a factor 8 of the centre
 
