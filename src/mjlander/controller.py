@@ -193,15 +193,15 @@ class CascadePID:
         n = len(pos)
         has_acc, has_vel = acc_d is not None, vel_d is not None
         z3 = self._zero3
-        u, angle_d, error = np.empty((n, 4)), np.empty((n, 2)), np.empty((n, 6))
+        cmd = Command(u=np.empty((n, 4)), angle_d=np.empty((n, 2)), error=np.empty((n, 6)))
         c = np.ascontiguousarray
         psi_d = psi_d if np.shape(psi_d) == (n,) else np.broadcast_to(psi_d, (n,))
         _cascade(c(pos, float), c(euler, float), c(pos_d, float),
                  c(psi_d, float), c(acc_d, float) if has_acc else z3,
                  c(vel_d, float) if has_vel else z3, has_acc, has_vel, self.state, self.prm,
-                 self.started, Command(u=u, angle_d=angle_d, error=error))
+                 self.started, cmd)
         self.started = True
-        return Command(u=u, angle_d=angle_d, error=error)
+        return cmd
 
 
 # the state fields that are public attributes of CascadePID (the rest: _name)

@@ -19,7 +19,6 @@ import numpy as np
 
 from mjlander.config import Scenario, from_dict, to_dict
 
-
 MAX_CHUNK = 256   # simulations per batch: past this the numpy work per step is amortised
 
 

@@ -9,13 +9,11 @@ starboard).
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 
 import numpy as np
 
 from mjlander.jit import kernel, layout
 from mjlander.rotations import nautical_to_yaw
-
 
 SHIP_STATE = layout(
     ("xy", "f8", (2,)),      # m, the landing spot's horizontal position
@@ -29,24 +27,30 @@ SHIP_STATE = layout(
 )
 
 
-class ShipState(NamedTuple):
-    """Deck kinematics at one instant, all (nsim, ...); a named tuple, so kernels take it whole.
+# the deck's kinematics at one instant, one row per simulation (ShipState.rows)
+DECK_STATE = layout(
+    ("pos", "f8", (3,)),     # m, the landing spot's position
+    ("vel", "f8", (3,)),     # m/s
+    ("acc", "f8", (3,)),     # m/s^2
+    ("yaw", "f8"),           # rad
+    ("yaw_rate", "f8"),      # rad/s
+)
 
-    pos: landing spot position, m, (nsim, 3); vel: m/s, (nsim, 3); acc: m/s^2, (nsim, 3);
-    yaw: rad, (nsim,); yaw_rate: rad/s, (nsim,).
-    """
 
-    pos: np.ndarray
-    vel: np.ndarray
-    acc: np.ndarray
-    yaw: np.ndarray
-    yaw_rate: np.ndarray
+class ShipState:
+    """Deck kinematics at one instant: pos m (nsim, 3), vel m/s (nsim, 3), acc m/s^2 (nsim, 3),
+    yaw rad (nsim,), yaw_rate rad/s (nsim,), each a view of a field of rows (DECK_STATE,
+    (nsim,)), the array kernels take."""
+
+    def __init__(self, rows: np.ndarray):
+        self.rows = rows
+        self.pos, self.vel, self.acc = rows["pos"], rows["vel"], rows["acc"]
+        self.yaw, self.yaw_rate = rows["yaw"], rows["yaw_rate"]
 
     @classmethod
     def empty(cls, n: int) -> ShipState:
         """Zeroed state of n simulations (a buffer for Ship.state(out=))."""
-        return cls(pos=np.zeros((n, 3)), vel=np.zeros((n, 3)), acc=np.zeros((n, 3)),
-                   yaw=np.zeros(n), yaw_rate=np.zeros(n))
+        return cls(np.zeros(n, DECK_STATE))
 
 
 class Ship:
@@ -90,13 +94,13 @@ class Ship:
     def heave(self, t: float):
         """Deck height z (m), its rate (m/s) and acceleration (m/s^2) at t, each (nsim,)."""
         out = ShipState.empty(len(self.yaw))
-        _state(self.rows, float(t), out)
+        _state(self.rows, float(t), out.rows)
         return out.pos[:, 2], out.vel[:, 2], out.acc[:, 2]
 
     def state(self, out: ShipState | None = None) -> ShipState:
         """The deck's kinematics now; into out (overwritten) if given, else a new ShipState."""
         out = ShipState.empty(len(self.yaw)) if out is None else out
-        _state(self.rows, self.t, out)
+        _state(self.rows, self.t, out.rows)
         return out
 
     def advance(self, dt: float) -> None:
@@ -115,19 +119,19 @@ class Ship:
 
 @kernel
 def _state(ship, t, out):
-    """Ship.state of every row of ship (SHIP_STATE) at t s into out (a ShipState): the spot on
-    its track, heaving (Ship.heave)."""
+    """Ship.state of every row of ship (SHIP_STATE) at t s into out (DECK_STATE rows): the spot
+    on its track, heaving (Ship.heave)."""
     for i in range(ship.shape[0]):
-        r = ship[i]
-        out.yaw[i], out.yaw_rate[i] = r.yaw, r.turn
+        r, o = ship[i], out[i]
+        o.yaw, o.yaw_rate = r.yaw, r.turn
         c, s = math.cos(r.yaw), math.sin(r.yaw)
         arg = r.freq * t + r.phase
         sa = math.sin(arg)
-        out.pos[i, 0], out.pos[i, 1], out.pos[i, 2] = r.xy[0], r.xy[1], r.deck_height + r.amp * sa
-        out.vel[i, 0], out.vel[i, 1] = r.speed * c, r.speed * s
-        out.vel[i, 2] = r.amp * r.freq * math.cos(arg)
+        o.pos[0], o.pos[1], o.pos[2] = r.xy[0], r.xy[1], r.deck_height + r.amp * sa
+        o.vel[0], o.vel[1] = r.speed * c, r.speed * s
+        o.vel[2] = r.amp * r.freq * math.cos(arg)
         vt = r.speed * r.turn
-        out.acc[i, 0], out.acc[i, 1], out.acc[i, 2] = -vt * s, vt * c, -r.amp * r.freq ** 2 * sa
+        o.acc[0], o.acc[1], o.acc[2] = -vt * s, vt * c, -r.amp * r.freq ** 2 * sa
 
 
 @kernel

@@ -260,6 +260,8 @@ class BatchSim:
 
     def _end_failed(self, found: int, code: np.ndarray, step: int) -> None:
         """End the simulations whose state check (code, Check bits) found what found names."""
+        if not found:
+            return
         div = self.scenario.divergence
         for check, status, reason in (
                 (NONFINITE, ExitStatus.DIVERGED, "non-finite MuJoCo state"),
@@ -281,11 +283,16 @@ class BatchSim:
                 self._flags_flight = self._flags_base | FLIGHT_PHYSICS[
                     self.scenario.simulation.flight_physics]
             _flight_flags(self._flags, self._flags_base, self._flags_flight, plan.flight)
-        coarse = plan.coarse
-        self.step(self._all if coarse.all() else np.flatnonzero(coarse), self.substeps, k)
-        watch = np.flatnonzero(plan.watch & self.active)
-        if len(watch):
-            task.observe_contact(watch, t + self.dt, self.dt, k)
+        ncoarse, nfine, nwatch = plan.counts
+        if ncoarse:
+            self.step(self._all if ncoarse == self.nsim else np.flatnonzero(plan.coarse),
+                      self.substeps, k)
+        if nwatch:
+            watch = np.flatnonzero(plan.watch & self.active)
+            if len(watch):
+                task.observe_contact(watch, t + self.dt, self.dt, k)
+        if not nfine:
+            return
         ids = np.flatnonzero(plan.fine)
         h = self.batch.model.opt.timestep
         for j in range(self.substeps if len(ids) else 0):

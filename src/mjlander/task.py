@@ -25,9 +25,10 @@ from __future__ import annotations
 import abc
 import dataclasses
 import enum
-from typing import NamedTuple
 
 import numpy as np
+
+from mjlander.jit import layout
 
 
 class ExitStatus(enum.IntEnum):
@@ -89,16 +90,26 @@ class Ends:
         self._ending = None
 
 
-class StepPlan(NamedTuple):
-    """How the loop steps one control period, masks (nsim,): coarse simulations take
-    control_period / timestep physics steps at once, fine ones one at a time (observed after
-    each); flight marks those to step in flight physics (None: flight physics off), watch
-    those of the coarse ones to observe after their step."""
+# a StepPlan's masks, one row per simulation
+STEP_PLAN = layout(
+    ("coarse", "?"),    # control_period / timestep physics steps at once
+    ("fine", "?"),      # one physics step at a time, observed after each
+    ("flight", "?"),    # in flight physics (where the plan asks for it)
+    ("watch", "?"),     # of the coarse ones: observed after their step
+)
 
-    coarse: np.ndarray
-    fine: np.ndarray
-    flight: np.ndarray | None
-    watch: np.ndarray
+
+class StepPlan:
+    """How the loop steps one control period: the masks coarse, fine, flight (None: flight
+    physics off) and watch, (nsim,) views of rows (STEP_PLAN, the array kernels fill), and
+    counts: how many are (coarse, fine, watched), set by whoever fills the rows."""
+
+    def __init__(self, n: int, *, flight: bool = True):
+        self.rows = np.zeros(n, STEP_PLAN)
+        self.coarse, self.fine, self.watch = (self.rows["coarse"], self.rows["fine"],
+                                              self.rows["watch"])
+        self.flight = self.rows["flight"] if flight else None
+        self.counts = (0, 0, 0)
 
 
 class Task(abc.ABC):

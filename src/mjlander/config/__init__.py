@@ -13,11 +13,35 @@ The defaults are the paper's: Table 1 (vehicle), Table 2 (limits), Table 3 (gain
 """
 
 from mjlander.config.fields import ConfigError, param
-from mjlander.config.load import (MJLANDER_PROFILE, apply_profile, dump_yaml, from_dict,
-                                  load_scenario, override, to_dict)
-from mjlander.config.schema import (PID, Controller, DeckNoise, Divergence, Gains, Gear, Landing,
-                                    Metrics, Randomize, Reference, Rudder, Scenario, Sensors,
-                                    Ship, Simulation, Success, Vehicle, Wind)
+from mjlander.config.load import (
+                                  MJLANDER_PROFILE,
+                                  apply_profile,
+                                  dump_yaml,
+                                  from_dict,
+                                  load_scenario,
+                                  override,
+                                  to_dict,
+)
+from mjlander.config.schema import (
+                                  PID,
+                                  Controller,
+                                  DeckNoise,
+                                  Divergence,
+                                  Gains,
+                                  Gear,
+                                  Landing,
+                                  Metrics,
+                                  Randomize,
+                                  Reference,
+                                  Rudder,
+                                  Scenario,
+                                  Sensors,
+                                  Ship,
+                                  Simulation,
+                                  Success,
+                                  Vehicle,
+                                  Wind,
+)
 
 __all__ = ["MJLANDER_PROFILE", "PID", "ConfigError", "Controller", "DeckNoise", "Divergence",
            "Gains", "Gear", "Landing", "Metrics", "Randomize", "Reference", "Rudder", "Scenario",

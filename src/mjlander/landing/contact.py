@@ -32,42 +32,47 @@ CULL_MARGIN = 0.1
 @kernel
 def step_plan(qpos, qvel, z_adr, vz_adr, deck, active, phase, first_contact, clearance, reach,
               dt, plan):
-    """The step plan of every simulation into plan (a StepPlan's masks; see the module
-    docstring; watch: the landed ones, stepped coarsely and observed after). deck: the true deck
-    (ShipState); clearance: m from the vehicle's origin down to its soles; reach: m, the radius
-    about its origin that holds every foot. Returns how many are marked for flight physics."""
-    nfar = 0
+    """The step plan of every simulation into plan (STEP_PLAN rows; see the module docstring;
+    watch: the landed ones, stepped coarsely and observed after). deck: the true deck
+    (DECK_STATE rows); clearance: m from the vehicle's origin down to its soles; reach: m, the
+    radius about its origin that holds every foot. Returns how many are (coarse, fine, watched,
+    marked for flight physics)."""
+    ncoarse, nfine, nwatch, nfar = 0, 0, 0, 0
     for i in range(qpos.shape[0]):
+        p, d = plan[i], deck[i]
         touched = math.isfinite(first_contact[i])
         landed = phase[i] >= LANDED
-        dz = qpos[i, z_adr] - deck.pos[i, 2]
+        dz = qpos[i, z_adr] - d.pos[2]
         near = active[i] and not landed and (dz - clearance < NEAR_DECK or touched)
-        plan.fine[i] = near
-        plan.coarse[i] = active[i] and not near
-        plan.watch[i] = plan.coarse[i] and landed
+        p.fine = near
+        p.coarse = active[i] and not near
+        p.watch = p.coarse and landed
         # every foot more than CULL_MARGIN above the deck's top after this control period,
         # whatever the attitude: no contact is possible
-        closing = abs(qvel[i, vz_adr] - deck.vel[i, 2]) * dt
-        far = (dz - reach - closing > CULL_MARGIN) and not landed and not touched
-        plan.flight[i] = far
-        nfar += far
-    return nfar
+        closing = abs(qvel[i, vz_adr] - d.vel[2]) * dt
+        p.flight = (dz - reach - closing > CULL_MARGIN) and not landed and not touched
+        ncoarse += p.coarse
+        nfine += near
+        nwatch += p.watch
+        nfar += p.flight
+    return ncoarse, nfine, nwatch, nfar
 
 
 @kernel
-def weight_on_gear(qpos, leg_adr, ph, compression, touchdown_at, t, first_contact):
+def weight_on_gear(qpos, leg_adr, phase, active, log, compression, touchdown_at, t,
+                   first_contact):
     """The guard (in flight) -> touchdown: a leg compressed beyond compression m; the phase and
-    touchdown_at (s) set for the active simulations where it holds (ph: Phases). Returns
+    touchdown_at (s) set for the active simulations where it holds (log: PHASE_LOG). Returns
     whether any active simulation has touched the deck."""
     any_touched = False
     for i in range(qpos.shape[0]):
         comp = -np.inf
         for j in leg_adr:
             comp = max1(comp, qpos[i, j])
-        if ph.active[i] and comp > compression and ph.phase[i] < TOUCHDOWN:
+        if active[i] and comp > compression and phase[i] < TOUCHDOWN:
             touchdown_at[i] = t
-            enter(i, TOUCHDOWN, ph)
-        any_touched |= ph.active[i] and math.isfinite(first_contact[i])
+            enter(i, TOUCHDOWN, phase, active, log)
+        any_touched |= active[i] and math.isfinite(first_contact[i])
     return any_touched
 
 

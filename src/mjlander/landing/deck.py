@@ -80,7 +80,7 @@ class Deck:
         acceleration as a force."""
         sim = self._sim
         _drive(sim.qpos, sim.qvel, sim.qfrc_applied, self._qpos_adr, self._qvel_adr, self._mass,
-               self.state(), sim.active)
+               self.state().rows, sim.active)
 
     def advance(self, dt: float) -> None:
         """Move the ship on by dt s."""
@@ -90,24 +90,26 @@ class Deck:
 @kernel
 def _drive(qpos, qvel, qfrc, a, v, mass, deck, active):
     """The deck joints (x, y, z, yaw at qpos[a:a+4], qvel[v:v+4]) of the active simulations
-    set to the ship's state deck (ShipState), and its acceleration applied as a force (gravity
-    compensated)."""
+    set to the ship's state deck (DECK_STATE rows), and its acceleration applied as a force
+    (gravity compensated)."""
     for i in range(qpos.shape[0]):
         if not active[i]:
             continue
+        d = deck[i]
         for j in range(3):
-            qpos[i, a + j] = deck.pos[i, j]
-            qvel[i, v + j] = deck.vel[i, j]
-            qfrc[i, v + j] = mass * deck.acc[i, j]
-        qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = deck.yaw[i], deck.yaw_rate[i], 0.0
+            qpos[i, a + j] = d.pos[j]
+            qvel[i, v + j] = d.vel[j]
+            qfrc[i, v + j] = mass * d.acc[j]
+        qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = d.yaw, d.yaw_rate, 0.0
 
 
 @kernel
 def measure(i, deck, noise, std, spot, dvel):
-    """The landing controller's noisy measurement of simulation i's deck (ShipState deck; noise
-    (nsim, 7) standard normal draws, std (7,)): the spot's position m into spot (3,), the
+    """The landing controller's noisy measurement of simulation i's deck (DECK_STATE rows deck;
+    noise (nsim, 7) standard normal draws, std (7,)): the spot's position m into spot (3,), the
     deck's velocity m/s into dvel (3,); returns the measured yaw, rad."""
+    d = deck[i]
     for j in range(3):
-        spot[j] = deck.pos[i, j] + noise[i, j] * std[j]
-        dvel[j] = deck.vel[i, j] + noise[i, 3 + j] * std[3 + j]
-    return deck.yaw[i] + noise[i, 6] * std[6]
+        spot[j] = d.pos[j] + noise[i, j] * std[j]
+        dvel[j] = d.vel[j] + noise[i, 3 + j] * std[3 + j]
+    return d.yaw + noise[i, 6] * std[6]

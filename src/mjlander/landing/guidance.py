@@ -118,13 +118,13 @@ def plan(r, prm, t, spot_z, deck_vz):
 
 
 @kernel
-def guidance_step(t, pos, euler, deck, noise, started, prm, st, ph, sp):
+def guidance_step(t, pos, euler, deck, noise, started, prm, st, phase, active, log, sp):
     """The landing controller's step for every simulation (see the module docstring).
 
     pos, euler: the filtered vehicle position m and (theta, phi, psi) rad, (nsim, 3); deck: the
-    true deck (ShipState); noise: the deck measurement's draws (nsim, 7); started: not the first
-    step; prm: LANDING_PARAMS (1,); st: LANDING_STATE (nsim,); ph: Phases; sp: the Setpoint
-    written (pos, vel, acc, psi). Returns how many simulations gave up (st.gave_up: more than
+    true deck (DECK_STATE rows); noise: the deck measurement's draws (nsim, 7); started: not the
+    first step; prm: LANDING_PARAMS (1,); st: LANDING_STATE (nsim,); phase, active (nsim,) and
+    log (PHASE_LOG): the phases, for enter; sp: the Setpoint written (pos, vel, acc, psi). Returns how many simulations gave up (st.gave_up: more than
     max_go_arounds go-arounds)."""
     c = prm[0]
     nabort = 0
@@ -132,22 +132,22 @@ def guidance_step(t, pos, euler, deck, noise, started, prm, st, ph, sp):
     for i in range(pos.shape[0]):
         r = st[i]
         r.gave_up = False
-        dyaw = _horizontal(i, r, c, pos, deck, noise, started, ph, spot, dvel)
-        zr, vr, ar = _vertical(i, r, c, t, pos, euler, started, ph, spot, dvel)
+        dyaw = _horizontal(i, r, c, pos, deck, noise, started, phase, active, log, spot, dvel)
+        zr, vr, ar = _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel)
         nabort += r.gave_up
         sp.pos[i, 0], sp.pos[i, 1], sp.pos[i, 2] = r.rabbit[0], r.rabbit[1], zr
         sp.vel[i, 0], sp.vel[i, 1], sp.vel[i, 2] = dvel[0], dvel[1], vr
-        if ph.phase[i] == APPROACH:
+        if phase[i] == APPROACH:
             sp.acc[i, 0], sp.acc[i, 1] = r.rabbit_acc[0], r.rabbit_acc[1]
         else:
-            sp.acc[i, 0], sp.acc[i, 1] = deck.acc[i, 0], deck.acc[i, 1]
+            sp.acc[i, 0], sp.acc[i, 1] = deck[i].acc[0], deck[i].acc[1]
         sp.acc[i, 2] = ar
         sp.psi[i] = wrap1(dyaw)
     return nabort
 
 
 @kernel
-def _horizontal(i, r, c, pos, deck, noise, started, ph, spot, dvel):
+def _horizontal(i, r, c, pos, deck, noise, started, phase, active, log, spot, dvel):
     """Simulation i's deck measurement (into spot, dvel), the spot's filter, the vertical
     speed estimate, the approach setpoint and the heave amplitude; returns the measured deck
     yaw, rad."""
@@ -163,37 +163,37 @@ def _horizontal(i, r, c, pos, deck, noise, started, ph, spot, dvel):
     # horizontal: the approach setpoint, then the spot
     if not started:
         rabbit_start(r, pos[i, 0], pos[i, 1])
-    app = ph.phase[i] == APPROACH
+    app = phase[i] == APPROACH
     dist, speed_error = rabbit_step(r, rx, ry, dvel, c.approach_speed, c.dt)
     if app and arrived(dist, speed_error):
-        enter(i, ALIGN, ph)
-    if ph.phase[i] != APPROACH:
+        enter(i, ALIGN, phase, active, log)
+    if phase[i] != APPROACH:
         rabbit_ride(r, rx, ry, dvel)
     # heave amplitude, averaged from the deck measurements since alignment began
-    if ph.phase[i] >= ALIGN:
+    if phase[i] >= ALIGN:
         r.amp_est = update_amplitude(r.amp_est, spot[2] - c.deck_height, dvel[2],
                                      r.wave_frequency, c.amplitude_gain)
     return dyaw
 
 
 @kernel
-def _vertical(i, r, c, t, pos, euler, started, ph, spot, dvel):
+def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
     """Simulation i's align -> hold -> descend guards, the descent plan, the height reference
     (hold, descent profile with its abort test, go-around climb): (z m, vz m/s, az m/s^2)."""
     dt, hold_z, z = c.dt, c.hold_z, pos[i, 2]
     hx, hy = pos[i, 0] - r.spot_y[0], pos[i, 1] - r.spot_y[1]
     herr = math.sqrt(hx * hx + hy * hy)
     within = herr <= c.position_tolerance
-    held, r.within_since = held_since(ph.phase[i] == ALIGN and within, r.within_since, t)
-    if steady(held, c.hold_time, ph.active[i]):
+    held, r.within_since = held_since(phase[i] == ALIGN and within, r.within_since, t)
+    if steady(held, c.hold_time, active[i]):
         plan(r, c, t, spot[2], dvel[2])
-        enter(i, HOLD, ph)
-    if ph.phase[i] == HOLD and drifted(within):
-        enter(i, ALIGN, ph)
-    if ph.phase[i] == HOLD and due(t, r.plan_start):
-        enter(i, DESCEND, ph)
+        enter(i, HOLD, phase, active, log)
+    if phase[i] == HOLD and drifted(within):
+        enter(i, ALIGN, phase, active, log)
+    if phase[i] == HOLD and due(t, r.plan_start):
+        enter(i, DESCEND, phase, active, log)
     zr, vr, ar = hold_z, 0.0, 0.0
-    if ph.phase[i] == DESCEND:
+    if phase[i] == DESCEND:
         # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
         low = lowest_foot(c, euler[i, 0], euler[i, 1], euler[i, 2])
         r.plan_crest_height = c.deck_height + r.amp_est
@@ -204,27 +204,27 @@ def _vertical(i, r, c, t, pos, euler, started, ph, spot, dvel):
                                      c.final_segment)
         height = z - spot[2] - c.clearance
         if abort(herr, z, zr, t, r.plan_crest, dvel[2], height, -r.vz_est, c):
-            if ph.active[i]:
+            if active[i]:
                 r.go_arounds += 1
             r.z_ref = zr
-            enter(i, GO_AROUND, ph)
-            r.gave_up = ph.active[i] and r.go_arounds > c.max_go_arounds
+            enter(i, GO_AROUND, phase, active, log)
+            r.gave_up = active[i] and r.go_arounds > c.max_go_arounds
     if not c.own_compensation:
         # with a filtered reference, the height loop's steady error (vertical drag changes as
         # the sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out
         r.prof_y = lowpass1(r.prof_y, zr, r.a_spot, False) if started else zr
-        if ph.phase[i] == DESCEND:
+        if phase[i] == DESCEND:
             r.height_bias = r.height_bias + HEIGHT_TRIM * (z - r.prof_y) * dt
         else:
             r.height_bias = 0.0
         zr = zr - r.height_bias
-    if ph.phase[i] == GO_AROUND:
+    if phase[i] == GO_AROUND:
         r.z_ref = min1(r.z_ref + c.climb_rate * dt, hold_z)
         zr = r.z_ref
         if climbed(r.z_ref, hold_z):
-            enter(i, ALIGN, ph)
+            enter(i, ALIGN, phase, active, log)
         else:
             vr = c.climb_rate
-    if ph.phase[i] >= TOUCHDOWN:  # on the gear: no more pull toward the deck
+    if phase[i] >= TOUCHDOWN:  # on the gear: no more pull toward the deck
         zr = z
     return zr, vr, ar

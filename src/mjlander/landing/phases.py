@@ -21,9 +21,7 @@ from __future__ import annotations
 import enum
 from typing import NamedTuple
 
-import numpy as np
-
-from mjlander.jit import kernel
+from mjlander.jit import kernel, layout
 
 
 class Phase(enum.IntEnum):
@@ -79,32 +77,23 @@ TRANSITIONS = (
 )
 
 
-class Phases(NamedTuple):
-    """The batch's phases and their changes, as kernels take them: phase (nsim,) int64, the
-    loop's active mask (nsim,), and the changes of a step for the Python-side log: simulation i
-    entered events[i, :nev[i]]; nev[-1] counts them all (cleared after each read)."""
-
-    phase: np.ndarray
-    active: np.ndarray
-    events: np.ndarray   # (nsim, 8) int64
-    nev: np.ndarray      # (nsim + 1,) int64
-
-    @classmethod
-    def of(cls, phase: np.ndarray, active: np.ndarray) -> Phases:
-        n = len(phase)
-        return cls(phase=phase, active=active, events=np.zeros((n, 8), np.int64),
-                   nev=np.zeros(n + 1, np.int64))
+# the phase changes of one control step, one row per simulation, for the Python-side log:
+# simulation i entered events[:n] (cleared after each read)
+PHASE_LOG = layout(
+    ("n", "i8"),
+    ("events", "i8", (8,)),
+)
 
 
 @kernel
-def enter(i, new, ph):
-    """Simulation i into phase new (if active and not there yet), logged (ph: Phases)."""
-    if ph.active[i] and ph.phase[i] != new:
-        ph.phase[i] = new
-        if ph.nev[i] < ph.events.shape[1]:
-            ph.events[i, ph.nev[i]] = new
-            ph.nev[i] += 1
-            ph.nev[-1] += 1
+def enter(i, new, phase, active, log):
+    """Simulation i into phase new (if active and not there yet), logged in log (PHASE_LOG)."""
+    if active[i] and phase[i] != new:
+        phase[i] = new
+        r = log[i]
+        if r.n < r.events.shape[0]:
+            r.events[r.n] = new
+            r.n += 1
 
 
 # --- the guards of the flight phases -----------------------------------------------------------

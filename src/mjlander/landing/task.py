@@ -14,7 +14,7 @@ from mjlander.landing.deck import Deck, measurement_std
 from mjlander.landing.estimator import amplitude_gain, sink_rate_gain
 from mjlander.landing.guidance import LANDING_PARAMS, LANDING_STATE, guidance_step
 from mjlander.landing.judge import judge, touchdown_report
-from mjlander.landing.phases import APPROACH, KEYS, LANDED, LOCKED, Phases, enter
+from mjlander.landing.phases import APPROACH, KEYS, LANDED, LOCKED, PHASE_LOG, enter
 from mjlander.landing.touchdown import Body, DeckPose, TouchdownMonitor, deck_frame, elapsed
 from mjlander.reference import Setpoint
 from mjlander.rotations import rownorm
@@ -66,8 +66,8 @@ class ShipLanding(Task):
         self.culled = 0      # control steps x simulations stepped in flight physics
         self._sp = Setpoint(pos=np.zeros((n, 3)), vel=np.zeros((n, 3)), acc=np.zeros((n, 3)),
                             psi=np.zeros(n))
-        self._plan = StepPlan(coarse=np.zeros(n, bool), fine=np.zeros(n, bool),
-                              flight=np.zeros(n, bool), watch=np.zeros(n, bool))
+        self._plan = StepPlan(n, flight=self.cull)
+        self._log_rows = np.zeros(n, PHASE_LOG)   # phase changes in kernels, for phase_log
 
     @property
     def truth(self):
@@ -95,7 +95,6 @@ class ShipLanding(Task):
                          deck_vel=np.zeros((rows, self.n, 3)), deck_yaw=np.zeros((rows, self.n)),
                          contact_force=np.zeros((nrec, self.n)))
         self.sensordata = sim.batch.bind("sensordata")
-        self._ph = Phases.of(self.phase, sim.active)   # phase changes in kernels, logged
         self.lock = DeckLock(sim)
         # radius of the sphere about the vehicle's origin that holds every foot, any attitude
         self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
@@ -109,8 +108,10 @@ class ShipLanding(Task):
 
     def setpoint(self, t: float, obs: Observation, ends: Ends) -> Setpoint:
         self._euler = obs.euler
-        nabort = guidance_step(t, obs.pos, obs.euler, self.deck.state(), self.deck.noise.next(),
-                               self._started, self.prm, self.state, self._ph, self._sp)
+        nabort = guidance_step(t, obs.pos, obs.euler, self.deck.state().rows,
+                               self.deck.noise.next(),
+                               self._started, self.prm, self.state, self.phase,
+                               self.sim.active, self._log_rows, self._sp)
         self._started = True
         self._log(t)
         if nabort:
@@ -138,12 +139,13 @@ class ShipLanding(Task):
         the deck until settled, so that contact figures are resolved at the physics rate."""
         self._force[k] = 0.0
         plan = self._plan
-        nfar = step_plan(sim.qpos, sim.qvel, self._z_adr, self._vz_adr, self.deck.truth,
-                         sim.active, self.phase, self.monitor.first_contact, self.clearance,
-                         self.reach, sim.dt, plan)
-        if not self.cull:
-            return plan._replace(flight=None)
-        self.culled += nfar
+        ncoarse, nfine, nwatch, nfar = step_plan(
+            sim.qpos, sim.qvel, self._z_adr, self._vz_adr, self.deck.truth.rows, sim.active,
+            self.phase, self.monitor.first_contact, self.clearance, self.reach, sim.dt,
+            plan.rows)
+        plan.counts = (ncoarse, nfine, nwatch)
+        if self.cull:
+            self.culled += nfar
         return plan
 
     def observe_contact(self, ids: np.ndarray, t: float, dt: float, k: int) -> None:
@@ -171,8 +173,9 @@ class ShipLanding(Task):
             rec["deck_vel"][k] = st.vel
             rec["deck_yaw"][k] = st.yaw
         mon = self.monitor
-        touched = weight_on_gear(sim.qpos, self._leg_adr, self._ph, cfg.contact_compression,
-                                 self.touchdown_at, t, mon.first_contact)
+        touched = weight_on_gear(sim.qpos, self._leg_adr, self.phase, sim.active, self._log_rows,
+                                 cfg.contact_compression, self.touchdown_at, t,
+                                 mon.first_contact)
         self._log(t)
         if not touched:
             return   # everything below concerns simulations that have touched the deck
@@ -227,18 +230,18 @@ class ShipLanding(Task):
     # --- the phase log ------------------------------------------------------------------------
     def _log(self, t: float) -> None:
         """Phase changes the kernels made this step into phase_log."""
-        nev = self._ph.nev
-        if nev[-1]:
-            events = self._ph.events
-            for i in np.flatnonzero(nev[:-1]):
-                for ph in events[i, :nev[i]]:
+        n = self._log_rows["n"]
+        if np.count_nonzero(n):
+            events = self._log_rows["events"]
+            for i in np.flatnonzero(n):
+                for ph in events[i, :n[i]]:
                     self.phase_log[i].append((KEYS[ph], round(t, 3)))
-            nev[:] = 0
+            n[:] = 0
 
     def _enter(self, mask: np.ndarray, phase: int, t: float) -> None:
         """The simulations in mask into phase (the kernels' enter), logged."""
         for i in np.flatnonzero(mask):
-            enter(i, phase, self._ph)
+            enter(i, phase, self.phase, self.sim.active, self._log_rows)
         self._log(t)
 
 
