@@ -19,7 +19,6 @@ The rudder gains and the thrust loss reach MuJoCo as actuator gain and gear, so 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 
 import numpy as np
 
@@ -54,9 +53,18 @@ ALLOCATOR_PARAMS = layout(
 )
 
 
-class Allocation(NamedTuple):
-    """Actuator commands for one control step, all (nsim, ...); a named tuple, so kernels take
-    it whole.
+# actuator commands for one control step, one row per simulation (Allocation.rows)
+ALLOCATION = layout(
+    ("motor", "f8", (4,)),         # rad/s
+    ("rudder", "f8", (4,)),        # rad
+    ("thrust_gear", "f8"),         # N/(rad/s), K (1 - loss): the thrust actuators' gear z
+    ("rudder_gain", "f8", (4,)),   # N/rad, side force per rad of deflection
+)
+
+
+class Allocation:
+    """Actuator commands for one control step, all (nsim, ...), views of rows (ALLOCATION), the
+    array the allocator's kernel fills.
 
     Attributes:
       motor: motor speeds, rad/s, (nsim, 4).
@@ -65,15 +73,10 @@ class Allocation(NamedTuple):
       rudder_gain: side force per rad of deflection, N/rad, (nsim, 4).
     """
 
-    motor: np.ndarray
-    rudder: np.ndarray
-    thrust_gear: np.ndarray
-    rudder_gain: np.ndarray
-
-    @classmethod
-    def empty(cls, n: int) -> Allocation:
-        return cls(motor=np.empty((n, 4)), rudder=np.empty((n, 4)), thrust_gear=np.empty(n),
-                   rudder_gain=np.empty((n, 4)))
+    def __init__(self, n: int):
+        self.rows = np.zeros(n, ALLOCATION)
+        self.motor, self.rudder = self.rows["motor"], self.rows["rudder"]
+        self.thrust_gear, self.rudder_gain = self.rows["thrust_gear"], self.rows["rudder_gain"]
 
 
 class Allocator:
@@ -124,8 +127,8 @@ class Allocator:
           The actuator commands.
         """
         u = np.ascontiguousarray(u, dtype=float)
-        out = Allocation.empty(len(u))
-        allocate_rows(u, self.prm, out)
+        out = Allocation(len(u))
+        allocate_rows(u, self.prm, out.rows)
         return out
 
 
@@ -174,14 +177,14 @@ def _mix(u, Bi, wmax, desaturate, out):
 
 @kernel
 def allocate_rows(u, prm, out):
-    """Allocator.allocate for every row of u into out (an Allocation); prm: ALLOCATOR_PARAMS."""
+    """Allocator.allocate for every row of u into out (ALLOCATION rows); prm: ALLOCATOR_PARAMS."""
     c = prm[0]
     K, wmax, k_r, delta_max, side, loss, arm = c.K, c.omega_max, c.k_r, c.delta_max, c.side, \
         c.loss, c.arm
     Bi, desaturate = c.Binv, c.desaturate
-    motor, rudder, gear, gain = out.motor, out.rudder, out.thrust_gear, out.rudder_gain
     demand = np.empty(4)
     for i in range(u.shape[0]):
+        o = out[i]
         u_psi = u[i, 3]
         tau = k_r * u_psi
         if side * arm > 0:
@@ -194,14 +197,14 @@ def allocate_rows(u, prm, out):
         tau_rudder = frac * side * arm * gross
         demand[0], demand[1], demand[2] = gross, u[i, 1] / keep, u[i, 2] / keep
         demand[3] = tau - tau_rudder
-        _mix(demand, Bi, wmax, desaturate, motor[i])
+        _mix(demand, Bi, wmax, desaturate, o.motor)
         # the mixer may have moved the collective (desaturation): re-aim the rudders at the
         # planned torque with the thrust the rotors really give
-        actual = K * (motor[i, 0] + motor[i, 1] + motor[i, 2] + motor[i, 3])
+        actual = K * (o.motor[0] + o.motor[1] + o.motor[2] + o.motor[3])
         refit = tau_rudder / (side * arm * actual) if actual > 0 else 0.0
         frac = clip1(0.0 if math.isnan(refit) else refit, -1.0, 1.0)
         keep = 1.0 - loss * frac * frac
-        gear[i] = K * keep
+        o.thrust_gear = K * keep
         for k in range(4):
-            rudder[i, k] = frac * delta_max
-            gain[i, k] = (side * K / delta_max) * motor[i, k] if delta_max > 0 else 0.0
+            o.rudder[k] = frac * delta_max
+            o.rudder_gain[k] = (side * K / delta_max) * o.motor[k] if delta_max > 0 else 0.0

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import NamedTuple
 
 import numpy as np
 
@@ -81,8 +80,17 @@ class Limits:
                    u_psi_max=2 * K * vehicle.torque_constant * w)
 
 
-class Command(NamedTuple):
-    """One control step's outputs, all (nsim, ...); a named tuple, so kernels take it whole.
+# one control step's outputs, one row per simulation (Command.rows)
+COMMAND = layout(
+    ("u", "f8", (4,)),
+    ("angle_d", "f8", (2,)),
+    ("error", "f8", (NLOOPS,)),
+)
+
+
+class Command:
+    """One control step's outputs, all (nsim, ...), views of rows (COMMAND), the array the
+    cascade's kernel fills.
 
     Attributes:
       u: saturated (u_z N, u_theta N m, u_phi N m, u_psi N m), (nsim, 4).
@@ -90,9 +98,10 @@ class Command(NamedTuple):
       error: loop errors (z, x, y m; theta, phi, psi rad), (nsim, 6).
     """
 
-    u: np.ndarray
-    angle_d: np.ndarray
-    error: np.ndarray
+    def __init__(self, n: int):
+        self.rows = np.zeros(n, COMMAND)
+        self.u, self.angle_d, self.error = self.rows["u"], self.rows["angle_d"], \
+            self.rows["error"]
 
 
 class CascadePID:
@@ -193,13 +202,13 @@ class CascadePID:
         n = len(pos)
         has_acc, has_vel = acc_d is not None, vel_d is not None
         z3 = self._zero3
-        cmd = Command(u=np.empty((n, 4)), angle_d=np.empty((n, 2)), error=np.empty((n, 6)))
-        c = np.ascontiguousarray
+        cmd = Command(n)
+        c = np.asarray
         psi_d = psi_d if np.shape(psi_d) == (n,) else np.broadcast_to(psi_d, (n,))
         _cascade(c(pos, float), c(euler, float), c(pos_d, float),
                  c(psi_d, float), c(acc_d, float) if has_acc else z3,
                  c(vel_d, float) if has_vel else z3, has_acc, has_vel, self.state, self.prm,
-                 self.started, cmd)
+                 self.started, cmd.rows)
         self.started = True
         return cmd
 
@@ -212,7 +221,7 @@ _PUBLIC_STATE = ("integral", "prev", "prev_y", "dfilt", "prev_att_d")
 def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, prm, started, cmd):
     """CascadePID.__call__ for every simulation: st (CONTROLLER_STATE, (nsim,)) is updated in
     place, prm (CONTROLLER_PARAMS, (1,)) holds the constants and options, the outputs go into
-    cmd (a Command of preallocated arrays)."""
+    cmd (COMMAND rows)."""
     c = prm[0]
     ff, dom, dt, mass, g = c.feedforward, c.derivative_on_measurement, c.dt, c.mass, c.gravity
     max_tilt, uz_max, u_rp_max, u_psi_max = c.max_tilt, c.uz_max, c.u_rp_max, c.u_psi_max
@@ -269,17 +278,18 @@ def _cascade(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, prm, 
                 vref[5] = wrap1(psi_d[i] - r.prev_att_d[2]) / dt
             r.prev_att_d[0], r.prev_att_d[1], r.prev_att_d[2] = theta_d, phi_d, psi_d[i]
         _pid(r, 3, e, yv, vref, has_aref, started, c, out)
-        cmd.u[i, 0] = u_z
-        cmd.u[i, 1] = clip1(out[3], -u_rp_max, u_rp_max)
-        cmd.u[i, 2] = clip1(out[4], -u_rp_max, u_rp_max)
-        cmd.u[i, 3] = clip1(out[5], -u_psi_max, u_psi_max)
+        o = cmd[i]
+        o.u[0] = u_z
+        o.u[1] = clip1(out[3], -u_rp_max, u_rp_max)
+        o.u[2] = clip1(out[4], -u_rp_max, u_rp_max)
+        o.u[3] = clip1(out[5], -u_psi_max, u_psi_max)
         if c.anti_windup:
             _anti_windup(r, c, e, out, u_z_raw, theta_raw, phi_raw)
         if c.observer:
             observer_thrust(r.observer, u_z, theta, phi, psi, mass, g)
-        cmd.angle_d[i, 0], cmd.angle_d[i, 1] = theta_d, phi_d
+        o.angle_d[0], o.angle_d[1] = theta_d, phi_d
         for k in range(6):
-            cmd.error[i, k] = e[k]
+            o.error[k] = e[k]
 
 
 @kernel

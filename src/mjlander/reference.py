@@ -7,22 +7,34 @@ y = cy + r (1 - cos(w t)), z = cz + vz t. Heading fixed (nautical degrees) or fa
 
 from __future__ import annotations
 
-from typing import NamedTuple
-
 import numpy as np
 
 from mjlander.config import Reference as ReferenceConfig
+from mjlander.jit import layout
 from mjlander.rotations import nautical_to_yaw
 
+# a setpoint, one row per simulation (Setpoint.empty's rows, which kernels fill)
+SETPOINT = layout(
+    ("pos", "f8", (3,)),    # m
+    ("vel", "f8", (3,)),    # m/s
+    ("acc", "f8", (3,)),    # m/s^2
+    ("psi", "f8"),          # rad
+)
 
-class Setpoint(NamedTuple):
-    """Desired state, all (nsim, ...): position m, velocity m/s, acceleration m/s^2, yaw rad; a
-    named tuple, so kernels take it whole."""
 
-    pos: np.ndarray
-    vel: np.ndarray
-    acc: np.ndarray
-    psi: np.ndarray
+class Setpoint:
+    """Desired state, all (nsim, ...): position pos m, velocity vel m/s, acceleration acc m/s^2
+    (nsim, 3), yaw psi rad (nsim,). Setpoint.empty(n) makes them views of rows (SETPOINT), the
+    array a kernel fills."""
+
+    def __init__(self, pos: np.ndarray, vel: np.ndarray, acc: np.ndarray, psi: np.ndarray,
+                 rows: np.ndarray | None = None):
+        self.pos, self.vel, self.acc, self.psi, self.rows = pos, vel, acc, psi, rows
+
+    @classmethod
+    def empty(cls, n: int) -> Setpoint:
+        rows = np.zeros(n, SETPOINT)
+        return cls(rows["pos"], rows["vel"], rows["acc"], rows["psi"], rows)
 
 
 class PathReference:

@@ -19,7 +19,6 @@ import enum
 import math
 import os
 import time as _time
-from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -29,7 +28,7 @@ from mjlander import model as model_mod
 from mjlander.actuation import Allocation, Allocator, allocate_rows
 from mjlander.config import Scenario
 from mjlander.controller import CascadePID
-from mjlander.jit import kernel
+from mjlander.jit import kernel, layout
 from mjlander.recording import BatchResult, Recording
 from mjlander.reference import PathReference, Setpoint
 from mjlander.sensors import SensorSuite
@@ -125,12 +124,11 @@ class BatchSim:
         self._vel = slice(p.qvel_adr, p.qvel_adr + 3)
         self._angvel = slice(p.qvel_adr + 3, p.qvel_adr + 6)
         # the allocation's buffers and where it goes in MuJoCo
-        self._alloc = Allocation(motor=np.zeros((n, 4)), rudder=np.zeros((n, 4)),
-                                 thrust_gear=np.zeros(n), rudder_gain=np.zeros((n, 4)))
+        self._alloc = Allocation(n)
         self._wind_force = np.zeros((n, 3))
-        self._actuators = Actuators(ctrl=self.ctrl, gear=self.gear, gain=self.gain,
-                                    xfrc=self.xfrc, thrust=np.asarray(p.thrust_ids, np.int64),
-                                    rudder=np.asarray(p.rudder_ids, np.int64), body=p.body)
+        self._actuator_ids = np.zeros(1, ACTUATOR_IDS)
+        ids = self._actuator_ids[0]
+        ids["thrust"], ids["rudder"], ids["body"] = p.thrust_ids, p.rudder_ids, p.body
 
     # --- state views --------------------------------------------------------------------------
     @property
@@ -199,8 +197,8 @@ class BatchSim:
         cos_tilt = np.cos(np.radians(div.max_tilt_deg))
         qp, qv = self._pos, self._vel
         code = np.zeros(self.nsim, np.int64)
-        alloc, fw, aprm, targets = self._alloc, self._wind_force, self.allocator.prm, \
-            self._actuators
+        alloc, fw, aprm, ids = self._alloc, self._wind_force, self.allocator.prm, \
+            self._actuator_ids
         warning = self.batch.warning
         for k in range(nsteps + 1):
             t = k * self.dt
@@ -225,7 +223,8 @@ class BatchSim:
             task.shape_command(t, cmd)
             # allocation, wind drag and their writes into MuJoCo (held over the substeps)
             air = self.wind.velocity(t)
-            _actuate(cmd.u, aprm, self.k_d, vel, air, targets, alloc, fw)
+            _actuate(cmd.u, aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc,
+                     ids, alloc.rows, fw)
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
             if lean:
@@ -340,37 +339,35 @@ def _check(qpos, qvel, adr, pos_ref, max_error, cos_tilt, warning, code):
     return found
 
 
-class Actuators(NamedTuple):
-    """Where the allocation goes in MuJoCo: the bound ctrl (nsim, nu), actuator_gear (nsim, nu,
-    6), actuator_gainprm (nsim, nu, 10) and xfrc_applied (nsim, nbody, 6), the thrust and rudder
-    actuator ids (4,) and the vehicle's body id."""
-
-    ctrl: np.ndarray
-    gear: np.ndarray
-    gain: np.ndarray
-    xfrc: np.ndarray
-    thrust: np.ndarray
-    rudder: np.ndarray
-    body: int
+# where the allocation goes in MuJoCo: the thrust and rudder actuator ids and the vehicle's body
+ACTUATOR_IDS = layout(
+    ("thrust", "i8", (4,)),
+    ("rudder", "i8", (4,)),
+    ("body", "i8"),
+)
 
 
 @kernel
-def _actuate(u, aprm, k_d, vel, air, mj, alloc, force):
-    """Allocator.allocate of the demands u (nsim, 4) into alloc (an Allocation), the wind drag
-    (k_d, the vehicle's velocity and the air's, m/s) into force N, and both written into MuJoCo
-    (mj, an Actuators): motor speeds and rudder angles as controls, the thrust actuators' gear z
-    (thrust loss), the rudders' gain, and the wind force on the body."""
+def _actuate(u, aprm, k_d, vel, air, ctrl, gear, gain, xfrc, ids, alloc, force):
+    """Allocator.allocate of the demands u (nsim, 4) into alloc (ALLOCATION rows), the wind drag
+    (k_d, the vehicle's velocity and the air's, m/s) into force N, and both written into MuJoCo's
+    bound ctrl (nsim, nu), actuator_gear (nsim, nu, 6), actuator_gainprm (nsim, nu, 10) and
+    xfrc_applied (nsim, nbody, 6) (ids: ACTUATOR_IDS): motor speeds and rudder angles as
+    controls, the thrust actuators' gear z (thrust loss), the rudders' gain, the wind force on
+    the body."""
     allocate_rows(u, aprm, alloc)
     drag(k_d, vel, air, force)
-    for i in range(mj.ctrl.shape[0]):
-        for j in range(mj.thrust.shape[0]):
-            mj.ctrl[i, mj.thrust[j]] = alloc.motor[i, j]
-            mj.gear[i, mj.thrust[j], 2] = alloc.thrust_gear[i]
-        for j in range(mj.rudder.shape[0]):
-            mj.ctrl[i, mj.rudder[j]] = alloc.rudder[i, j]
-            mj.gain[i, mj.rudder[j], 0] = alloc.rudder_gain[i, j]
+    a = ids[0]
+    for i in range(ctrl.shape[0]):
+        o = alloc[i]
+        for j in range(a.thrust.shape[0]):
+            ctrl[i, a.thrust[j]] = o.motor[j]
+            gear[i, a.thrust[j], 2] = o.thrust_gear
+        for j in range(a.rudder.shape[0]):
+            ctrl[i, a.rudder[j]] = o.rudder[j]
+            gain[i, a.rudder[j], 0] = o.rudder_gain[j]
         for j in range(3):
-            mj.xfrc[i, mj.body, j] = force[i, j]
+            xfrc[i, a.body, j] = force[i, j]
 
 
 class PathTask(Task):

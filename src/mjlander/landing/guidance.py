@@ -124,7 +124,7 @@ def guidance_step(t, pos, euler, deck, noise, started, prm, st, phase, active, l
     pos, euler: the filtered vehicle position m and (theta, phi, psi) rad, (nsim, 3); deck: the
     true deck (DECK_STATE rows); noise: the deck measurement's draws (nsim, 7); started: not the
     first step; prm: LANDING_PARAMS (1,); st: LANDING_STATE (nsim,); phase, active (nsim,) and
-    log (PHASE_LOG): the phases, for enter; sp: the Setpoint written (pos, vel, acc, psi). Returns how many simulations gave up (st.gave_up: more than
+    log (PHASE_LOG): the phases, for enter; sp: the setpoint written (SETPOINT rows). Returns how many simulations gave up (st.gave_up: more than
     max_go_arounds go-arounds)."""
     c = prm[0]
     nabort = 0
@@ -135,14 +135,15 @@ def guidance_step(t, pos, euler, deck, noise, started, prm, st, phase, active, l
         dyaw = _horizontal(i, r, c, pos, deck, noise, started, phase, active, log, spot, dvel)
         zr, vr, ar = _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel)
         nabort += r.gave_up
-        sp.pos[i, 0], sp.pos[i, 1], sp.pos[i, 2] = r.rabbit[0], r.rabbit[1], zr
-        sp.vel[i, 0], sp.vel[i, 1], sp.vel[i, 2] = dvel[0], dvel[1], vr
+        o = sp[i]
+        o.pos[0], o.pos[1], o.pos[2] = r.rabbit[0], r.rabbit[1], zr
+        o.vel[0], o.vel[1], o.vel[2] = dvel[0], dvel[1], vr
         if phase[i] == APPROACH:
-            sp.acc[i, 0], sp.acc[i, 1] = r.rabbit_acc[0], r.rabbit_acc[1]
+            o.acc[0], o.acc[1] = r.rabbit_acc[0], r.rabbit_acc[1]
         else:
-            sp.acc[i, 0], sp.acc[i, 1] = deck[i].acc[0], deck[i].acc[1]
-        sp.acc[i, 2] = ar
-        sp.psi[i] = wrap1(dyaw)
+            o.acc[0], o.acc[1] = deck[i].acc[0], deck[i].acc[1]
+        o.acc[2] = ar
+        o.psi = wrap1(dyaw)
     return nabort
 
 

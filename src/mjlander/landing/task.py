@@ -64,8 +64,7 @@ class ShipLanding(Task):
         self.monitor = None   # TouchdownMonitor, made by allocate (it needs the model)
         self.cull = scenario.simulation.flight_physics != "off"
         self.culled = 0      # control steps x simulations stepped in flight physics
-        self._sp = Setpoint(pos=np.zeros((n, 3)), vel=np.zeros((n, 3)), acc=np.zeros((n, 3)),
-                            psi=np.zeros(n))
+        self._sp = Setpoint.empty(n)
         self._plan = StepPlan(n, flight=self.cull)
         self._log_rows = np.zeros(n, PHASE_LOG)   # phase changes in kernels, for phase_log
 
@@ -111,7 +110,7 @@ class ShipLanding(Task):
         nabort = guidance_step(t, obs.pos, obs.euler, self.deck.state().rows,
                                self.deck.noise.next(),
                                self._started, self.prm, self.state, self.phase,
-                               self.sim.active, self._log_rows, self._sp)
+                               self.sim.active, self._log_rows, self._sp.rows)
         self._started = True
         self._log(t)
         if nabort:
