@@ -37,7 +37,7 @@ class ShipLanding(Task):
         if scenario.ship is None or scenario.landing is None:
             raise ValueError("a landing scenario needs ship and landing sections")
         self.sc = scenario
-        self.cfg = c = scenario.landing
+        self.cfg = scenario.landing
         self.seeds = np.atleast_1d(seeds)
         n = self.n = len(self.seeds)
         params = parameters(scenario, self.seeds) if params is None else params
@@ -45,10 +45,6 @@ class ShipLanding(Task):
         self.phase = np.full(n, APPROACH, dtype=int)
         self.phase_log: list[list[tuple[str, float]]] = [[(KEYS[APPROACH], 0.0)]
                                                          for _ in range(n)]
-        self.hold_z = scenario.ship.deck_height + c.holding_altitude
-        # a controller that filters its reference itself (filter_reference) gets the raw spot
-        # and the undelayed profile: compensating here as well would count the lag twice
-        self.own_compensation = not scenario.controller.filter_reference
         self.prm = landing_params(scenario)   # the vehicle's feet are filled in by allocate
         # the per-simulation state, one row per simulation; the named attributes are views of
         # its fields (task.plan_crest, task.go_arounds, ...)
@@ -67,11 +63,6 @@ class ShipLanding(Task):
         self._sp = Setpoint.empty(n)
         self._plan = StepPlan(n, flight=self.cull)
         self._log_rows = np.zeros(n, PHASE_LOG)   # phase changes in kernels, for phase_log
-
-    @property
-    def truth(self):
-        """The deck's true state at the current control step's start (ShipState)."""
-        return self.deck.truth
 
     # --- the loop's hooks ------------------------------------------------------------------------
     def allocate(self, sim: BatchSim, nrec: int) -> None:
@@ -257,6 +248,8 @@ def landing_params(sc: Scenario) -> np.ndarray:
     p["abort_speed"], p["decision_error"] = c.abort_speed, c.decision_error
     p["climb_rate"], p["max_descent_speed"] = c.climb_rate, c.max_descent_speed
     p["max_go_arounds"] = c.max_go_arounds
+    # a controller that filters its reference itself (filter_reference) gets the raw spot and the
+    # undelayed profile: compensating here as well would count the lag twice
     p["own_compensation"] = not sc.controller.filter_reference
     p["sink_rate_gain"], p["amplitude_gain"] = sink_rate_gain(dt), amplitude_gain(dt)
     p["deck_noise"] = measurement_std(sc)
