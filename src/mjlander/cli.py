@@ -1,7 +1,13 @@
 """The ``mjlander`` command.
 
-Exit codes: 0 success, 1 a run that failed (diverged, or a landing that failed), 2 bad input.
-Bad input is reported as one line on stderr, never a traceback.
+Exit codes:
+  0    success
+  1    a run that failed (diverged, tumbled) or a landing that failed
+  2    bad input: one line on stderr naming the key or argument (its unit, the value), never a
+       traceback; nothing is written (every output path is checked before any work)
+  3    an internal error (a bug: the traceback is printed)
+  130  interrupted by Ctrl-C (SIGINT); 143 stopped by SIGTERM. A Monte Carlo or sweep keeps
+       every run that had ended and writes its summary first (continue it with --resume).
 """
 
 from __future__ import annotations
@@ -9,20 +15,49 @@ from __future__ import annotations
 import argparse
 import sys
 
+from mjlander import interrupt
 from mjlander.commands import (
     EXIT_BAD_INPUT,
+    EXIT_INTERNAL,
     EXIT_OK,
     cmd_land,
-    cmd_montecarlo,
     cmd_render,
     cmd_reproduce,
     cmd_run,
     cmd_scenarios,
-    cmd_sweep,
     cmd_table4,
-    cmd_tune,
 )
 from mjlander.config import ConfigError
+from mjlander.limits import MAX_SEED
+from mjlander.study_commands import cmd_montecarlo, cmd_sweep, cmd_tune
+
+
+def _seed(text: str) -> int:
+    """A --seed: an integer in [0, 2**63 - 1]."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if not 0 <= v <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"must be in [0, 2**63 - 1], got {text}")
+    return v
+
+
+def _count(text: str) -> int:
+    """A count of runs, seeds, workers...: an integer >= 1 (upper bounds: each command)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text}")
+    return v
+
+
+def _force(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--force", action="store_true",
+                   help="write into a non-empty output folder (replacing the files an earlier "
+                   "mjlander command wrote there) or over an existing file")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -55,20 +90,22 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("scenario", help="scenario YAML, or a shipped scenario's name (mjlander "
                    "scenarios)")
     r.add_argument("--out", help="directory for results.json, config.yaml, timeseries.npz")
-    r.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    r.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
     r.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a config key, e.g. --set wind.max=15")
     _add_output_options(r)
+    _force(r)
     r.set_defaults(func=cmd_run)
 
     ld = sub.add_parser("land", help="land on the ship; print the touchdown report")
     ld.add_argument("scenario", help="landing scenario YAML, or a shipped scenario's name")
     ld.add_argument("--out", help="directory for touchdown.json, config.yaml, timeseries.npz")
-    ld.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    ld.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
     ld.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
     ld.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config key")
     _add_output_options(ld)
+    _force(ld)
     ld.set_defaults(func=cmd_land)
 
     sc = sub.add_parser("scenarios", help="list the shipped scenarios (run and land take a name)")
@@ -78,17 +115,20 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("run_dir", help="directory with config.yaml and timeseries.npz")
     rd.add_argument("--video", metavar="MP4", required=True)
     _add_video_options(rd)
+    _force(rd)
     rd.set_defaults(func=cmd_render)
 
     rp = sub.add_parser("reproduce", help="the paper's scenarios: tables, figures, landing video")
     rp.add_argument("--out", default="out/report",
                     help="output directory (default out/report; the committed report is "
                     "renders/report)")
-    rp.add_argument("--seeds", type=int, default=10, help="seeds per Table 4 case (default 10)")
-    rp.add_argument("--landing-seed", type=int, default=3)
+    rp.add_argument("--seeds", type=_count, default=10,
+                    help="seeds per Table 4 case (default 10)")
+    rp.add_argument("--landing-seed", type=_seed, default=3)
     rp.add_argument("--no-video", action="store_true")
     rp.add_argument("--scenarios",
                     help="folder of the paper's scenarios (default: the shipped ones)")
+    _force(rp)
     rp.set_defaults(func=cmd_reproduce)
     _add_study_commands(sub)
     return p
@@ -100,24 +140,29 @@ def _add_study_commands(sub) -> None:
     def batch_options(p):
         p.add_argument("--out",
                        help="output directory (default out/montecarlo_NAME, out/sweep_NAME)")
-        p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
-        p.add_argument("--chunk", type=int, help="simulations per batch (default: about four "
-                       "chunks per worker, at most 256)")
-        p.add_argument("--workers", type=int, help="local worker processes (default: cores)")
+        p.add_argument("--seed", type=_seed, default=0, help="first seed (default 0)")
+        p.add_argument("--chunk", type=_count, help="simulations per batch (default: about "
+                       "four chunks per worker, at most 256)")
+        p.add_argument("--workers", type=_count, help="local worker processes (default: "
+                       "cores; at most four per core)")
         p.add_argument("--scheduler", help="Dask scheduler address: run the chunks there")
         p.add_argument("--mixer", choices=["desaturate", "clip"])
         p.add_argument("--set", action="append", metavar="KEY=VALUE")
+        _force(p)
+        p.add_argument("--resume", action="store_true",
+                       help="continue the interrupted study in --out: the runs already in its "
+                       "runs.csv are kept, the others flown (same scenario and options)")
 
     mc = sub.add_parser("montecarlo", help="many landings: success rate and distributions")
     mc.add_argument("scenario")
-    mc.add_argument("--n", type=int, default=100, help="runs (default 100)")
+    mc.add_argument("--n", type=_count, default=100, help="runs (default 100)")
     batch_options(mc)
     mc.set_defaults(func=cmd_montecarlo)
 
     sw = sub.add_parser("sweep", help="sweep one or two config keys (Figure 12)")
     sw.add_argument("scenario")
     sw.add_argument("--grid", action="append", required=True, metavar="KEY=LO:HI:STEP")
-    sw.add_argument("--seeds", type=int, default=1, help="seeds per cell (default 1)")
+    sw.add_argument("--seeds", type=_count, default=1, help="seeds per cell (default 1)")
     batch_options(sw)
     sw.set_defaults(func=cmd_sweep)
 
@@ -126,10 +171,10 @@ def _add_study_commands(sub) -> None:
     tu.add_argument("--out", help="write the gains as YAML here")
     tu.add_argument("--profile", choices=["paper", "mjlander"], default="mjlander",
                     help="controller options to tune for (default mjlander)")
-    tu.add_argument("--seed", type=int, default=0)
-    tu.add_argument("--seeds", type=int, default=3, help="seeds per candidate (default 3)")
-    tu.add_argument("--candidates", type=int, default=16, help="candidates per round")
-    tu.add_argument("--rounds", type=int, default=3)
+    tu.add_argument("--seed", type=_seed, default=0)
+    tu.add_argument("--seeds", type=_count, default=3, help="seeds per candidate (default 3)")
+    tu.add_argument("--candidates", type=_count, default=16, help="candidates per round")
+    tu.add_argument("--rounds", type=_count, default=3)
     tu.add_argument("--duration", type=float, default=40.0, help="s per scoring flight")
     tu.add_argument("--bandwidth", action="append", metavar="LOOP=RAD_PER_S",
                     help="inner-loop crossover targets (default z=3 theta=8 phi=8 psi=6)")
@@ -138,36 +183,52 @@ def _add_study_commands(sub) -> None:
                     help="reference paths scored, each calm and windy (default hover lissajous)")
     tu.add_argument("--refine-spread", type=float, default=0.4,
                     help="joint refinement scales the inner loops by up to exp(+-this)")
-    tu.add_argument("--cycles", type=int, default=1,
+    tu.add_argument("--cycles", type=_count, default=1,
                     help="outer search + joint refinement cycles (default 1)")
     tu.add_argument("--set", action="append", metavar="KEY=VALUE")
+    _force(tu)
     tu.set_defaults(func=cmd_tune)
 
     t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
-    t.add_argument("--seeds", type=int, default=3, help="seeds per case (default 3)")
+    t.add_argument("--seeds", type=_count, default=3, help="seeds per case (default 3)")
     t.add_argument("--scenarios",
                    help="folder of the paper's scenarios (default: the shipped ones)")
-    t.add_argument("--out", help="also write the table to this file")
+    t.add_argument("--out", help="also write the table to this file (.md)")
+    _force(t)
     t.set_defaults(func=cmd_table4)
 
 
 def main(argv: list[str] | None = None) -> int:
     from mjlander.render import RenderError, choose_backend
 
+    interrupt.install()
     choose_backend()  # before anything imports mujoco
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return args.func(args)
     except (ConfigError, RenderError) as e:
-        print(f"mjlander: error: {e}", file=sys.stderr)
+        print(f"mjlander: error: {' '.join(str(e).split())}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("mjlander: interrupted", file=sys.stderr)
-        return 130
+    except MemoryError:
+        print("mjlander: error: out of memory: ask for fewer or shorter runs (--chunk, "
+              "simulation.duration)", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt as e:   # mjlander.interrupt.Interrupted, or Ctrl-C before install
+        signum = getattr(e, "signum", None) or interrupt.received() or None
+        print(f"mjlander: interrupted ({'SIGTERM' if signum == 15 else 'SIGINT'}); "
+              "nothing half-written is left", file=sys.stderr)
+        return interrupt.exit_code(signum)
     except BrokenPipeError:   # the output's reader went away (| head): nothing more to say
         sys.stderr.close()
         return EXIT_OK
+    except Exception:   # a bug: say so, with the traceback, and an exit code of its own
+        import traceback
+
+        traceback.print_exc()
+        print("mjlander: internal error (a bug; please report it with the command line)",
+              file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover

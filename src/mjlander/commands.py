@@ -3,27 +3,29 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
+import math
 from pathlib import Path
 
 import numpy as np
 
-from mjlander.config import ConfigError, dump_yaml, load_scenario, override
-from mjlander.outputs import Progress, atomic_write, save_npz
+from mjlander import interrupt
+from mjlander.config import ConfigError, dump_yaml, load_scenario, override, yaml_load
+from mjlander.limits import run_count, seed_range
+from mjlander.outputs import VIDEO_SUFFIXES, Outputs, Progress, atomic_write, save_npz
 from mjlander.resources import scenarios_dir, shipped_scenarios
 
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 def _parse_set(items: list[str]) -> list[tuple[str, object]]:
-    import yaml
-
     out = []
     for item in items or []:
         if "=" not in item:
             raise ConfigError(f"--set {item!r}: expected KEY=VALUE")
         k, v = item.split("=", 1)
-        out.append((k.strip(), yaml.safe_load(v)))
+        out.append((k.strip(), yaml_load(v, f"--set {item}")))
     return out
 
 
@@ -36,12 +38,54 @@ def _load(path: str, sets: list[str], mixer: str | None = None):
     return sc
 
 
+MAX_PIXELS = 3840    # a video side, px
+
+
+def _check_video_options(args) -> None:
+    """The video options, before any work (render_video needs width % 16 and height % 8)."""
+    for name, v, mult in (("--width", args.width, 16), ("--height", args.height, 8)):
+        if not 0 < v <= MAX_PIXELS or v % mult:
+            raise ConfigError(f"{name} [px]: must be a multiple of {mult} in [{mult}, "
+                              f"{MAX_PIXELS}], got {v}")
+    for name, v in (("--fps", args.fps), ("--speedup", args.speedup)):
+        if not (math.isfinite(v) and v > 0):
+            raise ConfigError(f"{name}: must be a finite number > 0, got {v}")
+    if args.fps > 240:
+        raise ConfigError(f"--fps: must be <= 240, got {args.fps:g}")
+    for name, v in (("--start", args.start), ("--end", args.end)):
+        if v is not None and not math.isfinite(v):
+            raise ConfigError(f"{name} [s]: must be finite, got {v}")
+
+
+def _outputs(args, command: str) -> Outputs:
+    """Every path the command will write, checked now (before any simulation)."""
+    outs = Outputs(command, force=getattr(args, "force", False))
+    if getattr(args, "out", None):
+        outs.folder(args.out, "--out", resume=getattr(args, "resume", False))
+    if getattr(args, "plots", None):
+        outs.folder(args.plots, "--plots")
+    if getattr(args, "video", None):
+        outs.file(args.video, "--video", VIDEO_SUFFIXES)
+        _check_video_options(args)
+    return outs
+
+
+@contextlib.contextmanager
+def _writing(outs: Outputs, request: dict | None = None):
+    """Open the outputs for the block; their manifests say whether it finished."""
+    outs.open(request)
+    complete = False
+    try:
+        yield
+        complete = not interrupt.requested()
+    finally:
+        outs.close(complete)
+
+
 def _write_video(args, sc, series: dict) -> None:
     from mjlander import model as model_mod
     from mjlander.render import render_video
 
-    if args.width <= 0 or args.height <= 0 or args.fps <= 0 or args.speedup <= 0:
-        raise ConfigError("--width, --height, --fps and --speedup must be > 0")
     t = series["t"]
     lo = t[0] if args.start is None else args.start
     hi = t[-1] if args.end is None else args.end
@@ -58,10 +102,16 @@ def _write_video(args, sc, series: dict) -> None:
 
 
 def cmd_run(args) -> int:
+    sc = _load(args.scenario, args.set, args.mixer)
+    outs = _outputs(args, "run")
+    with _writing(outs):
+        return _run(args, sc)
+
+
+def _run(args, sc) -> int:
     from mjlander.metrics import tracking_metrics
     from mjlander.simulation import run_flight
 
-    sc = _load(args.scenario, args.set, args.mixer)
     res = run_flight(sc, [args.seed], progress=Progress(f"run {sc.name}"))
     status, reason = res.status[0], res.reason[0]
     rec = res.recording
@@ -74,7 +124,6 @@ def cmd_run(args) -> int:
         out["metrics"] = tracking_metrics(series["t"], series["pos"], series["pos_ref"], sc.metrics)
     if args.out:
         d = Path(args.out)
-        d.mkdir(parents=True, exist_ok=True)
         atomic_write(d / "config.yaml", dump_yaml(sc))
         atomic_write(d / "results.json", json.dumps(out, indent=2))
         save_npz(d / "timeseries.npz", series)
@@ -127,19 +176,24 @@ def print_landing_report(name: str, seed: int, rep: dict) -> None:
 
 
 def cmd_land(args) -> int:
-    from mjlander.landing import run_landing
-
     sc = _load(args.scenario, args.set, args.mixer)
     if sc.ship is None or sc.landing is None:
         raise ConfigError(f"{args.scenario}: a landing scenario needs 'ship' and 'landing' "
                           "sections")
+    outs = _outputs(args, "land")
+    with _writing(outs):
+        return _land(args, sc)
+
+
+def _land(args, sc) -> int:
+    from mjlander.landing import run_landing
+
     res, task = run_landing(sc, [args.seed], progress=Progress(f"land {sc.name}"))
     rep = task.report(0, res.status[0], res.reason[0])
     rep.update(scenario=sc.name, seed=args.seed, wall_time=res.wall_time,
                sim_time=float(res.recording.t[res.end_step[0]]))
     if args.out:
         d = Path(args.out)
-        d.mkdir(parents=True, exist_ok=True)
         atomic_write(d / "config.yaml", dump_yaml(sc))
         atomic_write(d / "touchdown.json", json.dumps(rep, indent=2))
         save_npz(d / "timeseries.npz", res.recording.select(0, int(res.end_step[0])))
@@ -156,14 +210,50 @@ def cmd_land(args) -> int:
     return EXIT_OK if rep["success"] else EXIT_FAILED
 
 
-def cmd_render(args) -> int:
-    d = Path(args.run_dir)
+# what a video needs of a recording, (rows, ...) each; a landing's also LANDING_SERIES
+SERIES = ("t", "qpos", "pos", "vel", "pos_ref", "wind")
+LANDING_SERIES = ("deck_pos", "deck_vel", "deck_yaw", "phase")
+
+
+def load_series(path: Path, nq: int, landing: bool) -> dict:
+    """A run's timeseries.npz, checked to be one that `run` or `land` wrote for this model."""
+    import zipfile
+
     try:
-        sc = load_scenario(d / "config.yaml")
-        series = dict(np.load(d / "timeseries.npz"))
-    except OSError as e:
-        raise ConfigError(f"{d}: not a finished run directory ({e})") from None
-    _write_video(args, sc, series)
+        with np.load(path, allow_pickle=False) as z:
+            series = {k: z[k] for k in z.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+        raise ConfigError(f"{path}: not a readable .npz recording ({e})") from None
+    need = SERIES + (LANDING_SERIES if landing else ())
+    missing = [k for k in need if k not in series]
+    if missing:
+        raise ConfigError(f"{path}: not a mjlander recording (no {', '.join(missing)})")
+    t = series["t"]
+    if t.ndim != 1 or len(t) < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise ConfigError(f"{path}: t [s] must be increasing finite times, at least 2")
+    for k in need[1:]:
+        if len(series[k]) != len(t) or not np.all(np.isfinite(series[k])):
+            raise ConfigError(f"{path}: {k} must have finite values, one row per time "
+                              f"({len(t)}), got shape {series[k].shape}")
+    if series["qpos"].shape != (len(t), nq):
+        raise ConfigError(f"{path}: qpos has shape {series['qpos'].shape}; the run's model "
+                          f"(its config.yaml) needs ({len(t)}, {nq})")
+    return series
+
+
+def cmd_render(args) -> int:
+    from mjlander import model as model_mod
+
+    d = Path(args.run_dir)
+    if not d.is_dir():
+        raise ConfigError(f"{d}: not a folder (give the --out folder of a run or landing)")
+    sc = load_scenario(d / "config.yaml")
+    outs = _outputs(args, "render")
+    plant = model_mod.load(sc.vehicle, with_deck=sc.ship is not None,
+                           timestep=sc.simulation.timestep)
+    series = load_series(d / "timeseries.npz", plant.model.nq, sc.ship is not None)
+    with _writing(outs):
+        _write_video(args, sc, series)
     return EXIT_OK
 
 
@@ -181,130 +271,25 @@ def cmd_scenarios(args) -> int:
 def cmd_reproduce(args) -> int:
     from mjlander.reproduce import reproduce
 
-    reproduce(Path(args.out), seeds=range(args.seeds), landing_seed=args.landing_seed,
-              scenario_dir=_scenario_dir(args), video=not args.no_video)
+    run_count(args.seeds, "--seeds")
+    seed_range(args.landing_seed, 1, "--landing-seed")
+    outs = _outputs(args, "reproduce")
+    with _writing(outs):
+        reproduce(Path(args.out), seeds=range(args.seeds), landing_seed=args.landing_seed,
+                  scenario_dir=_scenario_dir(args), video=not args.no_video)
     print(f"report: {Path(args.out) / 'README.md'}")
-    return EXIT_OK
-
-
-def _executor(args):
-    from mjlander.executor import DaskExecutor, LocalExecutor
-
-    if args.scheduler:
-        return DaskExecutor(args.scheduler)
-    if args.workers is not None and args.workers < 1:
-        raise ConfigError(f"--workers: must be >= 1, got {args.workers}")
-    return LocalExecutor(args.workers)
-
-
-def cmd_montecarlo(args) -> int:
-    from mjlander.montecarlo import MC_FIELDS, monte_carlo
-
-    sc = _load(args.scenario, args.set, args.mixer)
-    if args.n < 1 or (args.chunk is not None and args.chunk < 1):
-        raise ConfigError("--n and --chunk must be >= 1")
-    out = Path(args.out or f"out/montecarlo_{sc.name}")
-    s = monte_carlo(sc, args.n, args.seed, out, executor=_executor(args), chunk=args.chunk)
-    lo, hi = s["ci95"]
-    print(f"{sc.name}: {s['successes']}/{s['runs']} succeeded = {100 * s['success_rate']:.1f} % "
-          f"(95 % CI {100 * lo:.1f}-{100 * hi:.1f} %)"
-          + ("  [interrupted: partial results]" if s["interrupted"] else ""))
-    print(f"  {'':34s} {'median':>9s} {'p5':>9s} {'p95':>9s} {'max':>9s}")
-    for key, label in MC_FIELDS:
-        d = s["distributions"][key]
-        if d:
-            print(f"  {label:34s} {d['median']:9.3f} {d['p5']:9.3f} {d['p95']:9.3f} "
-                  f"{d['max']:9.3f}")
-    for f in s["failures"]:
-        print(f"  failed seed {f['seed']}: {f['status']} - {f['reason']}\n"
-              f"    rerun: mjlander land {args.scenario} --seed {f['seed']} "
-              f"--video out/seed{f['seed']}.mp4")
-    print(f"  wrote {out}/runs.csv, summary.json, histograms.png")
-    return 130 if s["interrupted"] else EXIT_OK
-
-
-def cmd_sweep(args) -> int:
-    from mjlander.montecarlo import parse_grid, sweep
-
-    sc = _load(args.scenario, args.set, args.mixer)
-    grids = [parse_grid(g) for g in args.grid]
-    if args.seeds < 1 or (args.chunk is not None and args.chunk < 1):
-        raise ConfigError("--seeds and --chunk must be >= 1")
-    out = Path(args.out or f"out/sweep_{sc.name}")
-    r = sweep(sc, grids, args.seeds, args.seed, out, executor=_executor(args), chunk=args.chunk)
-    def where(b: dict) -> str:
-        return ", ".join(f"{k} = {b[k]:g}" for k in r["keys"])
-
-    b = r["best"]
-    print(f"{sc.name}: {r['runs']} runs over {r['cells']} cells; best cell {where(b)}: mean 3D "
-          f"error (final 10 %) {b['mean_error_final10']:.4f} m, time to land "
-          f"{b['time_to_land']:.1f} s")
-    if "best_touchdown" in r:
-        b = r["best_touchdown"]
-        print(f"  {r['landed_cells']} cells landed in every run; lowest touchdown error "
-              f"{where(b)}: {b['position_error']:.4f} m (final 10 % "
-              f"{b['mean_error_final10']:.4f} m)")
-    print(f"  wrote {out}/runs.csv, sweep.json, sweep.png")
-    return 130 if r["interrupted"] else EXIT_OK
-
-
-def cmd_tune(args) -> int:
-    from mjlander.config import MJLANDER_PROFILE
-    from mjlander.tune import gains_yaml, tune
-
-    base = _load(args.scenario, args.set)
-    sc = base
-    if args.profile == "mjlander":
-        for k, v in MJLANDER_PROFILE.items():
-            sc = override(sc, f"controller.{k}", v)
-    if min(args.candidates, args.rounds, args.seeds, args.cycles) < 1 or args.duration <= 0 \
-            or args.refine_spread < 0:
-        raise ConfigError("--candidates, --rounds, --seeds, --cycles must be >= 1, "
-                          "--duration > 0 and --refine-spread >= 0")
-    bw = {}
-    for item in args.bandwidth or []:
-        k, _, v = item.partition("=")
-        if k not in ("z", "theta", "phi", "psi"):
-            raise ConfigError(f"--bandwidth {item!r}: loop must be z, theta, phi or psi")
-        try:
-            bw[k] = float(v)
-        except ValueError:
-            raise ConfigError(f"--bandwidth {item!r}: expected LOOP=RAD_PER_S") from None
-    r = tune(sc, seed=args.seed, seeds_per_candidate=args.seeds, candidates=args.candidates,
-             rounds=args.rounds, duration=args.duration, bandwidth=bw, baseline=base,
-             references=tuple(args.references), refine_spread=args.refine_spread,
-             cycles=args.cycles, progress=Progress("tune"))
-    print("inner loops (MuJoCo linearisation about hover, sensor filter and ZOH delay included):")
-    for d in r["inner"]:
-        print(f"  {d.loop:5s} kp {d.gains.kp:10.4g} ki {d.gains.ki:10.4g} kd {d.gains.kd:10.4g}"
-              f"   crossover {d.bandwidth:5.2f} rad/s, phase margin {d.phase_margin:5.1f} deg, "
-              f"gain margin {d.gain_margin:5.1f} dB")
-    print(f"cost before {r['cost_before']:.4f} m, after {r['cost_after']:.4f} m")
-    header = (f"gains from: mjlander tune {args.scenario} --profile {args.profile} "
-              f"--seed {args.seed} --seeds {args.seeds} --candidates {args.candidates} "
-              f"--rounds {args.rounds} --duration {args.duration:g} "
-              f"--references {' '.join(args.references)} --refine-spread {args.refine_spread:g} "
-              f"--cycles {args.cycles}"
-              + "".join(f" --set {kv}" for kv in args.set or []) + "\n"
-              f"cost (geometric mean 3D error, {' and '.join(args.references)}, calm and windy): "
-              f"own gains "
-              f"{r['cost_before']:.4f} m -> tuned {r['cost_after']:.4f} m")
-    if args.out:
-        p = Path(args.out)
-        p.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write(p, gains_yaml(r["gains"], header))
-        print(f"wrote {p} (a scenario can `include:` it)")
     return EXIT_OK
 
 
 def cmd_table4(args) -> int:
     from mjlander.table4 import table4_markdown
 
+    run_count(args.seeds, "--seeds")
+    if args.out:
+        Outputs("table4", force=args.force).file(args.out, "--out", (".md", ".txt"))
     text = table4_markdown(seeds=range(args.seeds), scenario_dir=_scenario_dir(args),
                            progress=Progress("table 4"))
     print(text)
     if args.out:
-        p = Path(args.out)
-        p.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write(p, text + "\n")
+        atomic_write(Path(args.out), text + "\n")
     return EXIT_OK

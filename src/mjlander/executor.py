@@ -17,7 +17,8 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
-from mjlander.config import Scenario, from_dict, to_dict
+from mjlander import interrupt
+from mjlander.config import ConfigError, Scenario, from_dict, to_dict
 
 MAX_CHUNK = 256   # simulations per batch: past this the numpy work per step is amortised
 
@@ -28,16 +29,21 @@ def auto_chunk(nruns: int, workers: int) -> int:
     return int(min(MAX_CHUNK, max(1, math.ceil(nruns / (4 * max(workers, 1))))))
 
 
-def chunk_payloads(sc: Scenario, seeds, overrides: dict | None, size: int) -> list[dict]:
-    """Split seeds (and per-simulation overrides) into chunks of at most size simulations."""
+def chunk_payloads(sc: Scenario, seeds, overrides: dict | None, size: int,
+                   index=None) -> list[dict]:
+    """Split seeds (and per-simulation overrides) into chunks of at most size simulations.
+
+    index: each simulation's run index (default 0, 1, ...): what its record is filed under.
+    """
     seeds = np.asarray(seeds, dtype=np.int64)
+    index = np.arange(len(seeds)) if index is None else np.asarray(index, dtype=np.int64)
     data = to_dict(sc)
     out = []
     for a in range(0, len(seeds), size):
         ov = {k: np.asarray(v, dtype=float)[a:a + size].tolist()
               for k, v in (overrides or {}).items()}
         out.append({"scenario": data, "seeds": seeds[a:a + size].tolist(), "overrides": ov,
-                    "index": list(range(a, min(a + size, len(seeds))))})
+                    "index": index[a:a + size].tolist()})
     return out
 
 
@@ -47,10 +53,17 @@ def _final_error(t, pos, ref, fraction=0.1) -> float:
 
 
 def run_chunk(payload: dict) -> list[dict]:
-    """Run one chunk in this process (one thread); one record per simulation."""
+    """Run one chunk in this process (one thread); one record per simulation that ended.
+
+    After a graceful interrupt (mjlander.interrupt) the batch stops at the next control step and
+    only the simulations that had already ended have records (each the same as in a full run).
+    """
+    if interrupt.requested():
+        return []
     from mjlander.landing import run_landing
     from mjlander.metrics import tracking_metrics
     from mjlander.simulation import run_flight
+    from mjlander.task import ExitStatus
 
     sc = from_dict(Scenario, payload["scenario"])
     seeds = payload["seeds"]
@@ -65,6 +78,8 @@ def run_chunk(payload: dict) -> list[dict]:
     wall = time.perf_counter() - t0
     rec = res.recording
     for j, seed in enumerate(seeds):
+        if res.status[j] == ExitStatus.INTERRUPTED:
+            continue
         end = int(res.end_step[j])
         r = {"index": payload["index"][j], "seed": int(seed), "status": res.status[j].name.lower(),
              "reason": str(res.reason[j]), "sim_time": float(rec.t[end])}
@@ -90,10 +105,23 @@ def run_chunk(payload: dict) -> list[dict]:
     return records
 
 
+def max_workers() -> int:
+    """At most four worker processes per core."""
+    return 4 * (os.cpu_count() or 1)
+
+
 class LocalExecutor:
-    """Chunks on local worker processes (default: one per core)."""
+    """Chunks on local worker processes (default: one per core).
+
+    The workers take signals as mjlander.interrupt says (a flag, no traceback); after a
+    graceful interrupt the chunks not started are cancelled, the running ones return what had
+    ended, and every worker has exited when map() returns.
+    """
 
     def __init__(self, workers: int | None = None):
+        if workers is not None and not 1 <= workers <= max_workers():
+            raise ConfigError(f"--workers: must be 1 to {max_workers()} (four per core), "
+                              f"got {workers}")
         self.workers = workers or os.cpu_count() or 1
 
     def map(self, fn: Callable, payloads: Iterable[dict]):
@@ -103,29 +131,50 @@ class LocalExecutor:
                 yield fn(p)
             return
         ctx = mp.get_context("spawn")
-        with cf.ProcessPoolExecutor(self.workers, mp_context=ctx) as pool:
+        with cf.ProcessPoolExecutor(min(self.workers, len(payloads)), mp_context=ctx,
+                                    initializer=interrupt.worker_init) as pool:
             futs = [pool.submit(fn, p) for p in payloads]
+            # the worker processes exist once submitted (spawn starts them on demand)
+            interrupt.children.update(pool._processes or {})
             try:
                 for f in cf.as_completed(futs):
-                    yield f.result()
+                    if interrupt.requested():
+                        for g in futs:
+                            g.cancel()
+                    if not f.cancelled():
+                        yield f.result()
             except BaseException:
                 for f in futs:
                     f.cancel()
                 raise
+            finally:
+                interrupt.children.clear()
+
+
+CONNECT_TIMEOUT = 10   # s, for --scheduler to answer
 
 
 class DaskExecutor:
-    """Chunks on a Dask distributed cluster (``pip install mjlander[cluster]``)."""
+    """Chunks on a Dask distributed cluster (``pip install mjlander[cluster]``).
+
+    An interrupt cancels the chunks not finished; the runs that had ended inside a running
+    chunk on the cluster are lost (they are not signalled).
+    """
 
     def __init__(self, address):
         try:
             from dask.distributed import Client
         except ImportError:  # pragma: no cover - depends on the optional extra
-            from mjlander.config import ConfigError
-
             raise ConfigError("--scheduler needs dask.distributed: pip install "
                               "'mjlander[cluster]'") from None
-        self.client = address if hasattr(address, "submit") else Client(address)
+        if hasattr(address, "submit"):
+            self.client = address
+            return
+        try:
+            self.client = Client(address, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as e:
+            raise ConfigError(f"--scheduler {address}: no Dask scheduler answered within "
+                              f"{CONNECT_TIMEOUT} s ({' '.join(str(e).split())[:160]})") from None
 
     @property
     def workers(self) -> int:
@@ -138,8 +187,9 @@ class DaskExecutor:
         futs = [self.client.submit(fn, p, pure=False) for p in payloads]
         try:
             for f in as_completed(futs):
+                if interrupt.requested():
+                    break
                 yield f.result()
-        except BaseException:
+        finally:   # after an interrupt (or an error): nothing left running on the cluster
             for f in futs:
                 f.cancel()
-            raise

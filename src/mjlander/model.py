@@ -14,7 +14,7 @@ import math
 import mujoco
 import numpy as np
 
-from mjlander.config import Vehicle
+from mjlander.config import ConfigError, Vehicle
 from mjlander.resources import models_dir
 
 NROTOR = 4
@@ -64,6 +64,24 @@ def gravity(model: mujoco.MjModel) -> float:
     return float(-model.opt.gravity[2])
 
 
+def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g: float) -> None:
+    """What MuJoCo would refuse (a hub of mass or inertia below mjMINVAL once the legs' share
+    is taken off) or what cannot fly (hover above omega_max), as a config error with the key."""
+    if vehicle.mass < 10 * leg_mass:
+        raise ConfigError(f"vehicle.mass [kg]: must be >= {10 * leg_mass:g} (ten times the "
+                          f"landing legs' {leg_mass:g} kg), got {vehicle.mass!r}")
+    low = 2 * leg_inertia
+    if np.any(np.asarray(vehicle.inertia) < low):
+        raise ConfigError(f"vehicle.inertia [kg m^2]: must be >= [{low[0]:.3g}, {low[1]:.3g}, "
+                          f"{low[2]:.3g}] (twice the landing legs' share), got "
+                          f"{list(vehicle.inertia)!r}")
+    hover = vehicle.mass * g / NROTOR / vehicle.thrust_constant
+    if hover >= vehicle.omega_max:
+        raise ConfigError(f"vehicle.mass [kg]: {vehicle.mass:g} kg needs {hover:.4g} rad/s per "
+                          f"rotor to hover, not below vehicle.omega_max ({vehicle.omega_max:g} "
+                          "rad/s)")
+
+
 def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) -> mujoco.MjSpec:
     """The scene as an MjSpec with the vehicle's parameters written in."""
     spec = mujoco.MjSpec.from_file(str(models_dir() / "scene.xml"))
@@ -85,6 +103,7 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
         leg_mass += LEG_MASS
         leg_inertia += LEG_MASS * np.array([p[1] ** 2 + p[2] ** 2, p[0] ** 2 + p[2] ** 2,
                                             p[0] ** 2 + p[1] ** 2])
+    _check_vehicle(vehicle, leg_mass, leg_inertia, g)
     body.mass = vehicle.mass - leg_mass
     body.inertia = np.asarray(vehicle.inertia) - leg_inertia
     body.explicitinertial = True
@@ -132,7 +151,11 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
 def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) -> Plant:
     """Compile the scene for a vehicle; return the model and its indices."""
     spec = build_spec(vehicle, with_deck=with_deck, timestep=timestep)
-    model = spec.compile()
+    try:
+        model = spec.compile()
+    except ValueError as e:   # a value the config's checks let through and MuJoCo refuses
+        raise ConfigError(f"vehicle: MuJoCo cannot compile the model: "
+                          f"{' '.join(str(e).split())}") from None
     return plant_of(model, vehicle)
 
 

@@ -14,9 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
-from mjlander.config import ConfigError, Scenario, override
+from mjlander import interrupt
+from mjlander.config import ConfigError, Scenario, override, to_dict
 from mjlander.executor import LocalExecutor, auto_chunk, chunk_payloads, run_chunk
-from mjlander.outputs import Progress, atomic, atomic_write
+from mjlander.limits import MAX_RUNS
+from mjlander.outputs import MANIFEST, Progress, atomic, atomic_write
 from mjlander.variation import VECTOR_KEYS
 
 
@@ -42,19 +44,71 @@ def write_csv(path: Path, records: list[dict]) -> None:
             w.writerow(r)
 
 
-def _collect(executor, payloads, total, out: Path, label: str, progress=True) -> tuple[list, bool]:
-    records: list[dict] = []
+TEXT_COLUMNS = ("status", "reason")
+
+
+def read_csv(path: Path) -> list[dict]:
+    """The records of a runs.csv that write_csv wrote, with their types back: True/False,
+    integers, floats (written as repr, so exact), empty cells as None, status and reason as
+    text."""
+
+    def value(key: str, text: str):
+        if key in TEXT_COLUMNS:
+            return text
+        if text == "":
+            return None
+        if text in ("True", "False"):
+            return text == "True"
+        try:
+            return int(text)
+        except ValueError:
+            return float(text)
+
+    try:
+        with open(path, newline="") as f:
+            return [{k: value(k, v) for k, v in row.items()} for row in csv.DictReader(f)]
+    except (OSError, ValueError, csv.Error) as e:
+        raise ConfigError(f"--resume: cannot read {path} ({e})") from None
+
+
+def _collect(executor, payloads, records: list[dict], total, out: Path, label: str,
+             progress=True) -> tuple[list, bool]:
+    """Run the payloads, adding their records to records (runs.csv rewritten atomically after
+    each chunk); a signal (mjlander.interrupt) stops it with every run that had ended kept."""
+    records = list(records)
     bar = Progress(label, None if progress else False)
     interrupted = False
+    with interrupt.graceful():
+        try:
+            for recs in executor.map(run_chunk, payloads):
+                if not recs:
+                    continue
+                records += recs
+                write_csv(out / "runs.csv", records)
+                ok = sum(bool(r["success"]) for r in records)
+                bar(len(records), total,
+                    f"{len(records)}/{total} runs, success {ok}/{len(records)}")
+        except KeyboardInterrupt:   # a second signal: the workers were stopped at once
+            interrupted = True
+    return records, interrupted or interrupt.requested()
+
+
+def resumed(out: Path, request: dict, resume: bool) -> list[dict]:
+    """The records an interrupted study left in out (resume), after checking that it asked for
+    the same runs; [] when not resuming."""
+    if not resume:
+        return []
     try:
-        for recs in executor.map(run_chunk, payloads):
-            records += recs
-            write_csv(out / "runs.csv", records)
-            ok = sum(bool(r["success"]) for r in records)
-            bar(len(records), total, f"{len(records)}/{total} runs, success {ok}/{len(records)}")
-    except KeyboardInterrupt:
-        interrupted = True
-    return records, interrupted
+        old = json.loads((out / MANIFEST).read_text()).get("request")
+    except (OSError, ValueError):
+        old = None
+    if old is None:
+        raise ConfigError(f"--resume {out}: no {MANIFEST} of a Monte Carlo or sweep there")
+    if old != json.loads(json.dumps(request)):
+        diff = sorted(k for k in set(old) | set(request) if old.get(k) != request.get(k))
+        raise ConfigError(f"--resume {out}: that study asked for other runs (differs in "
+                          f"{', '.join(diff)}); resume it with the same scenario and options")
+    return read_csv(out / "runs.csv") if (out / "runs.csv").exists() else []
 
 
 def _dist(values) -> dict | None:
@@ -72,18 +126,30 @@ MC_FIELDS = (("position_error", "touchdown position error, m"),
              ("time_to_land", "time to land, s"))
 
 
+def mc_request(sc: Scenario, n: int, seed: int) -> dict:
+    """What a Monte Carlo asks for (its manifest keeps it; --resume must ask for the same)."""
+    return {"study": "montecarlo", "scenario": to_dict(sc), "n": n, "seed": seed}
+
+
 def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None,
-                chunk: int | None = None,
-                progress: bool = True) -> dict:
-    """n landings with seeds seed .. seed + n - 1; writes runs.csv, summary.json, histograms."""
+                chunk: int | None = None, progress: bool = True, done=()) -> dict:
+    """n landings with seeds seed .. seed + n - 1; writes runs.csv, summary.json, histograms.
+
+    done: records of runs already finished (a resumed study): those runs are not flown again.
+    summary.json is written last, so while it exists it describes runs.csv.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    (out / "summary.json").unlink(missing_ok=True)
     executor = executor or LocalExecutor()
-    seeds = np.arange(seed, seed + n)
-    chunk = chunk or auto_chunk(n, executor.workers)
-    payloads = chunk_payloads(sc, seeds, None, chunk)
-    records, interrupted = _collect(executor, payloads, n, out, f"montecarlo {sc.name}",
+    finished = {r["index"] for r in done}
+    todo = np.array([i for i in range(n) if i not in finished], dtype=np.int64)
+    chunk = chunk or auto_chunk(max(len(todo), 1), executor.workers)
+    payloads = chunk_payloads(sc, seed + todo, None, chunk, index=todo)
+    records, interrupted = _collect(executor, payloads, done, n, out, f"montecarlo {sc.name}",
                                     progress)
+    if records:
+        write_csv(out / "runs.csv", records)
     ok = sum(bool(r["success"]) for r in records)
     lo, hi = wilson(ok, len(records))
     summary = {
@@ -93,9 +159,9 @@ def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None,
         "failures": [{"seed": r["seed"], "status": r["status"], "reason": r["reason"]}
                      for r in sorted(records, key=lambda r: r["seed"]) if not r["success"]],
     }
-    atomic_write(out / "summary.json", json.dumps(summary, indent=2))
     if records:
         histograms(records, out / "histograms.png", sc.name)
+    atomic_write(out / "summary.json", json.dumps(summary, indent=2))
     return summary
 
 
@@ -122,14 +188,23 @@ def parse_grid(spec: str) -> tuple[str, np.ndarray]:
     try:
         if ":" in rng:
             lo, hi, step = (float(x) for x in rng.split(":"))
-            if step <= 0 or hi < lo:
+            if not (math.isfinite(lo) and math.isfinite(hi) and math.isfinite(step)) \
+                    or step <= 0 or hi < lo:
                 raise ValueError
-            values = lo + step * np.arange(int(math.floor((hi - lo) / step + 1e-9)) + 1)
+            count = math.floor((hi - lo) / step + 1e-9) + 1
+            values = None if count > MAX_RUNS else lo + step * np.arange(count)
         else:
             values = np.array([float(x) for x in rng.split(",")])
+            if not np.all(np.isfinite(values)):
+                raise ValueError
     except ValueError:
-        raise ConfigError(f"--grid {spec!r}: bad range (LO:HI:STEP with STEP > 0, HI >= LO, "
-                          "or A,B,C)") from None
+        raise ConfigError(f"--grid {spec!r}: bad range (LO:HI:STEP with finite numbers, "
+                          "STEP > 0, HI >= LO, or A,B,C)") from None
+    if values is None:
+        raise ConfigError(f"--grid {spec!r}: {count:.3g} values; at most {MAX_RUNS:,} runs in "
+                          "a sweep")
+    if not key.strip():
+        raise ConfigError(f"--grid {spec!r}: empty key")
     return key.strip(), values
 
 
@@ -139,13 +214,24 @@ def grid_cells(grids: list[tuple[str, np.ndarray]]) -> np.ndarray:
     return np.array(np.meshgrid(*axes, indexing="ij")).reshape(len(grids), -1).T
 
 
+def sweep_request(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int,
+                  seed: int) -> dict:
+    """What a sweep asks for (its manifest keeps it; --resume must ask for the same)."""
+    return {"study": "sweep", "scenario": to_dict(sc), "seeds": seeds, "seed": seed,
+            "grid": {k: [float(x) for x in v] for k, v in grids}}
+
+
 def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: int, out: Path,
-          *, executor=None, chunk: int | None = None, progress: bool = True) -> dict:
-    """Every cell of a 1D or 2D grid, `seeds` runs each; runs.csv, heatmaps, best cell."""
+          *, executor=None, chunk: int | None = None, progress: bool = True, done=()) -> dict:
+    """Every cell of a 1D or 2D grid, `seeds` runs each; runs.csv, heatmaps, best cell.
+
+    done: records of runs already finished (a resumed sweep): not flown again.
+    """
     if not 1 <= len(grids) <= 2:
         raise ConfigError("--grid: give one or two keys")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    (out / "sweep.json").unlink(missing_ok=True)
     executor = executor or LocalExecutor()
     axes = [v for _, v in grids]
     cells = grid_cells(grids)
@@ -153,22 +239,22 @@ def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: i
         override(sc, k, float(axes[0][0]) if k == grids[0][0] else float(axes[1][0]))
     run_seeds = np.tile(np.arange(seed, seed + seeds), len(cells))
     cell_of = np.repeat(np.arange(len(cells)), seeds)
+    finished = {r["index"] for r in done}
+    todo = np.array([i for i in range(len(run_seeds)) if i not in finished], dtype=np.int64)
     keys = [k for k, _ in grids]
-    chunk = chunk or auto_chunk(len(run_seeds), executor.workers)
+    chunk = chunk or auto_chunk(max(len(todo), 1), executor.workers)
     if all(k in VECTOR_KEYS for k in keys):
-        ov = {k: cells[cell_of, j] for j, k in enumerate(keys)}
-        payloads = chunk_payloads(sc, run_seeds, ov, chunk)
+        ov = {k: cells[cell_of[todo], j] for j, k in enumerate(keys)}
+        payloads = chunk_payloads(sc, run_seeds[todo], ov, chunk, index=todo)
     else:   # keys that cannot vary within a batch: one batch per cell
         payloads = []
         for c, values in enumerate(cells):
             s = sc
             for k, v in zip(keys, values):
                 s = override(s, k, float(v))
-            idx = np.flatnonzero(cell_of == c)
-            for p in chunk_payloads(s, run_seeds[idx], None, chunk):
-                p["index"] = idx[p["index"]].tolist()
-                payloads.append(p)
-    records, interrupted = _collect(executor, payloads, len(run_seeds), out,
+            idx = todo[cell_of[todo] == c]
+            payloads += chunk_payloads(s, run_seeds[idx], None, chunk, index=idx)
+    records, interrupted = _collect(executor, payloads, done, len(run_seeds), out,
                                     f"sweep {sc.name}", progress)
     for r in records:
         for j, k in enumerate(keys):
@@ -223,8 +309,8 @@ def summarize_sweep(records: list[dict], grids: list[tuple[str, np.ndarray]], se
             result["best_touchdown"] = {**cell(bt), "position_error": float(td[bt]),
                                         "mean_error_final10": float(err[bt]),
                                         "time_to_land": float(ttl[bt])}
-    atomic_write(out / "sweep.json", json.dumps(result, indent=2))
     heatmaps(grids, err, ttl, out / "sweep.png", name, touchdown=td)
+    atomic_write(out / "sweep.json", json.dumps(result, indent=2))
     return result
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -41,15 +42,24 @@ class Recording:
     LEAN = ("t", "pos", "pos_ref")
 
     @classmethod
-    def allocate(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> Recording:
-        """Zeroed records for n control steps; lean: the fields not in LEAN get no rows."""
+    def _shapes(cls, n: int, nsim: int, nq: int, nv: int, lean: bool) -> dict:
         shapes = dict(t=(n,), pos=(n, nsim, 3), quat=(n, nsim, 4), vel=(n, nsim, 3),
                       angvel=(n, nsim, 3), pos_meas=(n, nsim, 3), euler_meas=(n, nsim, 3),
                       pos_ref=(n, nsim, 3), psi_ref=(n, nsim), u=(n, nsim, 4),
                       motor=(n, nsim, 4), rudder=(n, nsim), wind=(n, nsim, 3),
                       wind_force=(n, nsim, 3), qpos=(n, nsim, nq), qvel=(n, nsim, nv))
-        return cls(**{k: np.zeros((0,) + s[1:] if lean and k not in cls.LEAN else s)
-                      for k, s in shapes.items()}, lean=lean)
+        return {k: (0,) + s[1:] if lean and k not in cls.LEAN else s for k, s in shapes.items()}
+
+    @classmethod
+    def nbytes(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> int:
+        """Bytes that allocate() takes (the task's records come on top, less than this)."""
+        return 8 * sum(math.prod(s) for s in cls._shapes(n, nsim, nq, nv, lean).values())
+
+    @classmethod
+    def allocate(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> Recording:
+        """Zeroed records for n control steps; lean: the fields not in LEAN get no rows."""
+        return cls(**{k: np.zeros(s) for k, s in cls._shapes(n, nsim, nq, nv, lean).items()},
+                   lean=lean)
 
     def write(self, k: int, pairs, active: np.ndarray | None) -> None:
         """Row k of each (record, value) pair; active (nsim,): only those simulations, the

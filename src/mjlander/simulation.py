@@ -24,11 +24,13 @@ import mujoco
 import numpy as np
 from mujoco import batch as mjbatch
 
+from mjlander import interrupt as _interrupt
 from mjlander import model as model_mod
 from mjlander.actuation import Allocation, Allocator, allocate_rows
 from mjlander.config import Scenario
 from mjlander.controller import CascadePID
 from mjlander.jit import kernel, layout
+from mjlander.limits import check_memory
 from mjlander.recording import BatchResult, Recording
 from mjlander.reference import PathReference, Setpoint
 from mjlander.sensors import SensorSuite
@@ -179,13 +181,18 @@ class BatchSim:
 
     def run(self, task: Task, duration: float | None = None, *,
             progress=None, lean: bool = False) -> BatchResult:
-        """Run until every simulation has ended or the duration has passed.
+        """Run until every simulation has ended, the duration has passed or a graceful
+        interrupt (mjlander.interrupt) stopped it: then those still running end INTERRUPTED.
 
         lean: record only what the batch summaries need (Recording.LEAN): about a fifth of the
         memory of a full recording (600 s of 1024 landings: ~3 GB instead of ~30 GB).
         """
         duration = self.scenario.simulation.duration if duration is None else duration
         nsteps = int(round(duration / self.dt))
+        check_memory(Recording.nbytes(nsteps + 1, self.nsim, self.plant.model.nq,
+                                      self.plant.model.nv, lean=lean),
+                     f"simulation.duration [s]: {duration:g} s of {self.nsim} simulation(s) at "
+                     f"control_period {self.dt:g} s")
         rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq,
                                  self.plant.model.nv, lean=lean)
         self.recording = rec
@@ -245,6 +252,9 @@ class BatchSim:
             if progress is not None:
                 progress(k + 1, nsteps)
             if not self.nactive:
+                break
+            if _interrupt.requested():   # a graceful stop (mjlander.interrupt): no result
+                self.finish(self.active.copy(), ExitStatus.INTERRUPTED, "interrupted", k)
                 break
         if not lean:  # the vehicle's pose and velocity, from the recorded MuJoCo state
             rec.vehicle_from_state(qp, self._quat, qv, self._angvel)

@@ -45,6 +45,7 @@ class ExitStatus(enum.IntEnum):
     SLID_OFF = 8
     TIMED_OUT = 9
     ABORTED = 10
+    INTERRUPTED = 11  # still running when a signal stopped the batch (no result)
 
     @property
     def ok(self) -> bool:

@@ -21,6 +21,7 @@ from mjlander.config.load import (
                                   load_scenario,
                                   override,
                                   to_dict,
+                                  yaml_load,
 )
 from mjlander.config.schema import (
                                   PID,
@@ -46,4 +47,5 @@ from mjlander.config.schema import (
 __all__ = ["MJLANDER_PROFILE", "PID", "ConfigError", "Controller", "DeckNoise", "Divergence",
            "Gains", "Gear", "Landing", "Metrics", "Randomize", "Reference", "Rudder", "Scenario",
            "Sensors", "Ship", "Simulation", "Success", "Vehicle", "Wind", "apply_profile",
-           "dump_yaml", "from_dict", "load_scenario", "override", "param", "to_dict"]
+           "dump_yaml", "from_dict", "load_scenario", "override", "param", "to_dict",
+           "yaml_load"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import types
 import typing
 from collections.abc import Mapping
@@ -13,12 +14,40 @@ from typing import Any
 import yaml
 
 from mjlander.config.fields import ConfigError
-from mjlander.config.schema import Scenario, Ship, Simulation, Wind
+from mjlander.config.schema import Randomize, Scenario, Ship, Simulation, Vehicle, Wind
 from mjlander.resources import gains_dir, scenario_path
+
+
+class _Loader(yaml.SafeLoader):
+    """yaml.safe_load, but 1e9 and 1.0e-6 are numbers too (YAML 1.1 wants 1.0e+9)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
+
+
+def yaml_load(text: str, what: str) -> Any:
+    """Parse YAML text (a scenario file, a --set value); a syntax error is a ConfigError that
+    names what and where."""
+    try:
+        return yaml.load(text, Loader=_Loader)   # a SafeLoader: plain data only
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+        raise ConfigError(f"{what}: malformed YAML{where}: {problem}") from None
 
 
 def _type_name(tp: Any) -> str:
     return getattr(tp, "__name__", str(tp))
+
+
+def _short(value: Any) -> str:
+    """repr(value), at most 60 characters (a 400-digit number stays one readable line)."""
+    text = repr(value)
+    return text if len(text) <= 60 else f"{text[:28]}...{text[-12:]} ({len(text)} characters)"
 
 
 def _coerce(value: Any, tp: Any, key: str, unit: str) -> Any:
@@ -27,33 +56,39 @@ def _coerce(value: Any, tp: Any, key: str, unit: str) -> Any:
     origin = typing.get_origin(tp)
     if tp is bool:
         if not isinstance(value, bool):
-            raise ConfigError(f"{key}{u}: expected true or false, got {value!r}")
+            raise ConfigError(f"{key}{u}: expected true or false, got {_short(value)}")
         return value
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise ConfigError(f"{key}{u}: expected a number, got {value!r}")
-        if not math.isfinite(value):
-            raise ConfigError(f"{key}{u}: must be finite, got {value!r}")
-        return float(value)
+            raise ConfigError(f"{key}{u}: expected a number, got {_short(value)}")
+        try:
+            number = float(value)
+        except OverflowError:   # an integer past 1.8e308
+            number = math.inf
+        if not math.isfinite(number):
+            raise ConfigError(f"{key}{u}: must be finite, got {_short(value)}")
+        return number
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{key}{u}: expected an integer, got {value!r}")
+            raise ConfigError(f"{key}{u}: expected an integer, got {_short(value)}")
+        if abs(value) > 2**31 - 1:
+            raise ConfigError(f"{key}{u}: must be within +-(2**31 - 1), got {_short(value)}")
         return value
     if tp is str:
         if not isinstance(value, str):
-            raise ConfigError(f"{key}{u}: expected a string, got {value!r}")
+            raise ConfigError(f"{key}{u}: expected a string, got {_short(value)}")
         return value
     if origin is tuple and typing.get_args(tp)[-1] is Ellipsis:
         item = typing.get_args(tp)[0]
         if not isinstance(value, (list, tuple)):
-            raise ConfigError(f"{key}{u}: expected a list, got {value!r}")
+            raise ConfigError(f"{key}{u}: expected a list, got {_short(value)}")
         return tuple(_coerce(v, item, f"{key}[{i}]", unit) for i, v in enumerate(value))
     if origin is tuple:
         args = typing.get_args(tp)
         if not isinstance(value, (list, tuple)):
-            raise ConfigError(f"{key}{u}: expected a list of {len(args)}, got {value!r}")
+            raise ConfigError(f"{key}{u}: expected a list of {len(args)}, got {_short(value)}")
         if len(value) != len(args):
-            raise ConfigError(f"{key}{u}: expected {len(args)} elements, got {value!r}")
+            raise ConfigError(f"{key}{u}: expected {len(args)} elements, got {_short(value)}")
         return tuple(_coerce(v, a, f"{key}[{i}]", unit) for i, (v, a) in enumerate(zip(value, args)))
     if origin in (types.UnionType, typing.Union):
         args = [a for a in typing.get_args(tp) if a is not type(None)]
@@ -97,7 +132,7 @@ def from_dict(cls: type, data: Any, prefix: str = "") -> Any:
             msg = check(value)
             if msg:
                 u = f" [{unit}]" if unit and unit != "-" else ""
-                raise ConfigError(f"{key}{u}: {msg}, got {value!r}")
+                raise ConfigError(f"{key}{u}: {msg}, got {_short(value)}")
         kwargs[name] = value
     obj = cls(**kwargs)
     _check_defaults(obj, prefix)
@@ -113,12 +148,41 @@ def _check_defaults(obj: Any, prefix: str) -> None:
             if c[0] < 0 or c[1] < 0:
                 raise ConfigError(f"{prefix}changes[{i}] [s, m/s, deg/s]: time and speed must be "
                                   f">= 0, got {list(c)!r}")
+    if isinstance(obj, Randomize):
+        _check_ranges(obj, prefix)
+    if isinstance(obj, Vehicle):
+        j = obj.inertia
+        for i in range(3):
+            if j[i] > (j[(i + 1) % 3] + j[(i + 2) % 3]) * (1 + 1e-9):
+                raise ConfigError(f"{prefix}inertia [kg m^2]: no rigid body has one principal "
+                                  f"moment above the sum of the other two, got {list(j)!r}")
     if isinstance(obj, Simulation):
+        if obj.duration < obj.control_period:
+            raise ConfigError(f"{prefix}duration [s]: must be at least one control period "
+                              f"({prefix}control_period = {obj.control_period!r} s), got "
+                              f"{obj.duration!r}")
         ratio = obj.control_period / obj.timestep
         if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
             raise ConfigError(
                 f"{prefix}control_period [s]: must be a whole number of physics steps "
                 f"({prefix}timestep = {obj.timestep!r} s), got {obj.control_period!r}")
+
+
+def _check_ranges(obj: Randomize, prefix: str) -> None:
+    """Both ends of each randomize range pass the checks of the key it draws."""
+    sections = {"ship": Ship, "wind": Wind}
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if value is None:
+            continue
+        sec, name = f.metadata["key"].split(".")
+        target = next(t for t in dataclasses.fields(sections[sec]) if t.name == name)
+        for end in value:
+            for check in target.metadata.get("checks", ()):
+                msg = check(end)
+                if msg:
+                    raise ConfigError(f"{prefix}{f.name} [{f.metadata['unit']}]: each end is a "
+                                      f"{f.metadata['key']}, which {msg}, got {list(value)!r}")
 
 
 def to_dict(obj: Any) -> Any:
@@ -146,16 +210,16 @@ MJLANDER_PROFILE = {"feedforward": True, "gravity_feedforward": True,
 def _read_yaml(path: Path, seen: tuple = ()) -> Any:
     """A YAML file with its `include:` files merged underneath (paths relative to it)."""
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as e:
         raise ConfigError(f"{path}: cannot read scenario ({e.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(e, "problem", None) or str(e).splitlines()[0]
-        raise ConfigError(f"{path}: malformed YAML{where}: {problem}") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{path}: not a UTF-8 text file (byte {e.start}: "
+                          f"{e.object[e.start:e.start + 1]!r})") from None
+    data = yaml_load(text, str(path))
+    if data is None and not seen:
+        raise ConfigError(f"{path}: empty scenario (no keys); a scenario needs at least a name "
+                          "and the sections it changes")
     if isinstance(data, dict) and "include" in data:
         inc = data.pop("include")
         inc = [inc] if isinstance(inc, str) else inc
@@ -216,17 +280,31 @@ def dump_yaml(obj: Any) -> str:
 
 
 def override(obj: Any, dotted: str, value: Any) -> Any:
-    """Return obj with one dotted key replaced and revalidated (for sweeps and the CLI)."""
+    """Return obj with one dotted key replaced and revalidated (for sweeps and the CLI).
+
+    A key of an optional section the scenario leaves out (ship, landing, randomize) starts that
+    section from its defaults.
+    """
     data = to_dict(obj)
-    node = data
+    node, cls = data, type(obj)
     parts = dotted.split(".")
-    for p in parts[:-1]:
-        if not isinstance(node, dict) or p not in node:
-            raise ConfigError(f"{dotted}: unknown key")
-        if node[p] is None:
-            node[p] = {}
-        node = node[p]
-    if not isinstance(node, dict) or parts[-1] not in node:
-        raise ConfigError(f"{dotted}: unknown key")
+    if not dotted or any(not p for p in parts):
+        raise ConfigError(f"{dotted!r}: empty key (expected SECTION.KEY, e.g. "
+                          "wind.max)")
+    for i, p in enumerate(parts):
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        where = ".".join(parts[:i + 1])
+        if p not in fields:
+            raise ConfigError(f"{where}: unknown key; known keys"
+                              f"{' of ' + '.'.join(parts[:i]) if i else ''}: {', '.join(fields)}")
+        if i == len(parts) - 1:
+            break
+        f = fields[p]
+        sub = f.metadata.get("section") or typing.get_type_hints(cls)[p]
+        if not dataclasses.is_dataclass(sub):
+            raise ConfigError(f"{where}: not a section (it holds a value, not keys)")
+        if node[p] is None:    # an optional section the scenario leaves out: its defaults
+            node[p] = to_dict(sub())
+        node, cls = node[p], sub
     node[parts[-1]] = value
     return from_dict(type(obj), data)

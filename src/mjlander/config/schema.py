@@ -235,7 +235,7 @@ class Landing:
                                       "abort_height (a go-around rather than a touchdown off "
                                       "the spot)")
     climb_rate: float = param(2.0, "m/s", positive, doc="go-around climb rate")
-    max_go_arounds: int = param(3, "-", lambda v: None if v >= 0 else "must be >= 0")
+    max_go_arounds: int = param(3, "-", lambda v: None if 0 <= v <= 100 else "must be 0 to 100")
     contact_compression: float = param(0.001, "m", positive,
                                        doc="leg compression that signals weight on gear")
     thrust_cut_time: float = param(0.5, "s", positive, doc="thrust ramp-down after touchdown")
@@ -253,8 +253,11 @@ def _range(v: tuple) -> str | None:
     return None if v[0] <= v[1] else "must be [low, high] with low <= high"
 
 
-def rng_field(unit: str) -> Any:
-    return dataclasses.field(default=None, metadata={"unit": unit, "checks": (_range,)})
+def rng_field(unit: str, key: str) -> Any:
+    """A [low, high] range of the scenario's key (section.field): both ends must pass that
+    key's own checks (mjlander.config.load)."""
+    return dataclasses.field(default=None, metadata={"unit": unit, "checks": (_range,),
+                                                     "key": key})
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -264,14 +267,14 @@ class Randomize:
     A run with seed s draws the same values alone (mjlander land --seed s) as in a batch.
     """
 
-    ship_speed: tuple[float, float] | None = rng_field("m/s")
-    ship_heading_deg: tuple[float, float] | None = rng_field("deg")
-    ship_turn_rate_deg: tuple[float, float] | None = rng_field("deg/s")
-    wave_amplitude: tuple[float, float] | None = rng_field("m")
-    wave_frequency: tuple[float, float] | None = rng_field("rad/s")
-    wave_phase: tuple[float, float] | None = rng_field("rad")
-    wind_min: tuple[float, float] | None = rng_field("m/s")
-    wind_max: tuple[float, float] | None = rng_field("m/s")
+    ship_speed: tuple[float, float] | None = rng_field("m/s", "ship.speed")
+    ship_heading_deg: tuple[float, float] | None = rng_field("deg", "ship.heading_deg")
+    ship_turn_rate_deg: tuple[float, float] | None = rng_field("deg/s", "ship.turn_rate_deg")
+    wave_amplitude: tuple[float, float] | None = rng_field("m", "ship.wave_amplitude")
+    wave_frequency: tuple[float, float] | None = rng_field("rad/s", "ship.wave_frequency")
+    wave_phase: tuple[float, float] | None = rng_field("rad", "ship.wave_phase")
+    wind_min: tuple[float, float] | None = rng_field("m/s", "wind.min")
+    wind_max: tuple[float, float] | None = rng_field("m/s", "wind.max")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

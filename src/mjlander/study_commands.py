@@ -1,0 +1,175 @@
+"""The commands that run many simulations: montecarlo, sweep, tune (each checks sizes, seeds
+and outputs before it starts, and a Monte Carlo or sweep stops gracefully on a signal)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from mjlander import interrupt
+from mjlander.commands import EXIT_OK, _load, _outputs, _writing
+from mjlander.config import ConfigError, override
+from mjlander.limits import MAX_RUNS, check_memory, run_count, seed_range
+from mjlander.outputs import Outputs, Progress, atomic_write
+
+
+def _executor(args):
+    from mjlander.executor import DaskExecutor, LocalExecutor
+
+    if args.scheduler:
+        return DaskExecutor(args.scheduler)
+    return LocalExecutor(args.workers)
+
+
+def _study(args, sc, runs: int, default_out: str) -> tuple[Path, Outputs, object]:
+    """A Monte Carlo's or sweep's checks before work: sizes, seeds, chunk memory, the output
+    folder; then its executor (connecting to a cluster can fail)."""
+    from mjlander.executor import MAX_CHUNK
+    from mjlander.recording import Recording
+
+    run_count(runs, "--n" if args.command == "montecarlo" else "--grid x --seeds: the sweep")
+    seed_range(args.seed, args.n if args.command == "montecarlo" else args.seeds)
+    if args.chunk is not None and not 1 <= args.chunk <= MAX_RUNS:
+        raise ConfigError(f"--chunk: must be 1 to {MAX_RUNS:,} simulations, got {args.chunk}")
+    chunk = min(args.chunk or MAX_CHUNK, runs)
+    rows = int(round(sc.simulation.duration / sc.simulation.control_period)) + 1
+    check_memory(2 * Recording.nbytes(rows, chunk, 0, 0, lean=True),
+                 f"--chunk {chunk}: {sc.simulation.duration:g} s runs in chunks of {chunk}")
+    if args.out is None:
+        args.out = default_out
+    outs = _outputs(args, args.command)
+    return Path(args.out), outs, _executor(args)
+
+
+def cmd_montecarlo(args) -> int:
+    from mjlander.montecarlo import MC_FIELDS, mc_request, monte_carlo, resumed
+
+    sc = _load(args.scenario, args.set, args.mixer)
+    out, outs, executor = _study(args, sc, args.n, f"out/montecarlo_{sc.name}")
+    request = mc_request(sc, args.n, args.seed)
+    done = resumed(out, request, args.resume)
+    with _writing(outs, request):
+        s = monte_carlo(sc, args.n, args.seed, out, executor=executor, chunk=args.chunk,
+                        done=done)
+    lo, hi = s["ci95"]
+    print(f"{sc.name}: {s['successes']}/{s['runs']} succeeded = {100 * s['success_rate']:.1f} % "
+          f"(95 % CI {100 * lo:.1f}-{100 * hi:.1f} %)"
+          + ("  [interrupted: partial results]" if s["interrupted"] else ""))
+    print(f"  {'':34s} {'median':>9s} {'p5':>9s} {'p95':>9s} {'max':>9s}")
+    for key, label in MC_FIELDS:
+        d = s["distributions"][key]
+        if d:
+            print(f"  {label:34s} {d['median']:9.3f} {d['p5']:9.3f} {d['p95']:9.3f} "
+                  f"{d['max']:9.3f}")
+    for f in s["failures"]:
+        print(f"  failed seed {f['seed']}: {f['status']} - {f['reason']}\n"
+              f"    rerun: mjlander land {args.scenario} --seed {f['seed']} "
+              f"--video out/seed{f['seed']}.mp4")
+    print(f"  wrote {out}/runs.csv, summary.json, histograms.png"
+          + (f"; continue with --resume --out {out}" if s["interrupted"] else ""))
+    return interrupt.exit_code() if s["interrupted"] else EXIT_OK
+
+
+def cmd_sweep(args) -> int:
+    from mjlander.montecarlo import parse_grid, resumed, sweep, sweep_request
+
+    sc = _load(args.scenario, args.set, args.mixer)
+    grids = [parse_grid(g) for g in args.grid]
+    if not 1 <= len(grids) <= 2:
+        raise ConfigError("--grid: give one or two keys")
+    if not 1 <= args.seeds <= MAX_RUNS:
+        raise ConfigError(f"--seeds: must be 1 to {MAX_RUNS:,}, got {args.seeds}")
+    for k, v in grids:   # every key and its first value, on this scenario
+        override(sc, k, float(v[0]))
+    runs = math.prod(len(v) for _, v in grids) * args.seeds
+    out, outs, executor = _study(args, sc, runs, f"out/sweep_{sc.name}")
+    request = sweep_request(sc, grids, args.seeds, args.seed)
+    done = resumed(out, request, args.resume)
+    with _writing(outs, request):
+        r = sweep(sc, grids, args.seeds, args.seed, out, executor=executor, chunk=args.chunk,
+                  done=done)
+    def where(b: dict) -> str:
+        return ", ".join(f"{k} = {b[k]:g}" for k in r["keys"])
+
+    b = r["best"]
+    print(f"{sc.name}: {r['runs']} runs over {r['cells']} cells; best cell {where(b)}: mean 3D "
+          f"error (final 10 %) {b['mean_error_final10']:.4f} m, time to land "
+          f"{b['time_to_land']:.1f} s")
+    if "best_touchdown" in r:
+        b = r["best_touchdown"]
+        print(f"  {r['landed_cells']} cells landed in every run; lowest touchdown error "
+              f"{where(b)}: {b['position_error']:.4f} m (final 10 % "
+              f"{b['mean_error_final10']:.4f} m)")
+    print(f"  wrote {out}/runs.csv, sweep.json, sweep.png"
+          + (f"; continue with --resume --out {out}" if r["interrupted"] else ""))
+    return interrupt.exit_code() if r["interrupted"] else EXIT_OK
+
+
+def cmd_tune(args) -> int:
+    from mjlander.config import MJLANDER_PROFILE
+    from mjlander.tune import gains_yaml, tune
+
+    base = _load(args.scenario, args.set)
+    sc = base
+    if args.profile == "mjlander":
+        for k, v in MJLANDER_PROFILE.items():
+            sc = override(sc, f"controller.{k}", v)
+    for name in ("candidates", "rounds", "seeds", "cycles"):
+        if not 1 <= getattr(args, name) <= 10_000:
+            raise ConfigError(f"--{name}: must be 1 to 10,000, got {getattr(args, name)}")
+    seed_range(args.seed, args.seeds)
+    if not (math.isfinite(args.duration) and sc.simulation.control_period <= args.duration
+            <= 3600):
+        raise ConfigError(f"--duration [s]: must be one control period to 3600 s, got "
+                          f"{args.duration}")
+    if not (math.isfinite(args.refine_spread) and 0 <= args.refine_spread <= 5):
+        raise ConfigError(f"--refine-spread: must be in [0, 5], got {args.refine_spread}")
+    bw = _bandwidths(args.bandwidth, sc.simulation.control_period)
+    outs = Outputs("tune", force=args.force)
+    if args.out:
+        outs.file(args.out, "--out", (".yaml", ".yml"))
+    r = tune(sc, seed=args.seed, seeds_per_candidate=args.seeds, candidates=args.candidates,
+             rounds=args.rounds, duration=args.duration, bandwidth=bw, baseline=base,
+             references=tuple(args.references), refine_spread=args.refine_spread,
+             cycles=args.cycles, progress=Progress("tune"))
+    print("inner loops (MuJoCo linearisation about hover, sensor filter and ZOH delay included):")
+    for d in r["inner"]:
+        print(f"  {d.loop:5s} kp {d.gains.kp:10.4g} ki {d.gains.ki:10.4g} kd {d.gains.kd:10.4g}"
+              f"   crossover {d.bandwidth:5.2f} rad/s, phase margin {d.phase_margin:5.1f} deg, "
+              f"gain margin {d.gain_margin:5.1f} dB")
+    print(f"cost before {r['cost_before']:.4f} m, after {r['cost_after']:.4f} m")
+    header = (f"gains from: mjlander tune {args.scenario} --profile {args.profile} "
+              f"--seed {args.seed} --seeds {args.seeds} --candidates {args.candidates} "
+              f"--rounds {args.rounds} --duration {args.duration:g} "
+              f"--references {' '.join(args.references)} --refine-spread {args.refine_spread:g} "
+              f"--cycles {args.cycles}"
+              + "".join(f" --set {kv}" for kv in args.set or []) + "\n"
+              f"cost (geometric mean 3D error, {' and '.join(args.references)}, calm and windy): "
+              f"own gains "
+              f"{r['cost_before']:.4f} m -> tuned {r['cost_after']:.4f} m")
+    if args.out:
+        from mjlander.config import Gains, from_dict, to_dict
+
+        from_dict(Gains, to_dict(r["gains"]), "tuned controller.gains.")  # what a loader takes
+        p = Path(args.out)
+        atomic_write(p, gains_yaml(r["gains"], header))
+        print(f"wrote {p} (a scenario can `include:` it)")
+    return EXIT_OK
+
+
+def _bandwidths(items: list[str] | None, control_period: float) -> dict[str, float]:
+    """--bandwidth LOOP=RAD_PER_S items: 0 < w <= a quarter of the control rate's Nyquist."""
+    top = math.pi / control_period / 4
+    bw = {}
+    for item in items or []:
+        k, _, v = item.partition("=")
+        if k not in ("z", "theta", "phi", "psi"):
+            raise ConfigError(f"--bandwidth {item!r}: loop must be z, theta, phi or psi")
+        try:
+            bw[k] = float(v)
+        except ValueError:
+            raise ConfigError(f"--bandwidth {item!r}: expected LOOP=RAD_PER_S") from None
+        if not (math.isfinite(bw[k]) and 0 < bw[k] <= top):
+            raise ConfigError(f"--bandwidth {item!r} [rad/s]: must be > 0 and <= {top:.3g} (a "
+                              f"quarter of pi / control_period), got {v}")
+    return bw
