@@ -271,3 +271,29 @@ def test_a_simulation_that_ended_mid_descent_keeps_its_landing_state_while_the_b
     alone, alone_task = landing.run_landing(sc, [5])
     assert task.report(1, res.status[1], res.reason[1]) == \
         alone_task.report(0, alone.status[0], alone.reason[0])
+
+
+def test_a_ship_faster_than_the_vehicle_ends_early_as_cannot_close(table5):
+    # the vehicle tops out near 29 m/s here, and at 35 m/s the 2 deg/s turn asks for more than
+    # the approach's 1 m/s^2: it never closes
+    sc = config.override(table5, "ship.speed", 35.0)
+    res, task = landing.run_landing(sc, [0])
+    t_end = float(res.recording.t[res.end_step[0]])
+    assert res.status[0] == simulation.ExitStatus.ABORTED
+    assert res.reason[0].startswith("cannot close on the ship")
+    # patience: 30 s + 2 (35 + 8) m/s / 1 m/s^2 = 116 s without coming 1 m closer, not 600 s
+    assert t_end < 300.0
+    assert not task.report(0, res.status[0], res.reason[0])["success"]
+
+
+def test_a_deck_that_hardly_heaves_is_landed_on_without_waiting_for_a_crest(table5):
+    # A w = 5 m x 0.001 rad/s = 5 mm/s: the next crest is ~26 min away; the descent starts as
+    # soon as the vehicle holds over the spot
+    sc = config.override(table5, "ship.wave_frequency", 0.001)
+    res, task = landing.run_landing(sc, [0])
+    rep = task.report(0, res.status[0], res.reason[0])
+    assert rep["success"], rep["reason"]
+    phases = dict((p["phase"], p["t"]) for p in rep["phases"])
+    assert phases["descend"] - phases["hold"] < 0.05
+    assert rep["first_contact_time"] - phases["descend"] < 40.0
+    assert abs(rep["relative_vertical_speed"] - sc.landing.touchdown_speed) < 0.2

@@ -69,7 +69,7 @@ def test_next_crest_is_the_first_crest_after_the_lead():
 def test_descent_plan_and_profile_meet_the_crest_at_touchdown_speed():
     t, w, hold_z, clear, tds, final, vmax = 100.0, 0.75, 23.0, 0.5, 1.0, 1.0, 2.0
     T1, crest, start, z_contact = planner.plan_descent(t, 8.0, 0.3, w, hold_z, clear, tds,
-                                                       final, vmax)
+                                                       final, vmax, False)
     assert z_contact == pytest.approx(8.5)
     assert crest - start == pytest.approx(T1 + final)
     assert start >= t

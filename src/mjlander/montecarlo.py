@@ -90,6 +90,8 @@ def _collect(executor, payloads, records: list[dict], total, out: Path, label: s
                     f"{len(records)}/{total} runs, success {ok}/{len(records)}")
         except KeyboardInterrupt:   # a second signal: the workers were stopped at once
             interrupted = True
+    # in run order: summaries do not depend on the order chunks finished in
+    records.sort(key=lambda r: r["index"])
     return records, interrupted or interrupt.requested()
 
 

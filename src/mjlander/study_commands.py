@@ -27,7 +27,7 @@ def _study(args, sc, runs: int, default_out: str) -> tuple[Path, Outputs, object
     from mjlander.executor import MAX_CHUNK
     from mjlander.recording import Recording
 
-    run_count(runs, "--n" if args.command == "montecarlo" else "--grid x --seeds: the sweep")
+    run_count(runs, "--n" if args.command == "montecarlo" else "--grid cells x --seeds")
     seed_range(args.seed, args.n if args.command == "montecarlo" else args.seeds)
     if args.chunk is not None and not 1 <= args.chunk <= MAX_RUNS:
         raise ConfigError(f"--chunk: must be 1 to {MAX_RUNS:,} simulations, got {args.chunk}")

@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from mjlander.jit import held_since, kernel, layout, min1, wrap1
-from mjlander.landing.approach import rabbit_ride, rabbit_start, rabbit_step
+from mjlander.landing.approach import RABBIT_ACCEL, rabbit_ride, rabbit_start, rabbit_step
 from mjlander.landing.deck import MEASUREMENT_CHANNELS, measure
 from mjlander.landing.estimator import heave_phase_amplitude, update_amplitude, update_sink_rate
 from mjlander.landing.phases import (
@@ -88,9 +88,25 @@ LANDING_STATE = layout(
     ("rabbit", "f8", (2,)),        # m, the approach setpoint
     ("rabbit_vel", "f8", (2,)),    # m/s
     ("rabbit_acc", "f8", (2,)),    # m/s^2
+    ("plan_still", "?"),           # the deck hardly heaves: descend now, onto the spot's height
+    ("close_best", "f8"),          # m, the closest the vehicle has come to the spot, far out
+    ("close_since", "f8"),         # s, when it last came CLOSE_PROGRESS m closer
     ("go_arounds", "i8"),
-    ("gave_up", "?"),              # this step: more than max_go_arounds go-arounds
+    ("gave_up", "i8"),             # this step: GAVE_UP_* (0: carries on)
 )
+
+# why a landing gives up (LANDING_STATE.gave_up)
+GAVE_UP_GO_AROUNDS = 1       # more than max_go_arounds go-arounds
+GAVE_UP_CANNOT_CLOSE = 2     # the vehicle makes no progress toward the ship (too fast for it)
+# "cannot close": while the vehicle is more than CLOSE_FAR m from the spot, it must come
+# CLOSE_PROGRESS m closer than ever before at least every CLOSE_PATIENCE s plus twice the time
+# the approach setpoint needs to reach the deck's speed plus approach_speed (RABBIT_ACCEL)
+CLOSE_FAR = 20.0             # m
+CLOSE_PROGRESS = 1.0         # m
+CLOSE_PATIENCE = 30.0        # s
+# a deck whose heave speed amplitude (A w) is below this fraction of touchdown_speed is still
+# for the plan: the descent starts at once, onto the spot's measured height, not a crest
+STILL_DECK_FRACTION = 0.1
 
 
 @kernel
@@ -111,10 +127,11 @@ def plan(r, prm, t, spot_z, deck_vz):
     vertical speed m/s (the heave's phase and amplitude now)."""
     w = r.wave_frequency
     theta, amp = heave_phase_amplitude(spot_z - prm.deck_height, deck_vz, w)
-    r.plan_crest_height = prm.deck_height + amp
+    r.plan_still = amp * w <= STILL_DECK_FRACTION * prm.touchdown_speed
+    r.plan_crest_height = r.spot_y[2] if r.plan_still else prm.deck_height + amp
     r.plan_T1, r.plan_crest, r.plan_start, r.plan_z = plan_descent(
-        t, prm.deck_height + amp, theta, w, prm.hold_z, prm.clearance, prm.touchdown_speed,
-        prm.final_segment, prm.max_descent_speed)
+        t, r.plan_crest_height, theta, w, prm.hold_z, prm.clearance, prm.touchdown_speed,
+        prm.final_segment, prm.max_descent_speed, r.plan_still)
 
 
 @kernel
@@ -131,10 +148,11 @@ def guidance_step(t, pos, euler, deck, noise, started, prm, st, phase, active, l
     spot, dvel = np.empty(3), np.empty(3)
     for i in range(pos.shape[0]):
         r = st[i]
-        r.gave_up = False
+        r.gave_up = 0
         dyaw = _horizontal(i, r, c, pos, deck, noise, started, phase, active, log, spot, dvel)
+        _closing(i, r, c, t, pos, active, phase, dvel)
         zr, vr, ar = _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel)
-        nabort += r.gave_up
+        nabort += r.gave_up != 0
         o = sp[i]
         o.pos[0], o.pos[1], o.pos[2] = r.rabbit[0], r.rabbit[1], zr
         o.vel[0], o.vel[1], o.vel[2] = dvel[0], dvel[1], vr
@@ -178,6 +196,24 @@ def _horizontal(i, r, c, pos, deck, noise, started, phase, active, log, spot, dv
 
 
 @kernel
+def _closing(i, r, c, t, pos, active, phase, dvel):
+    """Simulation i's progress toward the spot while far from it (approach, align): gives up
+    (GAVE_UP_CANNOT_CLOSE) when it has come no closer for too long (CLOSE_*)."""
+    hx, hy = pos[i, 0] - r.spot_y[0], pos[i, 1] - r.spot_y[1]
+    d = math.sqrt(hx * hx + hy * hy)
+    if not (phase[i] <= ALIGN and d > CLOSE_FAR):   # close, or past the approach: no test
+        r.close_best, r.close_since = math.inf, t
+        return
+    if d < r.close_best - CLOSE_PROGRESS:
+        r.close_best, r.close_since = d, t
+        return
+    ship = math.sqrt(dvel[0] * dvel[0] + dvel[1] * dvel[1])
+    patience = CLOSE_PATIENCE + 2.0 * (ship + c.approach_speed) / RABBIT_ACCEL
+    if t - r.close_since > patience and active[i]:
+        r.gave_up = GAVE_UP_CANNOT_CLOSE
+
+
+@kernel
 def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
     """Simulation i's align -> hold -> descend guards, the descent plan, the height reference
     (hold, descent profile with its abort test, go-around climb): (z m, vz m/s, az m/s^2)."""
@@ -197,7 +233,7 @@ def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
     if phase[i] == DESCEND:
         # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
         low = lowest_foot(c, euler[i, 0], euler[i, 1], euler[i, 2])
-        r.plan_crest_height = c.deck_height + r.amp_est
+        r.plan_crest_height = r.spot_y[2] if r.plan_still else c.deck_height + r.amp_est
         r.plan_z = r.plan_crest_height + c.foot_radius - low
         tau = t - r.plan_start - r.filter_lag
         T1 = 1.0 if math.isnan(r.plan_T1) else r.plan_T1
@@ -209,7 +245,8 @@ def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
                 r.go_arounds += 1
             r.z_ref = zr
             enter(i, GO_AROUND, phase, active, log)
-            r.gave_up = active[i] and r.go_arounds > c.max_go_arounds
+            if active[i] and r.go_arounds > c.max_go_arounds:
+                r.gave_up = GAVE_UP_GO_AROUNDS
     if not c.own_compensation:
         # with a filtered reference, the height loop's steady error (vertical drag changes as
         # the sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out

@@ -72,16 +72,17 @@ def next_crest(t, theta, w, lead):
 
 @kernel
 def plan_descent(t, crest_height, theta, w, hold_z, clearance, touchdown_speed, final_segment,
-                 v_max):
+                 v_max, still):
     """The descent from hold_z m onto a crest of height crest_height m (the deck's mean plus the
     estimated amplitude) at the heave phase theta rad now, frequency w rad/s: (duration of the
     cubic s, contact time s, start time s, the vehicle's height at contact m). clearance: m from
-    the vehicle's origin down to its feet's soles."""
+    the vehicle's origin down to its feet's soles. still: the deck hardly heaves, so the descent
+    starts now and meets it (at crest_height: its height now) without waiting for a crest."""
     z_contact = crest_height + clearance
     drop = hold_z - (z_contact + touchdown_speed * final_segment)
     T1 = entry_duration(max(drop, PLAN_MIN_DROP), touchdown_speed, v_max)
     total = T1 + final_segment
-    crest = next_crest(t, theta, w, total)
+    crest = t + total if still else next_crest(t, theta, w, total)
     return T1, crest, crest - total, z_contact
 
 

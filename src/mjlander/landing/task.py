@@ -12,7 +12,13 @@ from mjlander.config import Scenario
 from mjlander.landing.contact import DeckLock, level_on_gear, step_plan, weight_on_gear
 from mjlander.landing.deck import Deck, measurement_std
 from mjlander.landing.estimator import amplitude_gain, sink_rate_gain
-from mjlander.landing.guidance import LANDING_PARAMS, LANDING_STATE, guidance_step
+from mjlander.landing.guidance import (
+    GAVE_UP_CANNOT_CLOSE,
+    GAVE_UP_GO_AROUNDS,
+    LANDING_PARAMS,
+    LANDING_STATE,
+    guidance_step,
+)
 from mjlander.landing.judge import judge, touchdown_report
 from mjlander.landing.phases import APPROACH, KEYS, LANDED, LOCKED, PHASE_LOG, enter
 from mjlander.landing.touchdown import Body, DeckPose, TouchdownMonitor, deck_frame, elapsed
@@ -105,8 +111,11 @@ class ShipLanding(Task):
         self._started = True
         self._log(t)
         if nabort:
-            ends.add(self.gave_up, ExitStatus.ABORTED,
+            ends.add(self.gave_up == GAVE_UP_GO_AROUNDS, ExitStatus.ABORTED,
                      f"gave up after {self.cfg.max_go_arounds} go-arounds")
+            ends.add(self.gave_up == GAVE_UP_CANNOT_CLOSE, ExitStatus.ABORTED,
+                     "cannot close on the ship: no progress toward it (the ship is too fast "
+                     "or turns too hard for this vehicle)")
         return self._sp
 
     def shape_command(self, t: float, cmd) -> None:
@@ -264,8 +273,9 @@ def initial_state(sc: Scenario, params: dict, wave_frequency: np.ndarray) -> np.
         if LANDING_STATE[name] == np.float64:
             st[name] = np.nan
     st["z_ref"] = sc.ship.deck_height + sc.landing.holding_altitude
-    for name in ("vz_est", "prev_z", "height_bias", "prof_y"):
+    for name in ("vz_est", "prev_z", "height_bias", "prof_y", "close_since"):
         st[name] = 0.0
+    st["close_best"] = np.inf
     wc = params["sensors.translation_cutoff"]
     # the spot's filter (LowPass(omega_c), as the vehicle's position); the height profile's
     # filter (filter_reference) has the same gain
