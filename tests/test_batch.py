@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from mjlander import config, montecarlo
-from mjlander.executor import (DaskExecutor, LocalExecutor, _final_error, auto_chunk,
-                               chunk_payloads, run_chunk)
+from mjlander.executor import DaskExecutor, LocalExecutor, auto_chunk, chunk_payloads, run_chunk
 from mjlander.landing import run_landing
+from mjlander.metrics import final_error
 from mjlander.recording import Recording
 from mjlander.simulation import run_flight
 from mjlander.variation import parameters
@@ -57,10 +57,23 @@ def test_monte_carlo_run_equals_the_same_seed_alone(tmp_path, near_ship):
     row = next(r for r in rows if r["seed"] == "8")
     assert float(row["position_error"]) == alone["position_error"]
     assert float(row["relative_vertical_speed"]) == alone["relative_vertical_speed"]
-    # the chunks record lean; the final-10 % error equals the one of the full recording
+    # the chunks record lean; Figure 12's error equals the one from the full recording,
+    # recomputed here by hand: against the true spot (the ship model's) and the planned height,
+    # over the final 10 % of the time up to first contact
     rec, end = res.recording, int(res.end_step[0])
-    assert float(row["mean_error_final10"]) == _final_error(rec.t[:end + 1], rec.pos[:end + 1, 0],
-                                                            rec.pos_ref[:end + 1, 0])
+    t, pos, target = rec.t[:end + 1], rec.pos[:end + 1, 0], rec.extra["target"][:end + 1, 0]
+    deck = rec.extra["deck_pos"][:end + 1, 0]
+    assert np.array_equal(target[:-1, :2], deck[:-1, :2])   # the last row: after_step never ran
+    phase = rec.extra["phase"][:end, 0]
+    hold = near_ship.ship.deck_height + near_ship.landing.holding_altitude
+    assert np.all(target[:end][phase <= 2, 2] == hold)     # approach, align, hold: hold height
+    contact = alone["first_contact_time"]
+    w = (t >= 0.9 * contact - 1e-9) & (t <= contact + 1e-9)
+    by_hand = np.mean(np.sqrt(((pos[w] - target[w]) ** 2).sum(axis=1)))
+    assert float(row["mean_error_final10"]) == pytest.approx(by_hand, rel=1e-12)
+    # and the controller's own lagged reference, kept beside it, is another number
+    assert float(row["mean_error_final10_ref"]) == final_error(t, pos, rec.pos_ref[:end + 1, 0])
+    assert float(row["mean_error_final10_ref"]) > 2 * float(row["mean_error_final10"])
     assert (tmp_path / "histograms.png").stat().st_size > 5000
 
 

@@ -47,11 +47,6 @@ def chunk_payloads(sc: Scenario, seeds, overrides: dict | None, size: int,
     return out
 
 
-def _final_error(t, pos, ref, fraction=0.1) -> float:
-    w = t >= (1.0 - fraction) * t[-1] - 1e-9
-    return float(np.linalg.norm(pos[w] - ref[w], axis=1).mean())
-
-
 def run_chunk(payload: dict) -> list[dict]:
     """Run one chunk in this process (one thread); one record per simulation that ended.
 
@@ -61,7 +56,7 @@ def run_chunk(payload: dict) -> list[dict]:
     if interrupt.requested():
         return []
     from mjlander.landing import run_landing
-    from mjlander.metrics import tracking_metrics
+    from mjlander.metrics import final_error, tracking_metrics
     from mjlander.simulation import run_flight
     from mjlander.task import ExitStatus
 
@@ -84,10 +79,15 @@ def run_chunk(payload: dict) -> list[dict]:
         r = {"index": payload["index"][j], "seed": int(seed), "status": res.status[j].name.lower(),
              "reason": str(res.reason[j]), "sim_time": float(rec.t[end])}
         r.update({f"param.{k}": float(v[j]) for k, v in res.params.items()})
-        r["mean_error_final10"] = _final_error(rec.t[:end + 1], rec.pos[:end + 1, j],
-                                               rec.pos_ref[:end + 1, j])
+        t, pos = rec.t[:end + 1], rec.pos[:end + 1, j]
+        # the controller's own (filtered, lagged) reference: kept for comparison
+        r["mean_error_final10_ref"] = final_error(t, pos, rec.pos_ref[:end + 1, j])
         if task is not None:
             rep = task.report(j, res.status[j], res.reason[j])
+            # Figure 12: against the true spot and planned height, up to first contact
+            contact = rep["first_contact_time"]
+            r["mean_error_final10"] = final_error(t, pos, rec.extra["target"][:end + 1, j],
+                                                  contact)
             r["success"] = rep["success"]
             for key in ("position_error", "relative_vertical_speed", "relative_horizontal_speed",
                         "deck_vertical_speed", "peak_normal_force", "load_factor",
@@ -95,6 +95,7 @@ def run_chunk(payload: dict) -> list[dict]:
                 r[key] = rep[key]
             r["time_to_land"] = rep["first_contact_time"] if rep["success"] else None
         else:
+            r["mean_error_final10"] = r["mean_error_final10_ref"]   # a path: its reference
             r["success"] = bool(res.status[j].ok)
             if r["success"]:
                 m = tracking_metrics(rec.t[:end + 1], rec.pos[:end + 1, j],

@@ -38,3 +38,13 @@ def tracking_metrics(t: np.ndarray, pos: np.ndarray, pos_ref: np.ndarray, cfg: M
         "window_start": float(start),
         "duration": float(t[-1]),
     }
+
+
+def final_error(t: np.ndarray, pos: np.ndarray, target: np.ndarray, end: float | None = None,
+                fraction: float = 0.1) -> float:
+    """Figure 12's metric: the mean 3D error, m, between pos and target (n, 3) over the final
+    fraction of [0, end] s (end: default t[-1]; a landing's first contact, so that the time
+    parked on the deck afterwards does not count)."""
+    end = float(t[-1]) if end is None else end
+    w = (t >= (1.0 - fraction) * end - 1e-9) & (t <= end + 1e-9)
+    return float(np.linalg.norm(pos[w] - target[w], axis=1).mean())

@@ -88,6 +88,7 @@ LANDING_STATE = layout(
     ("rabbit", "f8", (2,)),        # m, the approach setpoint
     ("rabbit_vel", "f8", (2,)),    # m/s
     ("rabbit_acc", "f8", (2,)),    # m/s^2
+    ("target_z", "f8"),            # m, the planned height now, without any lag compensation
     ("plan_still", "?"),           # the deck hardly heaves: descend now, onto the spot's height
     ("close_best", "f8"),          # m, the closest the vehicle has come to the spot, far out
     ("close_since", "f8"),         # s, when it last came CLOSE_PROGRESS m closer
@@ -230,6 +231,7 @@ def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
     if phase[i] == HOLD and due(t, r.plan_start):
         enter(i, DESCEND, phase, active, log)
     zr, vr, ar = hold_z, 0.0, 0.0
+    r.target_z = hold_z
     if phase[i] == DESCEND:
         # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
         low = lowest_foot(c, euler[i, 0], euler[i, 1], euler[i, 2])
@@ -239,6 +241,8 @@ def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
         T1 = 1.0 if math.isnan(r.plan_T1) else r.plan_T1
         zr, vr, ar = descent_profile(tau, T1, hold_z, r.plan_z, c.touchdown_speed,
                                      c.final_segment)
+        r.target_z = descent_profile(t - r.plan_start, T1, hold_z, r.plan_z,
+                                     c.touchdown_speed, c.final_segment)[0]
         height = z - spot[2] - c.clearance
         if abort(herr, z, zr, t, r.plan_crest, dvel[2], height, -r.vz_est, c):
             if active[i]:
@@ -259,10 +263,12 @@ def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
     if phase[i] == GO_AROUND:
         r.z_ref = min1(r.z_ref + c.climb_rate * dt, hold_z)
         zr = r.z_ref
+        r.target_z = zr
         if climbed(r.z_ref, hold_z):
             enter(i, ALIGN, phase, active, log)
         else:
             vr = c.climb_rate
     if phase[i] >= TOUCHDOWN:  # on the gear: no more pull toward the deck
         zr = z
+        r.target_z = spot[2] + c.clearance
     return zr, vr, ar

@@ -89,7 +89,9 @@ class ShipLanding(Task):
         rec.extra.update(phase=np.zeros((rows, self.n), np.int8),
                          deck_pos=np.zeros((rows, self.n, 3)),
                          deck_vel=np.zeros((rows, self.n, 3)), deck_yaw=np.zeros((rows, self.n)),
-                         contact_force=np.zeros((nrec, self.n)))
+                         contact_force=np.zeros((nrec, self.n)),
+                         target=np.zeros((nrec, self.n, 3)))
+        self._target = rec.extra["target"]
         self.sensordata = sim.batch.bind("sensordata")
         self.lock = DeckLock(sim)
         # radius of the sphere about the vehicle's origin that holds every foot, any attitude
@@ -110,6 +112,10 @@ class ShipLanding(Task):
                                self.sim.active, self._log_rows, self._sp.rows)
         self._started = True
         self._log(t)
+        # what the vehicle should be at, truly: the deck's spot and the planned height (no lag)
+        k, truth = int(round(t / self.sim.dt)), self.deck.state()
+        self._target[k, :, :2] = truth.pos[:, :2]
+        self._target[k, :, 2] = self.state["target_z"]
         if nabort:
             ends.add(self.gave_up == GAVE_UP_GO_AROUNDS, ExitStatus.ABORTED,
                      f"gave up after {self.cfg.max_go_arounds} go-arounds")
