@@ -105,7 +105,7 @@ def test_desaturating_mixer_keeps_roll_pitch_and_thrust_and_gives_up_yaw(plant):
     got = B @ motor[0]
     np.testing.assert_allclose(got[:3], u[0, :3], atol=1e-9)
     assert 0 < got[3] < u[0, 3]
-    # the paper's clip breaks roll/pitch or thrust instead
+    # a per-motor clip breaks roll/pitch or thrust instead
     clip = Allocator(plant.vehicle, "clip").mix(u)
     got_clip = B @ clip[0]
     assert np.abs(got_clip[:3] - u[0, :3]).max() > 1.0
@@ -123,3 +123,28 @@ def test_motor_speeds_stay_within_limits_under_extreme_demands(plant):
     for mixer in ("desaturate", "clip"):
         m = Allocator(plant.vehicle, mixer).mix(u)
         assert m.min() >= 0.0 and m.max() <= 500.0
+
+
+def test_ideal_actuator_applies_the_inverse_mixer_unclipped_in_mujoco(plant):
+    # the paper's actuator: B^-1 u as it is, beyond omega_max and below zero (negative thrust)
+    u = np.array([[2500.0, 900.0, -900.0, 400.0]])
+    B = mixer_matrix(plant.vehicle)
+    motor = Allocator(plant.vehicle, "ideal").mix(u)
+    np.testing.assert_allclose(motor[0], np.linalg.solve(B, u[0]), rtol=1e-12)
+    assert motor.max() > 500.0 and motor.min() < 0.0
+    ideal = model.load(plant.vehicle, with_deck=False, motor_limits=False)
+    assert not ideal.model.actuator_ctrllimited[ideal.thrust_ids].any()
+    assert plant.model.actuator_ctrllimited[plant.thrust_ids].all()
+    wrench, _ = body_wrench(ideal, motor[0])
+    np.testing.assert_allclose(wrench, u[0], rtol=1e-9)   # MuJoCo applies all of it
+    clipped, _ = body_wrench(plant, motor[0])
+    assert abs(clipped[0] - u[0, 0]) > 100.0               # its control range would clip it
+
+
+def test_a_scenario_with_the_ideal_mixer_flies_an_unlimited_model(scenario_dir):
+    from mjlander.simulation import BatchSim
+
+    sc = config.override(config.load_scenario(scenario_dir / "hover.yaml"), "controller.mixer",
+                         "ideal")
+    sim = BatchSim(sc, [0])
+    assert not sim.plant.model.actuator_ctrllimited[sim.plant.thrust_ids].any()

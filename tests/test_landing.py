@@ -297,3 +297,17 @@ def test_a_deck_that_hardly_heaves_is_landed_on_without_waiting_for_a_crest(tabl
     assert phases["descend"] - phases["hold"] < 0.05
     assert rep["first_contact_time"] - phases["descend"] < 40.0
     assert abs(rep["relative_vertical_speed"] - sc.landing.touchdown_speed) < 0.2
+
+
+def test_without_lag_compensation_the_vehicle_lands_ahead_of_the_spot(table5):
+    # the paper's landing taken literally: the measured spot as the setpoint, the profile not
+    # delayed; the 13 rad/s position filter's lag (1/13 s at 15 m/s: ~1.1 m) moves the vehicle
+    # forward along the ship's track, which our compensation removes
+    reps = {}
+    for comp in ("lag", "none"):
+        sc = config.override(table5, "landing.compensation", comp)
+        res, task = landing.run_landing(sc, [3])
+        reps[comp] = task.report(0, res.status[0], res.reason[0])
+    fwd = {k: r["position_error_deck_xy"][0] for k, r in reps.items()}
+    assert abs(fwd["lag"]) < 0.15 and fwd["none"] > 0.3
+    assert reps["none"]["position_error"] > 3 * reps["lag"]["position_error"]

@@ -1,9 +1,12 @@
 """Control allocation: body force/torque demands -> motor speeds and rudder deflections.
 
-The mixer is the inverse of the paper's eq. (10) (its eq. 22). Two ways to handle motor limits:
+The mixer is the inverse of the paper's eq. (10) (its eq. 22). Three ways to handle motor limits:
 
-* ``clip``: the paper's, each motor speed clipped to [0, omega_max] on its own. With J_psi = 0.01
-  kg m^2 and K_psi = 0.5 m a clipped motor injects a large yaw torque.
+* ``ideal``: the paper's, literally. The paper saturates only the controller's outputs (Table 2)
+  and feeds u to the dynamics (eqs. 19-21): the motor speeds B^-1 u are applied as computed, with
+  no [0, omega_max] clip (a negative speed is a negative thrust; MuJoCo's control range is off).
+* ``clip``: each motor speed clipped to [0, omega_max] on its own, as a real ESC does (not in the
+  paper). With J_psi = 0.01 kg m^2 and K_psi = 0.5 m a clipped motor injects a large yaw torque.
 * ``desaturate`` (default, as PX4's mixer): roll and pitch are kept first (scaled down together
   only if their spread alone exceeds the motor range), then the collective thrust is shifted to
   fit, and yaw is given up first, added only as far as the remaining headroom allows.
@@ -39,6 +42,10 @@ def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
     ])
 
 
+# controller.mixer, in the kernels' numbering
+MIXERS = ("clip", "desaturate", "ideal")
+CLIP, DESATURATE, IDEAL = range(3)
+
 # the allocator's constants (Allocator.prm)
 ALLOCATOR_PARAMS = layout(
     ("K", "f8"),               # thrust constant, N/(rad/s)
@@ -49,7 +56,7 @@ ALLOCATOR_PARAMS = layout(
     ("loss", "f8"),            # the rudders' thrust loss at full deflection
     ("arm", "f8"),             # m, the rudders' mean radial arm
     ("Binv", "f8", (4, 4)),    # the inverse mixer
-    ("desaturate", "?"),       # mixer: desaturate (else clip)
+    ("mode", "i8"),            # the mixer: MIXERS.index(controller.mixer)
 )
 
 
@@ -84,12 +91,12 @@ class Allocator:
 
     Args:
       vehicle: vehicle parameters.
-      mixer: "desaturate" or "clip".
+      mixer: "desaturate", "clip" or "ideal" (MIXERS).
     """
 
     def __init__(self, vehicle: Vehicle, mixer: str = "desaturate"):
-        if mixer not in ("desaturate", "clip"):
-            raise ValueError(f"mixer must be 'desaturate' or 'clip', got {mixer!r}")
+        if mixer not in MIXERS:
+            raise ValueError(f"mixer must be one of {', '.join(MIXERS)}, got {mixer!r}")
         self.vehicle = vehicle
         self.mixer = mixer
         self.B = mixer_matrix(vehicle)
@@ -106,15 +113,15 @@ class Allocator:
         p = self.prm[0]
         p["K"], p["omega_max"], p["k_r"] = vehicle.thrust_constant, self.omega_max, self.k_r
         p["delta_max"], p["side"], p["loss"] = self.delta_max, self.side, self.loss
-        p["arm"], p["Binv"], p["desaturate"] = float(self.rudder_arm.mean()), self.Binv, \
-            mixer == "desaturate"
+        p["arm"], p["Binv"], p["mode"] = float(self.rudder_arm.mean()), self.Binv, \
+            MIXERS.index(mixer)
         assert np.allclose(np.abs(SPIN), 1.0)
 
     def mix(self, u: np.ndarray) -> np.ndarray:
         """Motor speeds (rad/s, (nsim, 4)) for demands u = (u_z, u_theta, u_phi, u_psi), (nsim, 4)."""
         u = np.ascontiguousarray(u, dtype=float)
         out = np.empty_like(u)
-        _mix_rows(u, self.Binv, self.omega_max, self.mixer == "desaturate", out)
+        _mix_rows(u, self.Binv, self.omega_max, MIXERS.index(self.mixer), out)
         return out
 
     def allocate(self, u: np.ndarray) -> Allocation:
@@ -133,19 +140,20 @@ class Allocator:
 
 
 @kernel
-def _mix_rows(u, Bi, wmax, desaturate, out):
+def _mix_rows(u, Bi, wmax, mode, out):
     for i in range(u.shape[0]):
-        _mix(u[i], Bi, wmax, desaturate, out[i])
+        _mix(u[i], Bi, wmax, mode, out[i])
 
 
 @kernel
-def _mix(u, Bi, wmax, desaturate, out):
-    """Motor speeds for one demand u (4,) into out (4,): the per-motor clip of B^-1 u, or the
-    desaturating mixer (see module docstring)."""
-    if not desaturate:
+def _mix(u, Bi, wmax, mode, out):
+    """Motor speeds for one demand u (4,) into out (4,) by mixer mode (MIXERS): B^-1 u as it is
+    (IDEAL), clipped per motor to [0, wmax] (CLIP), or the desaturating mixer (see module
+    docstring)."""
+    if mode == IDEAL or mode == CLIP:
         for k in range(4):
-            out[k] = clip1(u[0] * Bi[k, 0] + u[1] * Bi[k, 1] + u[2] * Bi[k, 2]
-                           + u[3] * Bi[k, 3], 0.0, wmax)
+            w = u[0] * Bi[k, 0] + u[1] * Bi[k, 1] + u[2] * Bi[k, 2] + u[3] * Bi[k, 3]
+            out[k] = w if mode == IDEAL else clip1(w, 0.0, wmax)
         return
     c = u[0] * Bi[0, 0]                            # the collective (equal for every motor)
     rp = np.empty(4)
@@ -181,7 +189,7 @@ def allocate_rows(u, prm, out):
     c = prm[0]
     K, wmax, k_r, delta_max, side, loss, arm = c.K, c.omega_max, c.k_r, c.delta_max, c.side, \
         c.loss, c.arm
-    Bi, desaturate = c.Binv, c.desaturate
+    Bi, mode = c.Binv, c.mode
     demand = np.empty(4)
     for i in range(u.shape[0]):
         o = out[i]
@@ -197,7 +205,7 @@ def allocate_rows(u, prm, out):
         tau_rudder = frac * side * arm * gross
         demand[0], demand[1], demand[2] = gross, u[i, 1] / keep, u[i, 2] / keep
         demand[3] = tau - tau_rudder
-        _mix(demand, Bi, wmax, desaturate, o.motor)
+        _mix(demand, Bi, wmax, mode, o.motor)
         # the mixer may have moved the collective (desaturation): re-aim the rudders at the
         # planned torque with the thrust the rotors really give
         actual = K * (o.motor[0] + o.motor[1] + o.motor[2] + o.motor[3])

@@ -16,6 +16,7 @@ import argparse
 import sys
 
 from mjlander import interrupt
+from mjlander.actuation import MIXERS
 from mjlander.commands import (
     EXIT_BAD_INPUT,
     EXIT_INTERNAL,
@@ -91,7 +92,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "scenarios)")
     r.add_argument("--out", help="directory for results.json, config.yaml, timeseries.npz")
     r.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
-    r.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
+    r.add_argument("--mixer", choices=MIXERS, help="override controller.mixer")
     r.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a config key, e.g. --set wind.max=15")
     _add_output_options(r)
@@ -102,7 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
     ld.add_argument("scenario", help="landing scenario YAML, or a shipped scenario's name")
     ld.add_argument("--out", help="directory for touchdown.json, config.yaml, timeseries.npz")
     ld.add_argument("--seed", type=_seed, default=0, help="random seed (default 0)")
-    ld.add_argument("--mixer", choices=["desaturate", "clip"], help="override controller.mixer")
+    ld.add_argument("--mixer", choices=MIXERS, help="override controller.mixer")
     ld.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config key")
     _add_output_options(ld)
     _force(ld)
@@ -146,7 +147,7 @@ def _add_study_commands(sub) -> None:
         p.add_argument("--workers", type=_count, help="local worker processes (default: "
                        "cores; at most four per core)")
         p.add_argument("--scheduler", help="Dask scheduler address: run the chunks there")
-        p.add_argument("--mixer", choices=["desaturate", "clip"])
+        p.add_argument("--mixer", choices=MIXERS)
         p.add_argument("--set", action="append", metavar="KEY=VALUE")
         _force(p)
         p.add_argument("--resume", action="store_true",

@@ -82,8 +82,10 @@ def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g
                           "rad/s)")
 
 
-def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) -> mujoco.MjSpec:
-    """The scene as an MjSpec with the vehicle's parameters written in."""
+def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
+               motor_limits: bool = True) -> mujoco.MjSpec:
+    """The scene as an MjSpec with the vehicle's parameters written in; motor_limits False
+    (controller.mixer: ideal) takes the thrust actuators' [0, omega_max] range off."""
     spec = mujoco.MjSpec.from_file(str(models_dir() / "scene.xml"))
     spec.option.timestep = timestep
     # a flat vehicle sits on the edge of the triangle inequality (J_z = J_x + J_y); the legs'
@@ -115,6 +117,8 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
         act = spec.actuator(f"thrust{i}")
         act.gear = [0, 0, K, 0, 0, s * K * Kpsi]
         act.ctrlrange = [0.0, vehicle.omega_max]
+        if not motor_limits:   # the paper's ideal actuator: any speed, negative thrust too
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
         if vehicle.motor_time_constant > 0:
             # motor lag: thrust follows the commanded speed through 1 / (tau s + 1)
             act.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
@@ -148,9 +152,12 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) ->
     return spec
 
 
-def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001) -> Plant:
-    """Compile the scene for a vehicle; return the model and its indices."""
-    spec = build_spec(vehicle, with_deck=with_deck, timestep=timestep)
+def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
+         motor_limits: bool = True) -> Plant:
+    """Compile the scene for a vehicle; return the model and its indices (motor_limits: see
+    build_spec)."""
+    spec = build_spec(vehicle, with_deck=with_deck, timestep=timestep,
+                      motor_limits=motor_limits)
     try:
         model = spec.compile()
     except ValueError as e:   # a value the config's checks let through and MuJoCo refuses

@@ -57,22 +57,27 @@ def table4_markdown(seeds=range(3), scenario_dir: Path = Path("scenarios"), prog
         path = scenario_dir / f"{name}{'_wind' if wind else ''}.yaml"
         paper = PAPER[name][0 if wind else 1]
         ours = case_errors(path, seeds, "desaturate", on_result)
+        ideal = case_errors(path, seeds, "ideal")
         clip = case_errors(path, seeds, "clip")
         tuned = case_errors(path, seeds, "desaturate", on_result, profile="mjlander")
-        rows.append((name, "10-20 m/s" if wind else "none", paper, _fmt(ours), _fmt(clip),
-                     _fmt(tuned)))
+        rows.append((name, "10-20 m/s" if wind else "none", paper, _fmt(ideal), _fmt(ours),
+                     _fmt(clip), _fmt(tuned)))
         if progress:
             progress(n + 1, len(cases))
     lines = [
         f"Mean 3D position error over the final 75 % of 120 s, m; mean over seeds "
         f"{seeds[0]}..{seeds[-1]} (range in brackets), sensor noise on. `paper` profile: the "
         f"paper's controller and Table 3 gains; `mjlander` profile: its improvements and tuned "
-        f"gains.",
+        f"gains. Actuators: `ideal` the paper's (motor speeds as the inverse mixer gives them, "
+        f"no limit, negative thrust allowed: the paper saturates only u, Table 2), "
+        f"`desaturate` our default, `clip` each motor clipped to [0, omega_max] as a real ESC "
+        f"does (not in the paper).",
         "",
-        "| scenario | wind | paper (Table 4) | ours, `paper` profile | ours, `paper` profile "
-        "with the paper's per-motor clip | ours, `mjlander` profile |",
-        "|---|---|---|---|---|---|",
+        "| scenario | wind | paper (Table 4) | ours, `paper` profile, `ideal` actuator (the "
+        "paper's) | ours, `paper` profile, `desaturate` | ours, `paper` profile, per-motor "
+        "`clip` to [0, omega_max] | ours, `mjlander` profile |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for name, wind, paper, ours, clip, tuned in rows:
-        lines.append(f"| {name} | {wind} | {paper:.3f} | {ours} | {clip} | {tuned} |")
+    for name, wind, paper, ideal, ours, clip, tuned in rows:
+        lines.append(f"| {name} | {wind} | {paper:.3f} | {ideal} | {ours} | {clip} | {tuned} |")
     return "\n".join(lines)

@@ -121,9 +121,11 @@ class Controller:
                                         doc="bandwidth of an observer of the external (wind, "
                                             "drag) acceleration, fed forward into tilt and "
                                             "thrust; 0: off")
-    mixer: str = param("desaturate", "-", one_of("desaturate", "clip"),
+    mixer: str = param("desaturate", "-", one_of("desaturate", "clip", "ideal"),
                        doc="desaturate: keep roll/pitch, then thrust, give up yaw first; "
-                           "clip: the paper's per-motor clip")
+                           "clip: each motor clipped to [0, omega_max] (a real ESC; not in the "
+                           "paper); ideal: the paper's, motor speeds as computed (no clip, "
+                           "negative thrust allowed)")
     max_tilt_deg: float = param(45.0, "deg", positive, lambda v: None if v < 90 else "must be < 90",
                                 doc="saturation of theta_d, phi_d (Table 2: pi/4)")
     gains: Gains = section(Gains)
@@ -246,6 +248,12 @@ class Landing:
     lock_delay: float = param(0.3, "s", nonnegative,
                               doc="time on four feet before the lock engages (creep measured)")
     post_landing_time: float = param(3.0, "s", nonnegative, doc="time simulated after the lock")
+    compensation: str = param(
+        "lag", "-", one_of("lag", "none"),
+        doc="lag (ours): the deck measurement through the vehicle's own position filter, the "
+            "height profile commanded 1/omega_c late (or, with filter_reference, trimmed); none: "
+            "the paper's description taken literally, the measured spot and the planned profile "
+            "as they are")
     success: Success = section(Success)
 
 

@@ -62,6 +62,7 @@ LANDING_PARAMS = layout(
     ("max_descent_speed", "f8"),   # m/s
     ("max_go_arounds", "i8"),
     ("own_compensation", "?"),     # the landing compensates the position filter's lag itself
+    ("compensate", "?"),           # landing.compensation: lag (else none: no compensation)
     ("sink_rate_gain", "f8"),      # estimator.sink_rate_gain(dt)
     ("amplitude_gain", "f8"),      # estimator.amplitude_gain(dt)
     ("deck_noise", "f8", (MEASUREMENT_CHANNELS,)),  # deck.measurement_std
@@ -175,7 +176,7 @@ def _horizontal(i, r, c, pos, deck, noise, started, phase, active, log, spot, dv
     # the same filter as the vehicle's own position: the relative position carries no lag
     for j in range(3):
         r.spot_y[j] = lowpass1(r.spot_y[j], spot[j], r.a_spot, False) if started else spot[j]
-    own = c.own_compensation
+    own = c.own_compensation and c.compensate
     rx, ry = (r.spot_y[0], r.spot_y[1]) if own else (spot[0], spot[1])
     z = pos[i, 2]
     r.vz_est = update_sink_rate(r.vz_est, r.prev_z, z, c.dt, c.sink_rate_gain, started)
@@ -219,7 +220,10 @@ def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
     """Simulation i's align -> hold -> descend guards, the descent plan, the height reference
     (hold, descent profile with its abort test, go-around climb): (z m, vz m/s, az m/s^2)."""
     dt, hold_z, z = c.dt, c.hold_z, pos[i, 2]
-    hx, hy = pos[i, 0] - r.spot_y[0], pos[i, 1] - r.spot_y[1]
+    # the filtered vehicle against the filtered spot (lag-free), or, with no compensation, the
+    # measured spot as it is
+    sx, sy = (r.spot_y[0], r.spot_y[1]) if c.compensate else (spot[0], spot[1])
+    hx, hy = pos[i, 0] - sx, pos[i, 1] - sy
     herr = math.sqrt(hx * hx + hy * hy)
     within = herr <= c.position_tolerance
     held, r.within_since = held_since(phase[i] == ALIGN and within, r.within_since, t)
@@ -251,7 +255,7 @@ def _vertical(i, r, c, t, pos, euler, started, phase, active, log, spot, dvel):
             enter(i, GO_AROUND, phase, active, log)
             if active[i] and r.go_arounds > c.max_go_arounds:
                 r.gave_up = GAVE_UP_GO_AROUNDS
-    if not c.own_compensation:
+    if c.compensate and not c.own_compensation:
         # with a filtered reference, the height loop's steady error (vertical drag changes as
         # the sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out
         r.prof_y = lowpass1(r.prof_y, zr, r.a_spot, False) if started else zr

@@ -266,6 +266,7 @@ def landing_params(sc: Scenario) -> np.ndarray:
     # a controller that filters its reference itself (filter_reference) gets the raw spot and the
     # undelayed profile: compensating here as well would count the lag twice
     p["own_compensation"] = not sc.controller.filter_reference
+    p["compensate"] = c.compensation == "lag"
     p["sink_rate_gain"], p["amplitude_gain"] = sink_rate_gain(dt), amplitude_gain(dt)
     p["deck_noise"] = measurement_std(sc)
     return prm
@@ -289,7 +290,8 @@ def initial_state(sc: Scenario, params: dict, wave_frequency: np.ndarray) -> np.
     # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
     # profile is commanded that much late so that the true height follows it on time (a
     # controller with filter_reference does this itself)
-    st["filter_lag"] = 0.0 * wc if sc.controller.filter_reference else 1.0 / wc
+    lagged = sc.landing.compensation == "lag" and not sc.controller.filter_reference
+    st["filter_lag"] = 1.0 / wc if lagged else 0.0 * wc
     st["wave_frequency"] = wave_frequency
     return st
 
