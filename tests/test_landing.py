@@ -311,3 +311,15 @@ def test_without_lag_compensation_the_vehicle_lands_ahead_of_the_spot(table5):
     fwd = {k: r["position_error_deck_xy"][0] for k, r in reps.items()}
     assert abs(fwd["lag"]) < 0.15 and fwd["none"] > 0.3
     assert reps["none"]["position_error"] > 3 * reps["lag"]["position_error"]
+
+
+def test_without_the_deck_lock_creep_is_measured_once_and_the_run_ends(table5):
+    sc = config.override(table5, "landing.lock", False)
+    res, task = landing.run_landing(sc, [1])
+    rep = task.report(0, res.status[0], res.reason[0])
+    assert rep["success"], rep["reason"]
+    assert "locked" not in [p["phase"] for p in rep["phases"]]
+    assert 0.0 <= rep["creep_before_lock"] < sc.landing.settle_speed
+    # the lock's moment: lock_delay after grounded; the run ends post_landing_time later
+    end = float(res.recording.t[res.end_step[0]])
+    assert end == pytest.approx(rep["lock_time"] + sc.landing.post_landing_time, abs=0.02)

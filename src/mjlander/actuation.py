@@ -14,7 +14,9 @@ The mixer is the inverse of the paper's eq. (10) (its eq. 22). Three ways to han
 Yaw is shared between the rotors' reaction torque and the rudders so that the total yaw torque is
 K_r u_psi (eq. 21): the rudders take (K_r - 1) u_psi up to their deflection limit, the rotors the
 rest. Each rudder's side force is lateral_force_ratio * T_i * delta / delta_max and it costs
-thrust_loss * (delta / delta_max)^2 of its propeller's thrust; the allocator compensates the loss.
+thrust_loss * |delta / delta_max|^thrust_loss_exponent (2) of its propeller's thrust; the allocator
+compensates the loss. These numbers are ours: the paper gives K_r as a constant without a value
+and one CFD point (net thrust 96.2 % of gross at 15 deg, 200 rad/s).
 The rudder gains and the thrust loss reach MuJoCo as actuator gain and gear, so they show in
 ``qfrc_actuator``.
 """
@@ -54,6 +56,7 @@ ALLOCATOR_PARAMS = layout(
     ("delta_max", "f8"),       # rad, the rudders' deflection limit
     ("side", "f8"),            # the rudders' lateral force ratio
     ("loss", "f8"),            # the rudders' thrust loss at full deflection
+    ("loss_exponent", "f8"),   # the loss law: loss |delta / delta_max|^loss_exponent
     ("arm", "f8"),             # m, the rudders' mean radial arm
     ("Binv", "f8", (4, 4)),    # the inverse mixer
     ("mode", "i8"),            # the mixer: MIXERS.index(controller.mixer)
@@ -113,6 +116,7 @@ class Allocator:
         p = self.prm[0]
         p["K"], p["omega_max"], p["k_r"] = vehicle.thrust_constant, self.omega_max, self.k_r
         p["delta_max"], p["side"], p["loss"] = self.delta_max, self.side, self.loss
+        p["loss_exponent"] = r.thrust_loss_exponent
         p["arm"], p["Binv"], p["mode"] = float(self.rudder_arm.mean()), self.Binv, \
             MIXERS.index(mixer)
         assert np.allclose(np.abs(SPIN), 1.0)
@@ -184,6 +188,12 @@ def _mix(u, Bi, wmax, mode, out):
 
 
 @kernel
+def _law(frac, exponent):
+    """|frac|^exponent, the thrust-loss law (frac * frac exactly for the default 2)."""
+    return frac * frac if exponent == 2.0 else abs(frac) ** exponent
+
+
+@kernel
 def allocate_rows(u, prm, out):
     """Allocator.allocate for every row of u into out (ALLOCATION rows); prm: ALLOCATOR_PARAMS."""
     c = prm[0]
@@ -200,7 +210,7 @@ def allocate_rows(u, prm, out):
             frac = clip1((k_r - 1.0) * u_psi / (side * arm * max1(u[i, 0], 1e-9)), -1.0, 1.0)
         else:
             frac = 0.0
-        keep = 1.0 - loss * frac * frac                  # net / gross thrust
+        keep = 1.0 - loss * _law(frac, c.loss_exponent)   # net / gross thrust
         gross = u[i, 0] / keep
         tau_rudder = frac * side * arm * gross
         demand[0], demand[1], demand[2] = gross, u[i, 1] / keep, u[i, 2] / keep
@@ -211,7 +221,7 @@ def allocate_rows(u, prm, out):
         actual = K * (o.motor[0] + o.motor[1] + o.motor[2] + o.motor[3])
         refit = tau_rudder / (side * arm * actual) if actual > 0 else 0.0
         frac = clip1(0.0 if math.isnan(refit) else refit, -1.0, 1.0)
-        keep = 1.0 - loss * frac * frac
+        keep = 1.0 - loss * _law(frac, c.loss_exponent)
         o.thrust_gear = K * keep
         for k in range(4):
             o.rudder[k] = frac * delta_max

@@ -10,7 +10,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from mjlander.config import load_scenario
+from mjlander.ablation import ablation_markdown, landing_batch
+from mjlander.config import load_scenario, override
 from mjlander.landing import run_landing
 from mjlander.plots import write_flight_plots, write_landing_plots
 from mjlander.table4 import table4_markdown
@@ -19,7 +20,11 @@ PAPER_LANDING = {"position_error": 0.110, "relative_vertical_speed": 0.963}
 
 
 def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
-              scenario_dir: Path = Path("scenarios"), video: bool = True) -> dict:
+              scenario_dir: Path = Path("scenarios"), video: bool = True,
+              landing_seeds=range(100), ablation_seeds=range(20)) -> dict:
+    """Every table and figure: Table 4 (four actuators and profiles), the Table 5 landing
+    (seed landing_seed, with our lag compensation and with the paper's landing taken literally,
+    and both over landing_seeds), what is ours (ablation_seeds), the figures and the video."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     figures: list[tuple[str, Path]] = []
@@ -39,6 +44,11 @@ def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
     sc = load_scenario(scenario_dir / "ship_landing.yaml")
     res, task = run_landing(sc, [landing_seed])
     rep = task.report(0, res.status[0], res.reason[0])
+    literal_sc = override(sc, "landing.compensation", "none")
+    lres, ltask = run_landing(literal_sc, [landing_seed])
+    literal = ltask.report(0, lres.status[0], lres.reason[0])
+    many = {k: landing_batch(s, landing_seeds) for k, s in (("ours", sc), ("literal", literal_sc))}
+    ablation = ablation_markdown(sc, ablation_seeds)
     (out / "ship_landing_touchdown.json").write_text(json.dumps(rep, indent=2))
     series = res.recording.select(0, int(res.end_step[0]))
     landing_figs = write_landing_plots(out, series, sc.name, rep, task.monitor.weight)
@@ -56,10 +66,6 @@ def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
         render_video(plant, clip, out / video_name, width=640, height=360, fps=25, speedup=1.0,
                      still=(tc - 1.5, out / "ship_landing.png"))
 
-    def v(key, fmt="{:.3f}"):
-        x = rep.get(key)
-        return "n/a" if x is None else fmt.format(x)
-
     lines = [
         "# mjlander: reproduction of Mordaunt & Wang",
         "",
@@ -71,29 +77,68 @@ def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
         "",
         "## Table 5: ship landing",
         "",
-        f"Seed {landing_seed}: {'landed' if rep['success'] else 'FAILED'} ({rep['reason']}).",
-        "",
-        "| touchdown | paper | ours |",
-        "|---|---|---|",
-        f"| position error, m | {PAPER_LANDING['position_error']:.3f} | {v('position_error')} |",
-        f"| relative vertical speed, m/s (target 1) | "
-        f"{PAPER_LANDING['relative_vertical_speed']:.3f} | {v('relative_vertical_speed')} |",
-        f"| deck vertical speed at contact, m/s | at a crest | {v('deck_vertical_speed')} |",
-        f"| peak normal force, N (load factor) | - | {v('peak_normal_force', '{:.0f}')} "
-        f"({v('load_factor', '{:.2f}')} g) |",
-        f"| first contact vs planned crest, s | - | {v('first_contact_time', '{:.3f}')} vs "
-        f"{v('planned_contact_time', '{:.3f}')} |",
-        "",
+        *table5_lines(rep, literal, many, landing_seed, list(landing_seeds)),
         "Phases: " + ", ".join(f"{p['phase']} {p['t']:.2f} s" for p in rep["phases"]),
         "",
     ]
     if video_name:
         lines += [f"Video (the last 30 s before touchdown and 6 s after): [{video_name}]({video_name})",
                   "", "![the landing, 1.5 s before first contact](ship_landing.png)", ""]
-    lines += ["## Figures", ""]
+    lines += ["## What is the paper's and what is ours", "", ablation, "", "## Figures", ""]
     for p in landing_figs:
         lines.append(f"![{p.stem}]({p.name})")
     for _, p in figures:
         lines.append(f"![{p.stem}]({p.name})")
     (out / "README.md").write_text("\n".join(lines) + "\n")
+    (out / "ship_landing_literal_touchdown.json").write_text(json.dumps(literal, indent=2))
+    (out / "ship_landing_seeds.json").write_text(json.dumps(many, indent=2))
     return rep
+
+
+def table5_lines(rep: dict, literal: dict, many: dict, landing_seed: int,
+                 landing_seeds: list) -> list[str]:
+    """The Table 5 section: the paper, the paper's landing taken literally and ours, for one
+    seed and over landing_seeds (many: ablation.landing_batch of each)."""
+    def v(key, fmt="{:.3f}", r=rep):
+        x = r.get(key)
+        return "n/a" if x is None else fmt.format(x)
+
+    def lv(key, fmt="{:.3f}"):
+        return v(key, fmt, literal)
+
+    def b(k, key):
+        x = many[k][key]
+        return "n/a" if x is None else f"{x:.3f}"
+
+    n = len(landing_seeds)
+
+    return [
+        f"Seed {landing_seed}: {'landed' if rep['success'] else 'FAILED'} ({rep['reason']}); "
+        f"the paper's landing taken literally (`landing.compensation: none`: the measured spot "
+        f"and the planned profile as they are, no compensation of the 13 rad/s filter's lag): "
+        f"{'landed' if literal['success'] else 'FAILED'} ({literal['reason']}).",
+        "",
+        "| touchdown | paper | ours, literal | ours |",
+        "|---|---|---|---|",
+        f"| position error, m | {PAPER_LANDING['position_error']:.3f} | "
+        f"{lv('position_error')} | {v('position_error')} |",
+        f"| relative vertical speed, m/s (target 1) | "
+        f"{PAPER_LANDING['relative_vertical_speed']:.3f} | {lv('relative_vertical_speed')} | "
+        f"{v('relative_vertical_speed')} |",
+        f"| deck vertical speed at contact, m/s | at a crest | {lv('deck_vertical_speed')} | "
+        f"{v('deck_vertical_speed')} |",
+        f"| peak normal force, N (load factor) | - | {lv('peak_normal_force', '{:.0f}')} "
+        f"({lv('load_factor', '{:.2f}')} g) | {v('peak_normal_force', '{:.0f}')} "
+        f"({v('load_factor', '{:.2f}')} g) |",
+        f"| first contact vs planned crest, s | - | {lv('first_contact_time', '{:.3f}')} vs "
+        f"{lv('planned_contact_time', '{:.3f}')} | {v('first_contact_time', '{:.3f}')} vs "
+        f"{v('planned_contact_time', '{:.3f}')} |",
+        f"| seeds {landing_seeds[0]}..{landing_seeds[-1]}: landed | - | "
+        f"{many['literal']['landed']}/{n} | {many['ours']['landed']}/{n} |",
+        f"| ... position error, m: median (worst) | - | {b('literal', 'error_median')} "
+        f"({b('literal', 'error_max')}) | {b('ours', 'error_median')} ({b('ours', 'error_max')})"
+        " |",
+        f"| ... sink rate, m/s: median (worst) | - | {b('literal', 'sink_median')} "
+        f"({b('literal', 'sink_max')}) | {b('ours', 'sink_median')} ({b('ours', 'sink_max')}) |",
+        "",
+    ]

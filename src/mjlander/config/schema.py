@@ -28,9 +28,16 @@ class Rudder:
     max_deflection_deg: float = param(15.0, "deg", positive,
                                       lambda v: None if v < 90 else "must be < 90")
     lateral_force_ratio: float = param(0.15, "-", nonnegative,
-                                       doc="rudder side force / propeller thrust at full deflection")
+                                       doc="rudder side force / propeller thrust at full "
+                                           "deflection (ours: the paper plots the side force, "
+                                           "Figure 11, without the numbers)")
     thrust_loss: float = param(0.038, "-", lambda v: None if 0 <= v < 1 else "must be in [0, 1)",
-                               doc="thrust lost at full deflection (CFD: 3.8 % at 15 deg)")
+                               doc="thrust lost at full deflection (the paper's one CFD point: "
+                                   "3.8 % at 15 deg and 200 rad/s)")
+    thrust_loss_exponent: float = param(
+        2.0, "-", positive, lambda v: None if v <= 10 else "must be <= 10",
+        doc="the loss law: thrust_loss * |delta / delta_max|^this (ours: the paper gives one "
+            "point, not a law)")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

@@ -203,7 +203,8 @@ class ShipLanding(Task):
         if grounded.any():
             self._enter(grounded, LANDED, t)
             self._settle_xy[grounded] = deck_frame(sim.pos, st.pos, st.yaw)[grounded]
-        lock_now = alive & (self.phase == LANDED) & \
+        # (once: without the lock, locked_at is when it would have engaged)
+        lock_now = alive & (self.phase == LANDED) & ~np.isfinite(self.locked_at) & \
             (elapsed(mon.grounded_at, t) >= cfg.lock_delay)
         if lock_now.any():
             xy = deck_frame(sim.pos, st.pos, st.yaw)
