@@ -156,3 +156,28 @@ def test_grid_parsing_and_errors():
         montecarlo.parse_grid("x=5:1:1")
     with pytest.raises(config.ConfigError, match="must be > 0"):
         parameters(config.Scenario(), [0], {"sensors.rotation_cutoff": [0.0]})
+
+
+def test_a_sweep_cells_figure12_metric_recomputed_by_hand_from_the_time_series(tmp_path,
+                                                                                near_ship):
+    from mjlander.figure12 import figure12_markdown
+
+    grids = [("sensors.translation_cutoff", np.array([13.0, 31.0])),
+             ("sensors.rotation_cutoff", np.array([31.0]))]
+    montecarlo.sweep(near_ship, grids, 1, 5, tmp_path, executor=LocalExecutor(1), progress=False)
+    rows = montecarlo.read_csv(tmp_path / "runs.csv")
+    row = next(r for r in rows if r["sensors.translation_cutoff"] == 31.0)
+    # the same cell and seed flown alone with a full recording; the metric by hand: the true
+    # spot from the deck's own track, the planned height, the window up to first contact
+    sc = config.override(near_ship, "sensors.translation_cutoff", 31.0)
+    res, task = run_landing(sc, [5])
+    rep = task.report(0, res.status[0], res.reason[0])
+    s = res.recording.select(0, int(res.end_step[0]))
+    target = np.column_stack([s["deck_pos"][:, :2], s["target"][:, 2]])
+    contact = rep["first_contact_time"]
+    w = (s["t"] >= 0.9 * contact - 1e-9) & (s["t"] <= contact + 1e-9)
+    w[-1] = False   # the deck's track has no last row (after_step never ran for it)
+    err = np.linalg.norm(s["pos"][w] - target[w], axis=1).mean()
+    assert row["mean_error_final10"] == pytest.approx(err, rel=1e-12)
+    text = figure12_markdown(tmp_path)
+    assert "2 cells" in text and "13 / 31 rad/s" in text

@@ -91,3 +91,15 @@ def test_3d_path_figure(tmp_path, flight):
     assert {p.name for p in paths} == {"spiral_topdown.png", "spiral_path3d.png",
                                        "spiral_error.png"}
     assert all(p.stat().st_size > 5000 for p in paths)
+
+
+def test_the_cli_chooses_the_gl_backend_before_anything_imports_mujoco():
+    # MUJOCO_GL must be set before the first import of mujoco: importing the CLI must not
+    # import it (a module-level import of a mujoco-using module here broke every video)
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", "import sys, mjlander.cli; "
+                          "print('mujoco' in sys.modules)"], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "False"

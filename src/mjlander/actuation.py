@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from mjlander.config import Vehicle
+from mjlander.config.schema import MIXERS
 from mjlander.jit import clip1, kernel, layout, max1, min1
 from mjlander.model import ROTOR_DIRECTIONS, SPIN
 from mjlander.rotations import rownorm
@@ -44,9 +45,7 @@ def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
     ])
 
 
-# controller.mixer, in the kernels' numbering
-MIXERS = ("clip", "desaturate", "ideal")
-CLIP, DESATURATE, IDEAL = range(3)
+CLIP, DESATURATE, IDEAL = range(3)   # MIXERS.index(controller.mixer)
 
 # the allocator's constants (Allocator.prm)
 ALLOCATOR_PARAMS = layout(

@@ -16,7 +16,6 @@ import argparse
 import sys
 
 from mjlander import interrupt
-from mjlander.actuation import MIXERS
 from mjlander.commands import (
     EXIT_BAD_INPUT,
     EXIT_INTERNAL,
@@ -29,6 +28,7 @@ from mjlander.commands import (
     cmd_table4,
 )
 from mjlander.config import ConfigError
+from mjlander.config.schema import MIXERS
 from mjlander.limits import MAX_SEED
 from mjlander.study_commands import cmd_montecarlo, cmd_sweep, cmd_tune
 
@@ -127,6 +127,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="seeds per Table 4 case (default 10)")
     rp.add_argument("--landing-seed", type=_seed, default=3)
     rp.add_argument("--no-video", action="store_true")
+    rp.add_argument("--figure12", metavar="DIR",
+                    help="a finished filter cut-off sweep (renders/sweep_fig12): its Figure 12 "
+                    "section in the report")
     rp.add_argument("--scenarios",
                     help="folder of the paper's scenarios (default: the shipped ones)")
     _force(rp)

@@ -269,14 +269,21 @@ def cmd_scenarios(args) -> int:
 
 
 def cmd_reproduce(args) -> int:
+    from mjlander.figure12 import figure12_markdown
     from mjlander.reproduce import reproduce
 
     run_count(args.seeds, "--seeds")
     seed_range(args.landing_seed, 1, "--landing-seed")
+    if args.figure12:
+        try:
+            figure12_markdown(Path(args.figure12))
+        except (ValueError, OSError) as e:   # read_csv's ConfigError is a ValueError
+            raise ConfigError(f"--figure12 {args.figure12}: {e}") from None
     outs = _outputs(args, "reproduce")
     with _writing(outs):
         reproduce(Path(args.out), seeds=range(args.seeds), landing_seed=args.landing_seed,
-                  scenario_dir=_scenario_dir(args), video=not args.no_video)
+                  scenario_dir=_scenario_dir(args), video=not args.no_video,
+                  figure12=Path(args.figure12) if args.figure12 else None)
     print(f"report: {Path(args.out) / 'README.md'}")
     return EXIT_OK
 

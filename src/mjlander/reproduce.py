@@ -8,10 +8,12 @@ of it.
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 from mjlander.ablation import ablation_markdown, landing_batch
 from mjlander.config import load_scenario, override
+from mjlander.figure12 import figure12_markdown
 from mjlander.landing import run_landing
 from mjlander.plots import write_flight_plots, write_landing_plots
 from mjlander.table4 import table4_markdown
@@ -21,10 +23,12 @@ PAPER_LANDING = {"position_error": 0.110, "relative_vertical_speed": 0.963}
 
 def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
               scenario_dir: Path = Path("scenarios"), video: bool = True,
-              landing_seeds=range(100), ablation_seeds=range(20)) -> dict:
+              landing_seeds=range(100), ablation_seeds=range(20),
+              figure12: Path | None = None) -> dict:
     """Every table and figure: Table 4 (four actuators and profiles), the Table 5 landing
     (seed landing_seed, with our lag compensation and with the paper's landing taken literally,
-    and both over landing_seeds), what is ours (ablation_seeds), the figures and the video."""
+    and both over landing_seeds), what is ours (ablation_seeds), Figure 12 from the finished
+    sweep in folder figure12 (if given), the figures and the video."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     figures: list[tuple[str, Path]] = []
@@ -84,7 +88,17 @@ def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
     if video_name:
         lines += [f"Video (the last 30 s before touchdown and 6 s after): [{video_name}]({video_name})",
                   "", "![the landing, 1.5 s before first contact](ship_landing.png)", ""]
-    lines += ["## What is the paper's and what is ours", "", ablation, "", "## Figures", ""]
+    lines += ["## What is the paper's and what is ours", "", ablation, "", "## Figure 12", ""]
+    if figure12 is not None:
+        png = Path(figure12) / "sweep.png"
+        if png.exists():
+            shutil.copyfile(png, out / "figure12.png")
+        lines += [f"From the sweep in `{figure12}` ([its heatmaps](figure12.png)).", "",
+                  figure12_markdown(figure12), ""]
+    else:
+        lines += ["Not included: run the sweep (docs/montecarlo.md) and give its folder to "
+                  "`--figure12`.", ""]
+    lines += ["## Figures", ""]
     for p in landing_figs:
         lines.append(f"![{p.stem}]({p.name})")
     for _, p in figures:

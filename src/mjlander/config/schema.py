@@ -18,6 +18,9 @@ from mjlander.config.fields import (
     section,
 )
 
+# controller.mixer, in the kernels' numbering (mjlander.actuation)
+MIXERS = ("clip", "desaturate", "ideal")
+
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Rudder:
@@ -128,7 +131,7 @@ class Controller:
                                         doc="bandwidth of an observer of the external (wind, "
                                             "drag) acceleration, fed forward into tilt and "
                                             "thrust; 0: off")
-    mixer: str = param("desaturate", "-", one_of("desaturate", "clip", "ideal"),
+    mixer: str = param("desaturate", "-", one_of(*MIXERS),
                        doc="desaturate: keep roll/pitch, then thrust, give up yaw first; "
                            "clip: each motor clipped to [0, omega_max] (a real ESC; not in the "
                            "paper); ideal: the paper's, motor speeds as computed (no clip, "
