@@ -26,7 +26,7 @@ CASES = [
     ("simulation: {timestep: 0.001, control_period: 0.0025}",
      "simulation.control_period [s]: must be a whole number of physics steps"),
     ("wind: {min: 30, max: 20}", "wind.min [m/s]: must be <= wind.max"),
-    ("controller: {mixer: magic}", "controller.mixer: must be one of desaturate, clip"),
+    ("controller: {mixer: magic}", "controller.mixer: must be one of clip, desaturate, ideal"),
     ("wind: {enabled: yes please}", "wind.enabled: expected true or false"),
     ("controller: {gains: {z: {kp: 1, kx: 2}}}", "controller.gains.z.kx: unknown key"),
     ("- just\n- a list", "scenario: expected a mapping"),
