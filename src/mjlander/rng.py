@@ -10,7 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 # purposes, each its own child of the simulation's SeedSequence
-STREAMS = ("wind", "gust", "position_noise", "angle_noise", "deck_noise", "scenario")
+# (a SeedSequence's child i does not depend on how many are spawned: appending a purpose leaves
+# every earlier stream as it was)
+STREAMS = ("wind", "gust", "position_noise", "angle_noise", "deck_noise", "scenario", "sea")
 
 
 def generators(seed: int, purpose: str) -> np.random.Generator:

@@ -25,6 +25,7 @@ from mjlander.config.load import (
 )
 from mjlander.config.schema import (
                                   PID,
+                                  SEA_STATES,
                                   Controller,
                                   DeckNoise,
                                   Divergence,
@@ -36,6 +37,7 @@ from mjlander.config.schema import (
                                   Reference,
                                   Rudder,
                                   Scenario,
+                                  Sea,
                                   Sensors,
                                   Ship,
                                   Simulation,
@@ -45,7 +47,7 @@ from mjlander.config.schema import (
 )
 
 __all__ = ["MJLANDER_PROFILE", "PID", "ConfigError", "Controller", "DeckNoise", "Divergence",
-           "Gains", "Gear", "Landing", "Metrics", "Randomize", "Reference", "Rudder", "Scenario",
-           "Sensors", "Ship", "Simulation", "Success", "Vehicle", "Wind", "apply_profile",
-           "dump_yaml", "from_dict", "load_scenario", "override", "param", "to_dict",
-           "yaml_load"]
+           "Gains", "Gear", "Landing", "Metrics", "Randomize", "Reference", "Rudder",
+           "SEA_STATES", "Scenario", "Sea", "Sensors", "Ship", "Simulation", "Success", "Vehicle",
+           "Wind", "apply_profile", "dump_yaml", "from_dict", "load_scenario", "override",
+           "param", "to_dict", "yaml_load"]

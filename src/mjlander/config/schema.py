@@ -197,6 +197,46 @@ class DeckNoise:
     heading_std_deg: float = param(0.1, "deg", nonnegative)
 
 
+# sea states 3-7, open-ocean North Atlantic: most probable significant wave height, m, and modal
+# (peak) period, s: the open-ocean North Atlantic table of NATO STANAG 4194 (1983), after
+# Bales, "Designing ships to the natural environment" (1983)
+SEA_STATES = {3: (0.88, 7.5), 4: (1.88, 8.8), 5: (3.25, 9.7), 6: (5.0, 12.4), 7: (7.5, 15.0)}
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Sea:
+    """An irregular, directional sea (mjlander.sea): a spectrum, its direction and spreading.
+
+    Either hs and tp, or sea_state (3-7, SEA_STATES), which then sets both.
+    """
+
+    spectrum: str = param("jonswap", "-", one_of("jonswap", "pierson_moskowitz"))
+    gamma: float = param(3.3, "-", lambda v: None if 1 <= v <= 10 else "must be in [1, 10]",
+                         doc="JONSWAP peak enhancement (1: Pierson-Moskowitz)")
+    hs: float = param(3.25, "m", positive, lambda v: None if v <= 30 else "must be <= 30",
+                      doc="significant wave height, 4 sqrt(m0)")
+    tp: float = param(9.7, "s", positive, lambda v: None if 2 <= v <= 30 else
+                      "must be in [2, 30]", doc="peak (modal) period")
+    sea_state: int | None = param(None, "-", lambda v: None if v in SEA_STATES else
+                                  "must be 3, 4, 5, 6 or 7", doc="sets hs and tp (SEA_STATES)")
+    wave_direction_deg: float = param(0.0, "deg", doc="nautical: where the waves come from")
+    spreading: float = param(0.0, "-", nonnegative, lambda v: None if v <= 100 else
+                             "must be <= 100",
+                             doc="s of the cos-2s spreading function; 0: long-crested")
+    components: int = param(120, "-", lambda v: None if 100 <= v <= 2000 else
+                            "must be 100 to 2000", doc="frequency components per direction band")
+    directions: int = param(9, "-", lambda v: None if 1 <= v <= 36 and v % 2 else
+                            "must be odd, 1 to 35", doc="direction bands when spreading > 0")
+
+    @property
+    def significant_height(self) -> float:
+        return SEA_STATES[self.sea_state][0] if self.sea_state is not None else self.hs
+
+    @property
+    def peak_period(self) -> float:
+        return SEA_STATES[self.sea_state][1] if self.sea_state is not None else self.tp
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Ship:
     """Ship motion (section 3.5), defaults from Table 5."""
