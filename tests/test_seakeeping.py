@@ -1,0 +1,60 @@
+"""Seakeeping statistics (mjlander.seakeeping) against first principles and a time-domain
+record of the same sea through the same response."""
+
+import math
+
+import numpy as np
+import pytest
+
+from mjlander import config
+from mjlander.rao import ShipResponse
+from mjlander.sea import SeaComponents, encounter_frequency
+from mjlander.seakeeping import SPOT, motion_rms, seakeeping_markdown
+
+
+@pytest.fixture(scope="module")
+def ship():
+    return ShipResponse()
+
+
+def test_a_ship_rides_a_long_swell(ship):
+    # 30 s swell (wavelength 1400 m, ten ship lengths): heave follows the surface, Hs / 4 RMS
+    sea = config.Sea(hs=2.0, tp=30.0, spectrum="pierson_moskowitz")
+    r = motion_rms(sea, ship, 0.0, 90.0)
+    assert r["heave"] == pytest.approx(2.0 / 4, rel=0.03)
+
+
+def test_head_seas_do_not_roll_and_beam_seas_do_not_pitch(ship):
+    sea = config.Sea(sea_state=6)
+    head, beam = motion_rms(sea, ship, 15.0, 180.0), motion_rms(sea, ship, 15.0, 90.0)
+    assert head["roll_deg"] < 1e-6           # exact: the hull is symmetric port to starboard
+    # fore and aft the Wigley hull is symmetric too; the BEM leaves a residue of 2e-4 deg
+    assert beam["pitch_deg"] < 1e-3 * head["pitch_deg"] + 1e-3
+
+
+def test_spectral_rms_equals_the_time_domain_record_through_the_same_response(ship):
+    sea = config.Sea(sea_state=5)
+    beta, speed = math.radians(135.0), 15.0
+    c = SeaComponents(sea, range(4))
+    t = np.arange(0.0, 3600.0, 0.5)
+    xs, ys = SPOT
+    got = {"roll": [], "velocity": []}
+    for i in range(4):
+        w, a, ph = c.omega[i], c.amplitude[i], c.phase[i]
+        we = encounter_frequency(w, speed, beta)
+        h_roll = ship("roll", w, beta)
+        z = ship("heave", w, beta) + ys * h_roll - xs * ship("pitch", w, beta)
+        arg = np.outer(t, we) + ph
+        roll = (a * np.abs(h_roll) * np.cos(arg + np.angle(h_roll))).sum(axis=1)
+        vel = (-a * we * np.abs(z) * np.sin(arg + np.angle(z))).sum(axis=1)
+        got["roll"].append(math.degrees(roll.std()))
+        got["velocity"].append(vel.std())
+    r = motion_rms(sea, ship, speed, 135.0)
+    assert np.mean(got["roll"]) == pytest.approx(r["roll_deg"], rel=0.06)
+    assert np.mean(got["velocity"]) == pytest.approx(r["deck_vertical_velocity"], rel=0.06)
+
+
+def test_the_table_marks_the_motions_beyond_the_stanag_limits(ship):
+    text = seakeeping_markdown(ship)
+    assert text.count("\n| ") == 21          # header + 5 sea states x 4 headings
+    assert "| 3 (0.88 m, 7.5 s) | head |" in text and "**" in text
