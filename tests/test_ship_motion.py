@@ -1,0 +1,75 @@
+"""The ship's motion in the time domain (mjlander.ship_motion): it rides a long swell with the
+spot following the sea surface (phase and sign conventions), its statistics equal the spectral
+ones, its rates are the derivatives of its values, and each simulation's depends on its seed."""
+
+import math
+
+import numpy as np
+import pytest
+
+from mjlander import config
+from mjlander.seakeeping import SPOT, motion_rms
+from mjlander.ship_motion import ShipMotion
+
+
+def _track(m, t, heading_deg, speed):
+    h = math.radians(heading_deg)
+    v = speed * np.array([math.cos(h), -math.sin(h)])     # world: x north, y west
+    return np.array([m(tt, v * tt, heading_deg, v)[0] for tt in t]), v
+
+
+def test_in_a_long_swell_the_spot_rides_the_sea_surface():
+    # a 25 s swell from the north, the ship stopped heading north: head seas; the spot 45 m aft
+    # (south of the centre) rises and falls with the water there, in phase
+    sea = config.Sea(hs=2.0, tp=25.0, spectrum="pierson_moskowitz", wave_direction_deg=0.0)
+    m = ShipMotion(sea, [1])
+    t = np.arange(0.0, 1200.0, 1.0)
+    q, _ = _track(m, t, 0.0, 0.0)
+    xs, ys = SPOT
+    spot_z = q[:, 0, 0] + ys * q[:, 1, 0] - xs * q[:, 2, 0]
+    eta = np.array([m.sea.elevation(tt, xs, 0.0)[0] for tt in t])   # world x = north
+    assert np.corrcoef(spot_z, eta)[0, 1] > 0.97
+    assert spot_z.std() == pytest.approx(eta.std(), rel=0.08)
+    # pitch (positive bow down, Capytaine's right-handed axes) follows the surface's slope along
+    # the ship: water rising toward the bow lifts the bow. This fixes the sign and the phase
+    # convention (Capytaine's e^(-i omega t): the conjugate); either one wrong flips it (-0.79).
+    # Not 1: the spectrum's shorter waves (down to 40 m) are averaged out over the 130 m hull.
+    d = 1.0
+    slope = np.array([(m.sea.elevation(tt, d, 0.0)[0] - m.sea.elevation(tt, -d, 0.0)[0]) / (2 * d)
+                      for tt in t])
+    assert np.corrcoef(q[:, 2, 0], -slope)[0, 1] > 0.7
+
+
+def test_time_domain_statistics_equal_the_spectral_ones_underway():
+    sea = config.Sea(sea_state=5, wave_direction_deg=45.0)    # from the north-east
+    m = ShipMotion(sea, [3])
+    t = np.arange(0.0, 3600.0, 0.5)
+    q, _ = _track(m, t, 0.0, 15.0)       # heading north at 15 m/s: beta = 0 - 225 = 135 deg
+    xs, ys = SPOT
+    vz = q[:, 0, 1] + ys * q[:, 1, 1] - xs * q[:, 2, 1]
+    r = motion_rms(sea, m.response, 15.0, 135.0)
+    assert math.degrees(q[:, 1, 0].std()) == pytest.approx(r["roll_deg"], rel=0.1)
+    assert math.degrees(q[:, 2, 0].std()) == pytest.approx(r["pitch_deg"], rel=0.1)
+    assert vz.std() == pytest.approx(r["deck_vertical_velocity"], rel=0.1)
+
+
+def test_rates_are_the_derivatives_of_the_motion():
+    sea = config.Sea(sea_state=6, spreading=10.0)
+    m = ShipMotion(sea, [0])
+    dt = 1e-3
+    t = np.array([100.0 - dt, 100.0, 100.0 + dt])
+    q, _ = _track(m, t, 30.0, 12.0)
+    for d in range(3):
+        rate = (q[2, d, 0] - q[0, d, 0]) / (2 * dt)
+        acc = (q[2, d, 0] - 2 * q[1, d, 0] + q[0, d, 0]) / dt**2
+        assert rate == pytest.approx(q[1, d, 1], rel=1e-4, abs=1e-8)
+        assert acc == pytest.approx(q[1, d, 2], rel=1e-3, abs=1e-6)
+
+
+def test_a_simulation_in_a_batch_moves_as_it_does_alone():
+    sea = config.Sea(sea_state=4)
+    alone, batch = ShipMotion(sea, [7]), ShipMotion(sea, [2, 7])
+    xy, v = np.array([[10.0, 5.0]]), np.array([[15.0, 0.0]])
+    a = alone(50.0, xy, 90.0, v)
+    b = batch(50.0, np.repeat(xy, 2, 0), [90.0, 90.0], np.repeat(v, 2, 0))
+    assert np.array_equal(a[0], b[1]) and not np.array_equal(b[0], b[1])
