@@ -323,3 +323,62 @@ def test_without_the_deck_lock_creep_is_measured_once_and_the_run_ends(table5):
     # the lock's moment: lock_delay after grounded; the run ends post_landing_time later
     end = float(res.recording.t[res.end_step[0]])
     assert end == pytest.approx(rep["lock_time"] + sc.landing.post_landing_time, abs=0.02)
+
+
+class ParkedOnRollingDeck(Parked):
+    """Parked, and set level with the rolling deck; locked at lock_at; records the vehicle's
+    position in the deck's own frame (MuJoCo's poses) and the deck's roll and pitch."""
+
+    def __init__(self, sc, seeds, lock_at):
+        super().__init__(sc, seeds, lock_at)
+        self.rel, self.angles = [], []
+
+    def allocate(self, sim, nrec):
+        super().allocate(sim, nrec)
+        st = self.deck.state()
+        a = sim.plant.qpos_adr
+        sim.qpos[:, a + 3:a + 7] = [deck_quat(st.rows[i]) for i in range(self.n)]
+        sim.batch.forward()
+
+    def after_step(self, t, sim, ends):
+        super().after_step(t, sim, ends)
+        d, m = sim.batch.get_data(0), sim.batch.get_model(0)
+        mujoco.mj_kinematics(m, d)
+        p = sim.plant
+        self.rel.append(d.xmat[p.deck].reshape(3, 3).T @ (d.xpos[p.body] - d.xpos[p.deck]))
+        st = self.deck.truth
+        self.angles.append((st.rows["roll"][0, 0], st.rows["pitch"][0, 0]))
+
+
+def deck_quat(row):
+    """The deck's attitude (w, x, y, z) from its yaw, pitch and roll (a DECK_STATE row)."""
+    q = np.zeros(4)
+    mat = np.zeros(9)
+    cy, sy = math.cos(row["yaw"]), math.sin(row["yaw"])
+    cp, sp = math.cos(row["pitch"][0]), math.sin(row["pitch"][0])
+    cr, sr = math.cos(row["roll"][0]), math.sin(row["roll"][0])
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    mat[:] = (rz @ ry @ rx).ravel()
+    mujoco.mju_mat2Quat(q, mat)
+    return q
+
+
+@pytest.mark.slow
+def test_a_locked_vehicle_stays_on_its_spot_on_a_deck_rolling_in_sea_state_6(table5):
+    sc = config.override(table5, "ship.sea", {"sea_state": 6, "wave_direction_deg": 255.0})
+    sc = sc.replace(simulation=config.Simulation(duration=61.0),
+                    wind=config.Wind(enabled=False))
+    assert sc.ship.rolls
+    sim = simulation.BatchSim(sc, [0])
+    assert sim.plant.deck_joints == 6
+    task = ParkedOnRollingDeck(sc, [0], lock_at=1.0)
+    res = sim.run(task)
+    assert res.status[0] == simulation.ExitStatus.COMPLETED, res.reason[0]
+    rel = np.array(task.rel)
+    locked = rel[100:]                         # from the lock (t = 1 s) on
+    drift = np.linalg.norm(locked - locked[0], axis=1).max()
+    assert drift < 0.01, drift
+    roll, pitch = np.degrees(np.array(task.angles)).T
+    assert roll.std() > 0.5 and pitch.std() > 0.3   # the deck really moves (bow-quartering)

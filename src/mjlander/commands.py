@@ -93,8 +93,7 @@ def _write_video(args, sc, series: dict) -> None:
     if keep.sum() < 2:
         raise ConfigError(f"--start/--end: no recorded time in [{lo}, {hi}] s")
     clip = {k: v[keep] for k, v in series.items()}
-    plant = model_mod.load(sc.vehicle, with_deck=sc.ship is not None,
-                           timestep=sc.simulation.timestep)
+    plant = model_mod.for_scenario(sc)
     n = render_video(plant, clip, args.video, width=args.width, height=args.height,
                      fps=args.fps, speedup=args.speedup, camera=args.camera,
                      progress=Progress(f"render {Path(args.video).name}"))
@@ -249,8 +248,7 @@ def cmd_render(args) -> int:
         raise ConfigError(f"{d}: not a folder (give the --out folder of a run or landing)")
     sc = load_scenario(d / "config.yaml")
     outs = _outputs(args, "render")
-    plant = model_mod.load(sc.vehicle, with_deck=sc.ship is not None,
-                           timestep=sc.simulation.timestep)
+    plant = model_mod.for_scenario(sc)
     series = load_series(d / "timeseries.npz", plant.model.nq, sc.ship is not None)
     with _writing(outs):
         _write_video(args, sc, series)

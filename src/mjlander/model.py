@@ -35,7 +35,9 @@ class Plant:
       body: the vehicle body id.
       qpos_adr, qvel_adr: start of the vehicle's free joint in qpos (7) and qvel (6).
       deck: deck body id, or -1 without a ship.
-      deck_qpos_adr, deck_qvel_adr: start of the deck's 4 joints (x, y, z, yaw), or -1.
+      deck_qpos_adr, deck_qvel_adr: start of the deck's joints (x, y, z, yaw, and on a rolling
+        deck pitch, roll), or -1.
+      deck_joints: how many (4 or 6; 0 without a ship).
       foot_geoms, deck_geom: geom ids for touchdown analysis (deck_geom -1 without a ship).
       leg_qpos_adr: qpos address of each leg joint, shape (4,).
       touch_adr: sensordata address of each foot's touch sensor, shape (4,).
@@ -52,6 +54,7 @@ class Plant:
     deck: int
     deck_qpos_adr: int
     deck_qvel_adr: int
+    deck_joints: int
     foot_geoms: np.ndarray
     deck_geom: int
     leg_qpos_adr: np.ndarray
@@ -82,10 +85,28 @@ def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g
                           "rad/s)")
 
 
+def _rolling_deck(spec: mujoco.MjSpec) -> None:
+    """The deck for a spectral sea: pitch and roll hinges after the yaw, every rotation about
+    the ship's centre of motion (mjlander.ship_motion.SPOT_LEVER from the spot), and the deck's
+    mass centred there, so that rotations and slides do not couple. MuJoCo applies a body's
+    joints in order, each about the frame the previous left: the angles are the ship's yaw,
+    pitch (bow down) and roll (port up)."""
+    from mjlander.ship_motion import SPOT_LEVER
+
+    centre = [-v for v in SPOT_LEVER]   # the centre of motion in the deck's (spot's) frame
+    body = spec.body("deck")
+    body.ipos = centre
+    spec.joint("deck_yaw").pos = centre
+    for name, axis in (("deck_pitch", [0, 1, 0]), ("deck_roll", [1, 0, 0])):
+        body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=axis, pos=centre,
+                       damping=0.0, armature=0.0)
+
+
 def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
-               motor_limits: bool = True) -> mujoco.MjSpec:
+               motor_limits: bool = True, rolling_deck: bool = False) -> mujoco.MjSpec:
     """The scene as an MjSpec with the vehicle's parameters written in; motor_limits False
-    (controller.mixer: ideal) takes the thrust actuators' [0, omega_max] range off."""
+    (controller.mixer: ideal) takes the thrust actuators' [0, omega_max] range off;
+    rolling_deck: the deck also pitches and rolls (a spectral sea, ship.sea)."""
     spec = mujoco.MjSpec.from_file(str(models_dir() / "scene.xml"))
     spec.option.timestep = timestep
     # a flat vehicle sits on the edge of the triangle inequality (J_z = J_x + J_y); the legs'
@@ -143,6 +164,8 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
     if vehicle.motor_time_constant > 0:
         key.act = [hover] * NROTOR   # rotors already spinning at hover speed
 
+    if with_deck and rolling_deck:
+        _rolling_deck(spec)
     if not with_deck:
         spec.delete(spec.equality("deck_lock"))
         spec.delete(spec.body("deck"))
@@ -153,17 +176,25 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
 
 
 def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
-         motor_limits: bool = True) -> Plant:
-    """Compile the scene for a vehicle; return the model and its indices (motor_limits: see
-    build_spec)."""
+         motor_limits: bool = True, rolling_deck: bool = False) -> Plant:
+    """Compile the scene for a vehicle; return the model and its indices (motor_limits,
+    rolling_deck: see build_spec)."""
     spec = build_spec(vehicle, with_deck=with_deck, timestep=timestep,
-                      motor_limits=motor_limits)
+                      motor_limits=motor_limits, rolling_deck=rolling_deck)
     try:
         model = spec.compile()
     except ValueError as e:   # a value the config's checks let through and MuJoCo refuses
         raise ConfigError(f"vehicle: MuJoCo cannot compile the model: "
                           f"{' '.join(str(e).split())}") from None
     return plant_of(model, vehicle)
+
+
+def for_scenario(sc) -> Plant:
+    """The plant a scenario flies: its vehicle, the deck if it has a ship (rolling in a spectral
+    sea), its physics step, motor limits unless the mixer is ideal."""
+    return load(sc.vehicle, with_deck=sc.ship is not None, timestep=sc.simulation.timestep,
+                motor_limits=sc.controller.mixer != "ideal",
+                rolling_deck=sc.ship is not None and sc.ship.rolls)
 
 
 def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
@@ -179,6 +210,7 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
         deck_geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "deck")
     else:
         deck_qpos = deck_qvel = deck_geom = -1
+    ndeck = int(model.body_jntnum[deck]) if deck >= 0 else 0
     feet = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"foot{i}") for i in range(1, 5)]
     legs = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"leg{i}")]
             for i in range(1, 5)]
@@ -193,6 +225,7 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
         deck=deck,
         deck_qpos_adr=deck_qpos,
         deck_qvel_adr=deck_qvel,
+        deck_joints=ndeck,
         foot_geoms=np.array(feet),
         deck_geom=deck_geom,
         leg_qpos_adr=np.array(legs, dtype=int),

@@ -64,7 +64,7 @@ def reproduce(out: Path, *, seeds=range(10), landing_seed: int = 3,
         tc = rep["first_contact_time"]
         keep = (series["t"] >= tc - 30.0) & (series["t"] <= tc + 6.0)
         clip = {k: v[keep] for k, v in series.items()}
-        plant = model_mod.load(sc.vehicle, with_deck=True, timestep=sc.simulation.timestep)
+        plant = model_mod.for_scenario(sc)
         video_name = "ship_landing.mp4"
         # and its frame 1.5 s before first contact as a still (the README's picture)
         render_video(plant, clip, out / video_name, width=640, height=360, fps=25, speedup=1.0,

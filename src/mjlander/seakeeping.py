@@ -19,12 +19,13 @@ import numpy as np
 from mjlander.config import Sea
 from mjlander.rao import ShipResponse
 from mjlander.sea import encounter_frequency, spectrum, spreading_weights
+from mjlander.ship_motion import SPOT_LEVER
 
 # NATO STANAG 4154 helicopter-operations limits (RMS), as the issue and the literature quote them
 STANAG_4154 = {"roll_deg": 2.5, "pitch_deg": 1.5, "deck_vertical_velocity": 1.0}
 # the paper's deck: 5 m at 0.75 rad/s, a sinusoid: RMS velocity A w / sqrt(2)
 PAPER_DECK_VELOCITY_RMS = 5.0 * 0.75 / math.sqrt(2)
-SPOT = (-45.0, 0.0)     # m, the helideck's landing spot: 45 m aft of the centre of motion
+SPOT = SPOT_LEVER[:2]   # m, the helideck's landing spot: 45 m aft of the centre of motion
 HEADINGS = {"head": 180.0, "bow-quartering": 135.0, "beam": 90.0, "stern": 0.0}
 
 

@@ -34,6 +34,13 @@ DECK_STATE = layout(
     ("acc", "f8", (3,)),     # m/s^2
     ("yaw", "f8"),           # rad
     ("yaw_rate", "f8"),      # rad/s
+    # a rolling deck (SpectralShip) also: its pitch (bow down) and roll (port up), rad, their
+    # rates and accelerations, and its centre of motion's track (what the deck joints carry)
+    ("pitch", "f8", (3,)),   # rad, rad/s, rad/s^2
+    ("roll", "f8", (3,)),
+    ("centre", "f8", (3,)),  # m
+    ("centre_vel", "f8", (3,)),
+    ("centre_acc", "f8", (3,)),
 )
 
 
@@ -150,3 +157,68 @@ def _advance(ship, dt):
         r.xy[0] += dx
         r.xy[1] += dy
         r.yaw = yaw1
+
+
+class SpectralShip(Ship):
+    """A ship in a spectral sea (mjlander.ship_motion): the track of Ship is its centre of
+    motion's; heave, roll and pitch come from the sea through its response; the landing spot
+    sits at SPOT_LEVER from the centre, so pitch lifts it and roll moves it sideways.
+
+    Args:
+      motion: the batch's ShipMotion. The other arguments as Ship (the wave_* ones unused).
+    """
+
+    def __init__(self, *args, motion, **kwargs):
+        super().__init__(*args, **kwargs)
+        from mjlander.ship_motion import SPOT_LEVER
+
+        self.motion = motion
+        self.lever = np.array(SPOT_LEVER, dtype=float)
+        self.amp[:] = 0.0   # the track carries no sinusoid
+
+    def state(self, out: ShipState | None = None) -> ShipState:
+        out = super().state(out)
+        o = out.rows
+        q = self.motion(self.t, o["pos"][:, :2], -np.degrees(o["yaw"]), o["vel"][:, :2])
+        _spot_of(o, q, self.lever)
+        return out
+
+
+@kernel
+def _spot_of(out, q, lever):
+    """Each row of out (DECK_STATE; pos, vel, acc hold the centre's horizontal track at the mean
+    deck height) completed with q (nsim, 3, 3: heave, roll, pitch x value, rate, acceleration):
+    the centre of motion, the angles and the spot at lever (ship axes) from the centre, to first
+    order in the angular acceleration's cross terms."""
+    for i in range(out.shape[0]):
+        o = out[i]
+        for m in range(3):
+            o.roll[m], o.pitch[m] = q[i, 1, m], q[i, 2, m]
+        o.centre[0], o.centre[1] = o.pos[0], o.pos[1]
+        o.centre[2] = o.pos[2] - lever[2] + q[i, 0, 0]
+        o.centre_vel[0], o.centre_vel[1], o.centre_vel[2] = o.vel[0], o.vel[1], q[i, 0, 1]
+        o.centre_acc[0], o.centre_acc[1], o.centre_acc[2] = o.acc[0], o.acc[1], q[i, 0, 2]
+        cy, sy = math.cos(o.yaw), math.sin(o.yaw)
+        cp, sp = math.cos(o.pitch[0]), math.sin(o.pitch[0])
+        cr, sr = math.cos(o.roll[0]), math.sin(o.roll[0])
+        # R = Rz(yaw) Ry(pitch) Rx(roll) applied to the lever
+        x0, y0, z0 = lever[0], lever[1] * cr - lever[2] * sr, lever[1] * sr + lever[2] * cr
+        x1, z1 = x0 * cp + z0 * sp, -x0 * sp + z0 * cp
+        rx, ry, rz = x1 * cy - y0 * sy, x1 * sy + y0 * cy, z1
+        # world angular velocity: yaw rate about z, pitch rate about Rz y, roll rate about Rz Ry x
+        ax, ay = -sy, cy                               # Rz y (no z)
+        bx, by, bz = cp * cy, cp * sy, -sp             # Rz Ry x
+        wx = o.pitch[1] * ax + o.roll[1] * bx
+        wy = o.pitch[1] * ay + o.roll[1] * by
+        wz = o.yaw_rate + o.roll[1] * bz
+        vx, vy, vz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
+        # angular acceleration (the rates' changes; their cross terms left out)
+        alx = o.pitch[2] * ax + o.roll[2] * bx
+        aly = o.pitch[2] * ay + o.roll[2] * by
+        alz = o.roll[2] * bz
+        o.pos[0], o.pos[1], o.pos[2] = o.centre[0] + rx, o.centre[1] + ry, o.centre[2] + rz
+        o.vel[0], o.vel[1], o.vel[2] = o.centre_vel[0] + vx, o.centre_vel[1] + vy, \
+            o.centre_vel[2] + vz
+        o.acc[0] = o.centre_acc[0] + aly * rz - alz * ry + wy * vz - wz * vy
+        o.acc[1] = o.centre_acc[1] + alz * rx - alx * rz + wz * vx - wx * vz
+        o.acc[2] = o.centre_acc[2] + alx * ry - aly * rx + wx * vy - wy * vx

@@ -28,6 +28,10 @@ from mjlander.jit import kernel
 from mjlander.rao import DOFS, ShipResponse
 from mjlander.sea import SeaComponents
 
+# m, the landing spot from the ship's centre of motion in the ship's axes: x forward, y to port,
+# z up (the helideck 45 m aft, 5 m above the centre of motion)
+SPOT_LEVER = (-45.0, 0.0, 5.0)
+
 
 class ShipMotion:
     """Heave m, roll rad and pitch rad (with rates and accelerations) of each simulation's ship.

@@ -86,9 +86,7 @@ class BatchSim:
         sim = scenario.simulation
         self.dt = sim.control_period
         self.substeps = sim.substeps
-        self.plant = plant or model_mod.load(scenario.vehicle, with_deck=scenario.ship is not None,
-                                             timestep=sim.timestep,
-                                             motor_limits=scenario.controller.mixer != "ideal")
+        self.plant = plant or model_mod.for_scenario(scenario)
         m = self.plant.model
         if nthread is None:
             nthread = max(1, min(n, os.cpu_count() or 1))

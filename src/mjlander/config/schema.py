@@ -210,6 +210,10 @@ class Sea:
     Either hs and tp, or sea_state (3-7, SEA_STATES), which then sets both.
     """
 
+    model: str = param("spectrum", "-", one_of("spectrum", "sinusoid"),
+                       doc="spectrum: this irregular sea moves the deck in heave, roll and pitch "
+                           "through the ship's response; sinusoid: the paper's heave "
+                           "(ship.wave_*), as when ship.sea is left out")
     spectrum: str = param("jonswap", "-", one_of("jonswap", "pierson_moskowitz"))
     gamma: float = param(3.3, "-", lambda v: None if 1 <= v <= 10 else "must be in [1, 10]",
                          doc="JONSWAP peak enhancement (1: Pierson-Moskowitz)")
@@ -246,12 +250,19 @@ class Ship:
     turn_rate_deg: float = param(2.0, "deg/s", doc="positive turns clockwise (to starboard)")
     speed: float = param(15.0, "m/s", nonnegative)
     deck_height: float = param(-20.0, "m", doc="mean height of the deck surface")
-    wave_amplitude: float = param(5.0, "m", nonnegative)
+    wave_amplitude: float = param(5.0, "m", nonnegative,
+                                  doc="the paper's sinusoidal heave (without ship.sea)")
     wave_frequency: float = param(0.75, "rad/s", positive)
     wave_phase: float = param(2.2, "rad")
     changes: tuple[tuple[float, float, float], ...] = param(
         (), "s, m/s, deg/s", doc="schedule of (time, speed, turn rate) changes during the run")
     deck_noise: DeckNoise = section(DeckNoise)
+    sea: Sea | None = optional_section(Sea)
+
+    @property
+    def rolls(self) -> bool:
+        """Whether the deck rolls and pitches: a spectral sea (sea.model: spectrum)."""
+        return self.sea is not None and self.sea.model == "spectrum"
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

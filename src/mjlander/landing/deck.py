@@ -16,22 +16,30 @@ import numpy as np
 from mjlander.config import Scenario
 from mjlander.jit import kernel
 from mjlander.rng import BlockStream
-from mjlander.ship import Ship, ShipState
+from mjlander.ship import Ship, ShipState, SpectralShip
 
 # what the deck measurement reports, one noise channel each: spot position (3), velocity (3),
 # heading
 MEASUREMENT_CHANNELS = 7
 
 
-def ship_from_config(sc: Scenario, params: dict) -> Ship:
-    """The batch's ship, with the per-simulation values of mjlander.variation."""
+def ship_from_config(sc: Scenario, params: dict, seeds=None) -> Ship:
+    """The batch's ship, with the per-simulation values of mjlander.variation; in a spectral
+    sea (ship.sea) a SpectralShip whose sea comes from each simulation's seed."""
     s = sc.ship
     n = len(params["ship.speed"])
-    return Ship(start=np.broadcast_to(s.start, (n, 2)), heading_deg=params["ship.heading_deg"],
-                speed=params["ship.speed"], turn_rate_deg=params["ship.turn_rate_deg"],
-                deck_height=s.deck_height, wave_amplitude=params["ship.wave_amplitude"],
-                wave_frequency=params["ship.wave_frequency"], wave_phase=params["ship.wave_phase"],
-                changes=[(c[0], c[1], c[2]) for c in s.changes])
+    kw = dict(start=np.broadcast_to(s.start, (n, 2)), heading_deg=params["ship.heading_deg"],
+              speed=params["ship.speed"], turn_rate_deg=params["ship.turn_rate_deg"],
+              deck_height=s.deck_height, wave_amplitude=params["ship.wave_amplitude"],
+              wave_frequency=params["ship.wave_frequency"], wave_phase=params["ship.wave_phase"],
+              changes=[(c[0], c[1], c[2]) for c in s.changes])
+    if not s.rolls:
+        return Ship(**kw)
+    from mjlander.ship_motion import ShipMotion
+
+    ship = SpectralShip(**kw, motion=ShipMotion(s.sea, seeds))
+    ship.freq[:] = 2 * math.pi / s.sea.peak_period   # what the controller is told: the peak
+    return ship
 
 
 def measurement_std(sc: Scenario) -> np.ndarray:
@@ -51,7 +59,7 @@ class Deck:
     """
 
     def __init__(self, scenario: Scenario, seeds, params: dict):
-        self.ship = ship_from_config(scenario, params)
+        self.ship = ship_from_config(scenario, params, seeds)
         self.noise = BlockStream(seeds, "deck_noise", MEASUREMENT_CHANNELS)
         self.truth = ShipState.empty(len(np.atleast_1d(seeds)))
         self._truth_t: float | None = None
@@ -73,12 +81,19 @@ class Deck:
         p = sim.plant
         self._sim = sim
         self._mass = float(p.model.body_mass[p.deck])
+        self._inertia = np.array(p.model.body_inertia[p.deck], dtype=float)
         self._qpos_adr, self._qvel_adr = p.deck_qpos_adr, p.deck_qvel_adr
+        self._joints = p.deck_joints
 
     def drive(self) -> None:
         """Write the ship's state now into the deck joints of the active simulations, and its
         acceleration as a force."""
         sim = self._sim
+        if self._joints == 6:
+            _drive_rolling(sim.qpos, sim.qvel, sim.qfrc_applied, self._qpos_adr, self._qvel_adr,
+                           self._mass, self._inertia, self.ship.lever, self.state().rows,
+                           sim.active)
+            return
         _drive(sim.qpos, sim.qvel, sim.qfrc_applied, self._qpos_adr, self._qvel_adr, self._mass,
                self.state().rows, sim.active)
 
@@ -101,6 +116,27 @@ def _drive(qpos, qvel, qfrc, a, v, mass, deck, active):
             qvel[i, v + j] = d.vel[j]
             qfrc[i, v + j] = mass * d.acc[j]
         qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = d.yaw, d.yaw_rate, 0.0
+
+
+@kernel
+def _drive_rolling(qpos, qvel, qfrc, a, v, mass, inertia, lever, deck, active):
+    """A rolling deck's six joints (x, y, z, yaw, pitch, roll): the slides carry the centre of
+    motion (less its offset from the spot, unrotated: every hinge turns about the centre), the
+    hinges the ship's angles; accelerations applied as forces and torques (the deck's mass sits
+    at the centre, so slides and hinges do not couple; the inertia is taken diagonal)."""
+    for i in range(qpos.shape[0]):
+        if not active[i]:
+            continue
+        d = deck[i]
+        for j in range(3):
+            qpos[i, a + j] = d.centre[j] + lever[j]
+            qvel[i, v + j] = d.centre_vel[j]
+            qfrc[i, v + j] = mass * d.centre_acc[j]
+        qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = d.yaw, d.yaw_rate, 0.0
+        qpos[i, a + 4], qvel[i, v + 4] = d.pitch[0], d.pitch[1]
+        qfrc[i, v + 4] = inertia[1] * d.pitch[2]
+        qpos[i, a + 5], qvel[i, v + 5] = d.roll[0], d.roll[1]
+        qfrc[i, v + 5] = inertia[0] * d.roll[2]
 
 
 @kernel
