@@ -331,7 +331,7 @@ class ParkedOnRollingDeck(Parked):
 
     def __init__(self, sc, seeds, lock_at):
         super().__init__(sc, seeds, lock_at)
-        self.rel, self.angles = [], []
+        self.rel, self.angles, self.heights = [], [], []
 
     def allocate(self, sim, nrec):
         super().allocate(sim, nrec)
@@ -348,6 +348,8 @@ class ParkedOnRollingDeck(Parked):
         self.rel.append(d.xmat[p.deck].reshape(3, 3).T @ (d.xpos[p.body] - d.xpos[p.deck]))
         st = self.deck.truth
         self.angles.append((st.rows["roll"][0, 0], st.rows["pitch"][0, 0]))
+        # MuJoCo's spot height (the deck body's origin) and the centre of motion's (the ship)
+        self.heights.append((d.xpos[p.deck][2], st.rows["centre"][0, 2]))
 
 
 def deck_quat(row):
@@ -380,5 +382,26 @@ def test_a_locked_vehicle_stays_on_its_spot_on_a_deck_rolling_in_sea_state_6(tab
     locked = rel[100:]                         # from the lock (t = 1 s) on
     drift = np.linalg.norm(locked - locked[0], axis=1).max()
     assert drift < 0.01, drift
-    roll, pitch = np.degrees(np.array(task.angles)).T
-    assert roll.std() > 0.5 and pitch.std() > 0.3   # the deck really moves (bow-quartering)
+    roll, pitch = np.array(task.angles).T
+    assert np.degrees(roll.std()) > 0.5 and np.degrees(pitch.std()) > 0.3   # it really moves
+    # the spot's height in MuJoCo = the centre's + the lever's, to first order in the angles:
+    # z_s = z_c + l_z + l_y roll - l_x pitch (l = 45 m aft, 5 m up); the rest is second order
+    from mjlander.ship_motion import SPOT_LEVER
+
+    lx, ly, lz = SPOT_LEVER
+    spot_z, centre_z = np.array(task.heights).T
+    first = centre_z + lz + ly * roll - lx * pitch
+    assert np.abs(spot_z - first).max() < 0.03
+    assert np.abs(spot_z - (centre_z + lz)).max() > 0.5    # without the pitch term: far off
+
+
+@pytest.mark.slow
+def test_the_sea_state_scenarios_run_and_report(scenario_dir):
+    for ss in (4, 5, 6):
+        sc = config.load_scenario(scenario_dir / f"ship_landing_ss{ss}.yaml")
+        assert sc.ship.rolls and sc.ship.sea.significant_height == config.SEA_STATES[ss][0]
+    sc = config.load_scenario(scenario_dir / "ship_landing_ss6.yaml")
+    res, task = landing.run_landing(sc, [1])
+    rep = task.report(0, res.status[0], res.reason[0])
+    assert rep["first_contact_time"] is not None and rep["position_error"] < 0.5
+    assert "relative_vertical_speed" in rep and rep["reason"]

@@ -101,6 +101,25 @@ class Deck:
         """Move the ship on by dt s."""
         self.ship.advance(dt)
 
+    def spot_from_joints(self, q: np.ndarray, qd: np.ndarray):
+        """The landing spot's world position m, velocity m/s, the deck's yaw rad and yaw rate
+        rad/s from MuJoCo's state rows q (k, nq), qd (k, nv): the deck's joints as they are at a
+        physics step. A flat deck's slides are the spot; a rolling deck's carry the centre of
+        motion plus the unrotated lever, and the spot is the centre plus the rotated one."""
+        a, v = self._qpos_adr, self._qvel_adr
+        pos, vel = q[:, a:a + 3], qd[:, v:v + 3]
+        yaw, yaw_rate = q[:, a + 3], qd[:, v + 3]
+        if self._joints != 6:
+            return pos, vel, yaw, yaw_rate
+        lever = self.ship.lever
+        pitch, roll = q[:, a + 4], q[:, a + 5]
+        r = rotate_zyx(yaw, pitch, roll, lever)                  # (k, 3), the rotated lever
+        cy, sy, cp, sp = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
+        w = (qd[:, v + 3, None] * np.array([0.0, 0.0, 1.0])
+             + qd[:, v + 4, None] * np.stack([-sy, cy, 0 * cy], axis=1)
+             + qd[:, v + 5, None] * np.stack([cp * cy, cp * sy, -sp], axis=1))
+        return pos - lever + r, vel + np.cross(w, r), yaw, yaw_rate
+
 
 @kernel
 def _drive(qpos, qvel, qfrc, a, v, mass, deck, active):
@@ -116,6 +135,15 @@ def _drive(qpos, qvel, qfrc, a, v, mass, deck, active):
             qvel[i, v + j] = d.vel[j]
             qfrc[i, v + j] = mass * d.acc[j]
         qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = d.yaw, d.yaw_rate, 0.0
+
+
+def rotate_zyx(yaw, pitch, roll, v) -> np.ndarray:
+    """Rz(yaw) Ry(pitch) Rx(roll) v for rows of angles (k,), v (3,): (k, 3)."""
+    cy, sy, cp, sp = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
+    cr, sr = np.cos(roll), np.sin(roll)
+    x0, y0, z0 = v[0] + 0 * cr, v[1] * cr - v[2] * sr, v[1] * sr + v[2] * cr
+    x1, z1 = x0 * cp + z0 * sp, -x0 * sp + z0 * cp
+    return np.stack([x1 * cy - y0 * sy, x1 * sy + y0 * cy, z1], axis=1)
 
 
 @kernel

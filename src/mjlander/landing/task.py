@@ -156,14 +156,12 @@ class ShipLanding(Task):
     def observe_contact(self, ids: np.ndarray, t: float, dt: float, k: int) -> None:
         """Feed the touchdown monitor and the contact force record."""
         sim, p = self.sim, self.sim.plant
-        a, v = p.deck_qpos_adr, p.deck_qvel_adr
         f = self.sensordata[ids][:, p.touch_adr]
         self._force[k, ids] = np.maximum(self._force[k, ids], f.sum(axis=1))
         q, qd = sim.qpos[ids], sim.qvel[ids]
         vehicle = Body(pos=q[:, p.qpos_adr:p.qpos_adr + 3], vel=qd[:, p.qvel_adr:p.qvel_adr + 3],
                        quat=q[:, p.qpos_adr + 3:p.qpos_adr + 7])
-        deck = DeckPose(pos=q[:, a:a + 3], vel=qd[:, v:v + 3], yaw=q[:, a + 3],
-                        yaw_rate=qd[:, v + 3])
+        deck = DeckPose(*self.deck.spot_from_joints(q, qd))
         self.monitor.update(ids, t, dt, f, vehicle, deck)
 
     def after_step(self, t: float, sim: BatchSim, ends: Ends) -> None:
