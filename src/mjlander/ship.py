@@ -175,12 +175,12 @@ class SpectralShip(Ship):
         self.motion = motion
         self.lever = np.array(SPOT_LEVER, dtype=float)
         self.amp[:] = 0.0   # the track carries no sinusoid
+        self._q = np.zeros((len(self.yaw), 3, 3))   # heave, roll, pitch x value, rate, acc
 
     def state(self, out: ShipState | None = None) -> ShipState:
         out = super().state(out)
-        o = out.rows
-        q = self.motion(self.t, o["pos"][:, :2], -np.degrees(o["yaw"]), o["vel"][:, :2])
-        _spot_of(o, q, self.lever)
+        self.motion.into(self.t, out.rows, self._q)
+        _spot_of(out.rows, self._q, self.lever)
         return out
 
 

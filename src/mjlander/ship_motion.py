@@ -44,9 +44,25 @@ class ShipMotion:
         self.sea = SeaComponents(sea, seeds)
         r = response or ShipResponse()
         self.response = r
-        self._w, self._b = r.omega, r.heading
-        self._re = np.stack([r.transfer[d].real for d in DOFS])   # (3, nw, nh)
-        self._im = np.stack([r.transfer[d].imag for d in DOFS])
+        b = r.heading
+        if not np.allclose(np.diff(b), b[1] - b[0]) or b[0] != 0.0 or abs(b[-1] - math.pi) > 1e-9:
+            raise ValueError("the response table's headings must be uniform over [0, pi]")
+        self._db = float(b[1] - b[0])
+        # each component's transfer functions at its own frequency, for every table heading:
+        # (nsim, ncomp, 3 dofs, nheadings); per step only the heading is interpolated
+        w = self.sea.omega
+        cols = np.stack([np.stack([r(d, w, bj) for bj in b], axis=-1) for d in DOFS], axis=2)
+        self._re, self._im = np.ascontiguousarray(cols.real), np.ascontiguousarray(cols.imag)
+        s = self.sea
+        # the components as one array for the per-step kernel: omega, kx, ky, amplitude, phase,
+        # direction of travel, (nsim, ncomp, 6)
+        self._comp = np.ascontiguousarray(np.stack([s.omega, s.kx, s.ky, s.amplitude, s.phase,
+                                                    s.heading], axis=-1))
+
+    def into(self, t: float, deck: np.ndarray, q: np.ndarray) -> None:
+        """The motion at t s into q (nsim, 3, 3) for ships whose track is in deck (DECK_STATE
+        rows: pos[:2], vel[:2], yaw = -heading), without Python-side array work (per step)."""
+        _motion_rows(float(t), deck, self._comp, self._db, self._re, self._im, q)
 
     def __call__(self, t: float, xy, heading_deg, velocity) -> np.ndarray:
         """(nsim, 3, 3): [heave, roll, pitch] x [value, rate, acceleration] at t s for ships at
@@ -58,38 +74,16 @@ class ShipMotion:
         h = np.radians(np.broadcast_to(np.asarray(heading_deg, float), (n,)))
         s = self.sea
         _motion(float(t), xy, np.ascontiguousarray(h), vel, s.omega, s.kx, s.ky, s.amplitude,
-                s.phase, s.heading, self._w, self._b, self._re, self._im, out)
+                s.phase, s.heading, self._db, self._re, self._im, out)
         return out
 
 
 @kernel
-def _interp(re, im, w_grid, b_grid, w, b, dof):
-    """Bilinear interpolation of table dof at (w rad/s, b rad in [0, 2 pi)); the mirror for
-    b > pi (roll changes sign); zero above the table."""
-    nw, nb = w_grid.shape[0], b_grid.shape[0]
-    if w > w_grid[nw - 1]:
-        return 0.0, 0.0
-    sign = 1.0
-    if b > math.pi:
-        b = 2 * math.pi - b
-        if dof == 1:
-            sign = -1.0
-    i = min(max(np.searchsorted(w_grid, w) - 1, 0), nw - 2)
-    j = min(max(np.searchsorted(b_grid, b) - 1, 0), nb - 2)
-    fw = min(max((w - w_grid[i]) / (w_grid[i + 1] - w_grid[i]), 0.0), 1.0)
-    fb = min(max((b - b_grid[j]) / (b_grid[j + 1] - b_grid[j]), 0.0), 1.0)
-    c00, c10 = (1 - fw) * (1 - fb), fw * (1 - fb)
-    c01, c11 = (1 - fw) * fb, fw * fb
-    r = (c00 * re[dof, i, j] + c10 * re[dof, i + 1, j] + c01 * re[dof, i, j + 1]
-         + c11 * re[dof, i + 1, j + 1])
-    m = (c00 * im[dof, i, j] + c10 * im[dof, i + 1, j] + c01 * im[dof, i, j + 1]
-         + c11 * im[dof, i + 1, j + 1])
-    return sign * r, sign * m
-
-
-@kernel
-def _motion(t, xy, heading, vel, omega, kx, ky, amp, phase, travel, w_grid, b_grid, re, im,
-            out):
+def _motion(t, xy, heading, vel, omega, kx, ky, amp, phase, travel, db, re, im, out):
+    """ShipMotion's sum for every simulation: re, im (nsim, ncomp, 3, nheadings) the
+    components' transfer functions on the table's uniform headings (step db rad over [0, pi]);
+    beyond pi the mirror (roll changes sign)."""
+    nb = re.shape[3]
     for i in range(omega.shape[0]):
         for d in range(3):
             for m in range(3):
@@ -98,11 +92,35 @@ def _motion(t, xy, heading, vel, omega, kx, ky, amp, phase, travel, w_grid, b_gr
             th = omega[i, k] * t - kx[i, k] * xy[i, 0] - ky[i, k] * xy[i, 1] + phase[i, k]
             we = omega[i, k] - kx[i, k] * vel[i, 0] - ky[i, k] * vel[i, 1]
             beta = (heading[i] - travel[i, k]) % (2 * math.pi)
+            roll_sign = 1.0
+            if beta > math.pi:
+                beta = 2 * math.pi - beta
+                roll_sign = -1.0
+            j = min(int(beta / db), nb - 2)
+            f = beta / db - j
             c, s = math.cos(th), math.sin(th)
+            a = amp[i, k]
             for d in range(3):
-                hr, hi = _interp(re, im, w_grid, b_grid, omega[i, k], beta, d)
+                hr = (1 - f) * re[i, k, d, j] + f * re[i, k, d, j + 1]
+                hi = (1 - f) * im[i, k, d, j] + f * im[i, k, d, j + 1]
+                if d == 1:
+                    hr, hi = roll_sign * hr, roll_sign * hi
                 # Re(conj(H) e^(i th)) = hr cos th + hi sin th
-                a = amp[i, k]
                 out[i, d, 0] += a * (hr * c + hi * s)
                 out[i, d, 1] += a * we * (-hr * s + hi * c)
                 out[i, d, 2] -= a * we * we * (hr * c + hi * s)
+
+
+@kernel
+def _motion_rows(t, deck, comp, db, re, im, out):
+    """_motion for ships read from DECK_STATE rows (the track: pos, vel, yaw = -heading)."""
+    n = comp.shape[0]
+    xy = np.empty((n, 2))
+    vel = np.empty((n, 2))
+    heading = np.empty(n)
+    for i in range(n):
+        xy[i, 0], xy[i, 1] = deck[i].pos[0], deck[i].pos[1]
+        vel[i, 0], vel[i, 1] = deck[i].vel[0], deck[i].vel[1]
+        heading[i] = -deck[i].yaw
+    _motion(t, xy, heading, vel, comp[:, :, 0], comp[:, :, 1], comp[:, :, 2], comp[:, :, 3],
+            comp[:, :, 4], comp[:, :, 5], db, re, im, out)
