@@ -84,6 +84,12 @@ def plot_landing_timeline(ax, s: dict, report: dict | None = None) -> None:
     ax.set_xlabel("time, s")
     ax.set_ylabel("height, m")
     ax.legend(loc="upper right", fontsize=7, ncol=2)
+    if "deck_roll" in s:   # a rolling deck (spectral sea): its roll and pitch on a second axis
+        ang = ax.twinx()
+        ang.plot(t, np.degrees(s["deck_roll"]), color="#d95f02", lw=0.8, label="deck roll")
+        ang.plot(t, np.degrees(s["deck_pitch"]), color="#7570b3", lw=0.8, label="deck pitch")
+        ang.set_ylabel("deck angle, deg")
+        ang.legend(loc="lower right", fontsize=7, ncol=2)
 
 
 def plot_approach(ax, s: dict) -> None:

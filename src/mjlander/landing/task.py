@@ -92,6 +92,9 @@ class ShipLanding(Task):
                          contact_force=np.zeros((nrec, self.n)),
                          target=np.zeros((nrec, self.n, 3)))
         self._target = rec.extra["target"]
+        if self.sc.ship.rolls:   # a rolling deck: its pitch and roll, rad, too
+            rec.extra.update(deck_pitch=np.zeros((rows, self.n)),
+                             deck_roll=np.zeros((rows, self.n)))
         self.sensordata = sim.batch.bind("sensordata")
         self.lock = DeckLock(sim)
         # radius of the sphere about the vehicle's origin that holds every foot, any attitude
@@ -175,6 +178,9 @@ class ShipLanding(Task):
             rec["deck_pos"][k] = st.pos
             rec["deck_vel"][k] = st.vel
             rec["deck_yaw"][k] = st.yaw
+            if "deck_roll" in rec:
+                rec["deck_pitch"][k] = st.rows["pitch"][:, 0]
+                rec["deck_roll"][k] = st.rows["roll"][:, 0]
         mon = self.monitor
         touched = weight_on_gear(sim.qpos, self._leg_adr, self.phase, sim.active, self._log_rows,
                                  cfg.contact_compression, self.touchdown_at, t,
