@@ -55,10 +55,12 @@ ALLOCATOR_PARAMS = layout(
     ("delta_max", "f8"),       # rad, the rudders' deflection limit
     ("side", "f8"),            # the rudders' lateral force ratio
     ("loss", "f8"),            # the rudders' thrust loss at full deflection
-    ("loss_exponent", "f8"),   # the loss law: loss |delta / delta_max|^loss_exponent
     ("arm", "f8"),             # m, the rudders' mean radial arm
     ("Binv", "f8", (4, 4)),    # the inverse mixer
     ("mode", "i8"),            # the mixer: MIXERS.index(controller.mixer)
+    # last: where a field sits changes numba's code for the others (with this field after
+    # "loss" the heavy vehicle's landings moved by 1 ulp from the first 0.14 s)
+    ("loss_exponent", "f8"),   # the loss law: loss |delta / delta_max|^loss_exponent
 )
 
 
@@ -187,9 +189,10 @@ def _mix(u, Bi, wmax, mode, out):
 
 
 @kernel
-def _law(frac, exponent):
-    """|frac|^exponent, the thrust-loss law (frac * frac exactly for the default 2)."""
-    return frac * frac if exponent == 2.0 else abs(frac) ** exponent
+def _loss(loss, frac, exponent):
+    """The thrust lost at deflection fraction frac: loss |frac|^exponent (for the default 2,
+    loss * frac * frac, in that order: the results stay bit for bit what they were)."""
+    return loss * frac * frac if exponent == 2.0 else loss * abs(frac) ** exponent
 
 
 @kernel
@@ -209,7 +212,7 @@ def allocate_rows(u, prm, out):
             frac = clip1((k_r - 1.0) * u_psi / (side * arm * max1(u[i, 0], 1e-9)), -1.0, 1.0)
         else:
             frac = 0.0
-        keep = 1.0 - loss * _law(frac, c.loss_exponent)   # net / gross thrust
+        keep = 1.0 - _loss(loss, frac, c.loss_exponent)   # net / gross thrust
         gross = u[i, 0] / keep
         tau_rudder = frac * side * arm * gross
         demand[0], demand[1], demand[2] = gross, u[i, 1] / keep, u[i, 2] / keep
@@ -220,7 +223,7 @@ def allocate_rows(u, prm, out):
         actual = K * (o.motor[0] + o.motor[1] + o.motor[2] + o.motor[3])
         refit = tau_rudder / (side * arm * actual) if actual > 0 else 0.0
         frac = clip1(0.0 if math.isnan(refit) else refit, -1.0, 1.0)
-        keep = 1.0 - loss * _law(frac, c.loss_exponent)
+        keep = 1.0 - _loss(loss, frac, c.loss_exponent)
         o.thrust_gear = K * keep
         for k in range(4):
             o.rudder[k] = frac * delta_max
