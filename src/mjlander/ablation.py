@@ -7,10 +7,9 @@ reproduce writes the table).
 
 from __future__ import annotations
 
-import numpy as np
-
 from mjlander.config import Scenario, override
 from mjlander.landing import run_landing
+from mjlander.montecarlo import distribution
 
 # (part, whose, the override that switches it off or None, note)
 PARTS = (
@@ -40,16 +39,16 @@ def landing_batch(sc: Scenario, seeds) -> dict:
     res, task = run_landing(sc, list(seeds), lean=True)
     reps = [task.report(i, res.status[i], res.reason[i]) for i in range(len(res.seeds))]
 
-    def stat(key, f):
-        v = [r[key] for r in reps if r.get(key) is not None]
-        return float(f(v)) if v else None
+    def stat(key, which):
+        d = distribution(r.get(key) for r in reps)
+        return None if d is None else d[which]
 
     return {"runs": len(reps), "landed": sum(bool(r["success"]) for r in reps),
-            "error_median": stat("position_error", np.median),
-            "error_max": stat("position_error", np.max),
-            "sink_median": stat("relative_vertical_speed", np.median),
-            "sink_max": stat("relative_vertical_speed", np.max),
-            "creep_median": stat("creep_before_lock", np.median)}
+            "error_median": stat("position_error", "median"),
+            "error_max": stat("position_error", "max"),
+            "sink_median": stat("relative_vertical_speed", "median"),
+            "sink_max": stat("relative_vertical_speed", "max"),
+            "creep_median": stat("creep_before_lock", "median")}
 
 
 def _cell(b: dict) -> str:

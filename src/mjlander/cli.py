@@ -13,6 +13,7 @@ Exit codes:
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 
 from mjlander import interrupt
@@ -220,7 +221,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     except KeyboardInterrupt as e:   # mjlander.interrupt.Interrupted, or Ctrl-C before install
         signum = getattr(e, "signum", None) or interrupt.received() or None
-        print(f"mjlander: interrupted ({'SIGTERM' if signum == 15 else 'SIGINT'}); "
+        print(f"mjlander: interrupted ({signal.Signals(signum or signal.SIGINT).name}); "
               "nothing half-written is left", file=sys.stderr)
         return interrupt.exit_code(signum)
     except BrokenPipeError:   # the output's reader went away (| head): nothing more to say

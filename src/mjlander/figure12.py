@@ -53,6 +53,10 @@ def figure12_markdown(folder: Path) -> str:
     def cell(c):
         return f"{c[0]:g} / {c[1]:g} rad/s"
 
+    def row(label: str, score: dict, b) -> str:
+        return (f"| {label} | {cell(b)} | {score[b]:.3f} | "
+                f"{score.get(PAPER_CELL, float('nan')):.3f} |")
+
     def at(c):
         if c not in by:
             return "not in the grid"
@@ -67,14 +71,13 @@ def figure12_markdown(folder: Path) -> str:
         "",
         "| score | best cell | its score, m | the paper's 13 / 31 rad/s |",
         "|---|---|---|---|",
-        f"| Figure 12's metric, against the truth: mean 3D error to the ship's true spot and the "
-        f"planned height over the final 10 % of the time up to first contact | {cell(b_true)} | {true[b_true]:.3f} | {true.get(PAPER_CELL, float('nan')):.3f} |",
-        f"| the old score: mean 3D error to the controller's own filtered reference over the "
-        f"final 10 % of the whole run (parked time included) | {cell(b_ref)} | "
-        f"{ref[b_ref]:.3f} | {ref.get(PAPER_CELL, float('nan')):.3f} |",
+        row("Figure 12's metric, against the truth: mean 3D error to the ship's true spot and "
+            "the planned height over the final 10 % of the time up to first contact", true,
+            b_true),
+        row("the old score: mean 3D error to the controller's own filtered reference over the "
+            "final 10 % of the whole run (parked time included)", ref, b_ref),
     ]
     if b_touch is not None:
-        lines.append(f"| touchdown position error, cells that always landed | {cell(b_touch)} | "
-                     f"{touch[b_touch]:.3f} | {touch.get(PAPER_CELL, float('nan')):.3f} |")
+        lines.append(row("touchdown position error, cells that always landed", touch, b_touch))
     lines += ["", f"The paper's cell: {at(PAPER_CELL)}."]
     return "\n".join(lines)

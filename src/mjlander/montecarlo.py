@@ -113,7 +113,7 @@ def resumed(out: Path, request: dict, resume: bool) -> list[dict]:
     return read_csv(out / "runs.csv") if (out / "runs.csv").exists() else []
 
 
-def _dist(values) -> dict | None:
+def distribution(values) -> dict | None:
     v = np.array([x for x in values if x is not None and np.isfinite(x)], dtype=float)
     if len(v) == 0:
         return None
@@ -150,14 +150,14 @@ def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None,
     payloads = chunk_payloads(sc, seed + todo, None, chunk, index=todo)
     records, interrupted = _collect(executor, payloads, done, n, out, f"montecarlo {sc.name}",
                                     progress)
-    if records:
+    if records:   # again: a second signal may have cut the last write inside _collect
         write_csv(out / "runs.csv", records)
     ok = sum(bool(r["success"]) for r in records)
     lo, hi = wilson(ok, len(records))
     summary = {
         "scenario": sc.name, "runs": len(records), "requested": n, "interrupted": interrupted,
         "successes": ok, "success_rate": ok / max(len(records), 1), "ci95": [lo, hi],
-        "distributions": {k: _dist(r.get(k) for r in records) for k, _ in MC_FIELDS},
+        "distributions": {k: distribution(r.get(k) for r in records) for k, _ in MC_FIELDS},
         "failures": [{"seed": r["seed"], "status": r["status"], "reason": r["reason"]}
                      for r in sorted(records, key=lambda r: r["seed"]) if not r["success"]],
     }
@@ -210,6 +210,14 @@ def parse_grid(spec: str) -> tuple[str, np.ndarray]:
     return key.strip(), values
 
 
+def check_grids(sc: Scenario, grids: list[tuple[str, np.ndarray]]) -> None:
+    """One or two keys, each known to the scenario and taking its grid's first value."""
+    if not 1 <= len(grids) <= 2:
+        raise ConfigError("--grid: give one or two keys")
+    for k, v in grids:
+        override(sc, k, float(v[0]))
+
+
 def grid_cells(grids: list[tuple[str, np.ndarray]]) -> np.ndarray:
     """Every cell of a 1D or 2D grid, (ncells, nkeys), the last key varying fastest."""
     axes = [v for _, v in grids]
@@ -229,16 +237,12 @@ def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: i
 
     done: records of runs already finished (a resumed sweep): not flown again.
     """
-    if not 1 <= len(grids) <= 2:
-        raise ConfigError("--grid: give one or two keys")
+    check_grids(sc, grids)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "sweep.json").unlink(missing_ok=True)
     executor = executor or LocalExecutor()
-    axes = [v for _, v in grids]
     cells = grid_cells(grids)
-    for k, _ in grids:   # validate every key on the scenario once
-        override(sc, k, float(axes[0][0]) if k == grids[0][0] else float(axes[1][0]))
     run_seeds = np.tile(np.arange(seed, seed + seeds), len(cells))
     cell_of = np.repeat(np.arange(len(cells)), seeds)
     finished = {r["index"] for r in done}

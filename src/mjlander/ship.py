@@ -185,6 +185,35 @@ class SpectralShip(Ship):
 
 
 @kernel
+def rotate_zyx1(yaw, pitch, roll, v):
+    """Rz(yaw) Ry(pitch) Rx(roll) v (3,): the deck's rotation of a vector in the ship's axes."""
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cr, sr = math.cos(roll), math.sin(roll)
+    x0, y0, z0 = v[0], v[1] * cr - v[2] * sr, v[1] * sr + v[2] * cr
+    x1, z1 = x0 * cp + z0 * sp, -x0 * sp + z0 * cp
+    return x1 * cy - y0 * sy, x1 * sy + y0 * cy, z1
+
+
+@kernel
+def euler_axes1(yaw, pitch):
+    """The world directions of the pitch (Rz y) and roll (Rz Ry x) hinges' axes; yaw's is z."""
+    cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
+    return -sy, cy, cp * cy, cp * sy, -sp
+
+
+@kernel
+def lever_velocity1(yaw, pitch, yaw_rate, pitch_rate, roll_rate, rx, ry, rz):
+    """The world angular velocity (yaw, pitch, roll rates about their hinges' axes) and the
+    velocity it gives the rotated lever (rx, ry, rz): (wx, wy, wz, vx, vy, vz)."""
+    ax, ay, bx, by, bz = euler_axes1(yaw, pitch)
+    wx = pitch_rate * ax + roll_rate * bx
+    wy = pitch_rate * ay + roll_rate * by
+    wz = yaw_rate + roll_rate * bz
+    return wx, wy, wz, wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
+
+
+@kernel
 def _spot_of(out, q, lever):
     """Each row of out (DECK_STATE; pos, vel, acc hold the centre's horizontal track at the mean
     deck height) completed with q (nsim, 3, 3: heave, roll, pitch x value, rate, acceleration):
@@ -198,21 +227,11 @@ def _spot_of(out, q, lever):
         o.centre[2] = o.pos[2] - lever[2] + q[i, 0, 0]
         o.centre_vel[0], o.centre_vel[1], o.centre_vel[2] = o.vel[0], o.vel[1], q[i, 0, 1]
         o.centre_acc[0], o.centre_acc[1], o.centre_acc[2] = o.acc[0], o.acc[1], q[i, 0, 2]
-        cy, sy = math.cos(o.yaw), math.sin(o.yaw)
-        cp, sp = math.cos(o.pitch[0]), math.sin(o.pitch[0])
-        cr, sr = math.cos(o.roll[0]), math.sin(o.roll[0])
-        # R = Rz(yaw) Ry(pitch) Rx(roll) applied to the lever
-        x0, y0, z0 = lever[0], lever[1] * cr - lever[2] * sr, lever[1] * sr + lever[2] * cr
-        x1, z1 = x0 * cp + z0 * sp, -x0 * sp + z0 * cp
-        rx, ry, rz = x1 * cy - y0 * sy, x1 * sy + y0 * cy, z1
-        # world angular velocity: yaw rate about z, pitch rate about Rz y, roll rate about Rz Ry x
-        ax, ay = -sy, cy                               # Rz y (no z)
-        bx, by, bz = cp * cy, cp * sy, -sp             # Rz Ry x
-        wx = o.pitch[1] * ax + o.roll[1] * bx
-        wy = o.pitch[1] * ay + o.roll[1] * by
-        wz = o.yaw_rate + o.roll[1] * bz
-        vx, vy, vz = wy * rz - wz * ry, wz * rx - wx * rz, wx * ry - wy * rx
+        rx, ry, rz = rotate_zyx1(o.yaw, o.pitch[0], o.roll[0], lever)
+        wx, wy, wz, vx, vy, vz = lever_velocity1(o.yaw, o.pitch[0], o.yaw_rate, o.pitch[1],
+                                                 o.roll[1], rx, ry, rz)
         # angular acceleration (the rates' changes; their cross terms left out)
+        ax, ay, bx, by, bz = euler_axes1(o.yaw, o.pitch[0])
         alx = o.pitch[2] * ax + o.roll[2] * bx
         aly = o.pitch[2] * ay + o.roll[2] * by
         alz = o.roll[2] * bz

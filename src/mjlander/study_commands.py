@@ -21,10 +21,12 @@ def _executor(args):
     return LocalExecutor(args.workers)
 
 
-def _study(args, sc, runs: int, default_out: str) -> tuple[Path, Outputs, object]:
+def _study(args, sc, runs: int, default_out: str, request: dict):
     """A Monte Carlo's or sweep's checks before work: sizes, seeds, chunk memory, the output
-    folder; then its executor (connecting to a cluster can fail)."""
+    folder; then its executor (connecting to a cluster can fail) and, with --resume, the runs
+    already done. Returns (out, outputs, executor, done)."""
     from mjlander.executor import MAX_CHUNK
+    from mjlander.montecarlo import resumed
     from mjlander.recording import Recording
 
     run_count(runs, "--n" if args.command == "montecarlo" else "--grid cells x --seeds")
@@ -38,16 +40,24 @@ def _study(args, sc, runs: int, default_out: str) -> tuple[Path, Outputs, object
     if args.out is None:
         args.out = default_out
     outs = _outputs(args, args.command)
-    return Path(args.out), outs, _executor(args)
+    executor = _executor(args)
+    out = Path(args.out)
+    return out, outs, executor, resumed(out, request, args.resume)
+
+
+def _finished(out: Path, files: str, interrupted: bool) -> int:
+    """The study's last line and exit code (interrupted: the signal's, with how to go on)."""
+    print(f"  wrote {out}/{files}"
+          + (f"; continue with --resume --out {out}" if interrupted else ""))
+    return interrupt.exit_code() if interrupted else EXIT_OK
 
 
 def cmd_montecarlo(args) -> int:
-    from mjlander.montecarlo import MC_FIELDS, mc_request, monte_carlo, resumed
+    from mjlander.montecarlo import MC_FIELDS, mc_request, monte_carlo
 
     sc = _load(args.scenario, args.set, args.mixer)
-    out, outs, executor = _study(args, sc, args.n, f"out/montecarlo_{sc.name}")
     request = mc_request(sc, args.n, args.seed)
-    done = resumed(out, request, args.resume)
+    out, outs, executor, done = _study(args, sc, args.n, f"out/montecarlo_{sc.name}", request)
     with _writing(outs, request):
         s = monte_carlo(sc, args.n, args.seed, out, executor=executor, chunk=args.chunk,
                         done=done)
@@ -65,26 +75,20 @@ def cmd_montecarlo(args) -> int:
         print(f"  failed seed {f['seed']}: {f['status']} - {f['reason']}\n"
               f"    rerun: mjlander land {args.scenario} --seed {f['seed']} "
               f"--video out/seed{f['seed']}.mp4")
-    print(f"  wrote {out}/runs.csv, summary.json, histograms.png"
-          + (f"; continue with --resume --out {out}" if s["interrupted"] else ""))
-    return interrupt.exit_code() if s["interrupted"] else EXIT_OK
+    return _finished(out, "runs.csv, summary.json, histograms.png", s["interrupted"])
 
 
 def cmd_sweep(args) -> int:
-    from mjlander.montecarlo import parse_grid, resumed, sweep, sweep_request
+    from mjlander.montecarlo import check_grids, parse_grid, sweep, sweep_request
 
     sc = _load(args.scenario, args.set, args.mixer)
     grids = [parse_grid(g) for g in args.grid]
-    if not 1 <= len(grids) <= 2:
-        raise ConfigError("--grid: give one or two keys")
+    check_grids(sc, grids)
     if not 1 <= args.seeds <= MAX_RUNS:
         raise ConfigError(f"--seeds: must be 1 to {MAX_RUNS:,}, got {args.seeds}")
-    for k, v in grids:   # every key and its first value, on this scenario
-        override(sc, k, float(v[0]))
     runs = math.prod(len(v) for _, v in grids) * args.seeds
-    out, outs, executor = _study(args, sc, runs, f"out/sweep_{sc.name}")
     request = sweep_request(sc, grids, args.seeds, args.seed)
-    done = resumed(out, request, args.resume)
+    out, outs, executor, done = _study(args, sc, runs, f"out/sweep_{sc.name}", request)
     with _writing(outs, request):
         r = sweep(sc, grids, args.seeds, args.seed, out, executor=executor, chunk=args.chunk,
                   done=done)
@@ -100,9 +104,7 @@ def cmd_sweep(args) -> int:
         print(f"  {r['landed_cells']} cells landed in every run; lowest touchdown error "
               f"{where(b)}: {b['position_error']:.4f} m (final 10 % "
               f"{b['mean_error_final10']:.4f} m)")
-    print(f"  wrote {out}/runs.csv, sweep.json, sweep.png"
-          + (f"; continue with --resume --out {out}" if r["interrupted"] else ""))
-    return interrupt.exit_code() if r["interrupted"] else EXIT_OK
+    return _finished(out, "runs.csv, sweep.json, sweep.png", r["interrupted"])
 
 
 def cmd_tune(args) -> int:

@@ -16,7 +16,7 @@ import numpy as np
 from mjlander.config import Scenario
 from mjlander.jit import kernel
 from mjlander.rng import BlockStream
-from mjlander.ship import Ship, ShipState, SpectralShip
+from mjlander.ship import Ship, ShipState, SpectralShip, lever_velocity1, rotate_zyx1
 
 # what the deck measurement reports, one noise channel each: spot position (3), velocity (3),
 # heading
@@ -111,14 +111,9 @@ class Deck:
         yaw, yaw_rate = q[:, a + 3], qd[:, v + 3]
         if self._joints != 6:
             return pos, vel, yaw, yaw_rate
-        lever = self.ship.lever
-        pitch, roll = q[:, a + 4], q[:, a + 5]
-        r = rotate_zyx(yaw, pitch, roll, lever)                  # (k, 3), the rotated lever
-        cy, sy, cp, sp = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
-        w = (qd[:, v + 3, None] * np.array([0.0, 0.0, 1.0])
-             + qd[:, v + 4, None] * np.stack([-sy, cy, 0 * cy], axis=1)
-             + qd[:, v + 5, None] * np.stack([cp * cy, cp * sy, -sp], axis=1))
-        return pos - lever + r, vel + np.cross(w, r), yaw, yaw_rate
+        spot, spot_vel = np.empty_like(pos), np.empty_like(vel)
+        _spot_from_joints(q, qd, a, v, self.ship.lever, spot, spot_vel)
+        return spot, spot_vel, yaw, yaw_rate
 
 
 @kernel
@@ -137,13 +132,21 @@ def _drive(qpos, qvel, qfrc, a, v, mass, deck, active):
         qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = d.yaw, d.yaw_rate, 0.0
 
 
-def rotate_zyx(yaw, pitch, roll, v) -> np.ndarray:
-    """Rz(yaw) Ry(pitch) Rx(roll) v for rows of angles (k,), v (3,): (k, 3)."""
-    cy, sy, cp, sp = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
-    cr, sr = np.cos(roll), np.sin(roll)
-    x0, y0, z0 = v[0] + 0 * cr, v[1] * cr - v[2] * sr, v[1] * sr + v[2] * cr
-    x1, z1 = x0 * cp + z0 * sp, -x0 * sp + z0 * cp
-    return np.stack([x1 * cy - y0 * sy, x1 * sy + y0 * cy, z1], axis=1)
+@kernel
+def _spot_from_joints(q, qd, a, v, lever, spot, spot_vel):
+    """A rolling deck's spot (position m, velocity m/s, (k, 3) into spot, spot_vel) from rows
+    of MuJoCo's state: the slides less the unrotated lever are the centre of motion."""
+    for i in range(q.shape[0]):
+        yaw, pitch, roll = q[i, a + 3], q[i, a + 4], q[i, a + 5]
+        rx, ry, rz = rotate_zyx1(yaw, pitch, roll, lever)
+        _, _, _, vx, vy, vz = lever_velocity1(yaw, pitch, qd[i, v + 3], qd[i, v + 4],
+                                              qd[i, v + 5], rx, ry, rz)
+        spot[i, 0] = q[i, a] - lever[0] + rx
+        spot[i, 1] = q[i, a + 1] - lever[1] + ry
+        spot[i, 2] = q[i, a + 2] - lever[2] + rz
+        spot_vel[i, 0] = qd[i, v] + vx
+        spot_vel[i, 1] = qd[i, v + 1] + vy
+        spot_vel[i, 2] = qd[i, v + 2] + vz
 
 
 @kernel
