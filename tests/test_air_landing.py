@@ -110,3 +110,68 @@ def test_the_envelope_command_flies_every_cell_and_writes_its_outputs(tmp_path):
     # no wind: the direction cannot matter (the same seed in every cell)
     assert cells[(0.0, 0.0)]["sink_median"] == cells[(0.0, 180.0)]["sink_median"]
     assert (out / "envelope.png").stat().st_size > 10_000
+
+
+def _gradient_torque_and_estimate(sc, seed=2):
+    """Fly sc, recording each control step's pitch and roll torque from the rotors' uneven
+    thrust factors (the airwake's gradient, N m, in the sense of eq. (10)'s u_theta, u_phi),
+    the torque observer's estimate J d (N m) and the pitch and roll error (true minus demanded,
+    rad); returns them with the recording."""
+    from mjlander.landing.task import ShipLanding
+    from mjlander.rotations import euler1
+    from mjlander.simulation import BatchSim
+
+    sim = BatchSim(sc, [seed])
+    task = ShipLanding(sc, [seed], sim.params)
+    L, J = sc.vehicle.arm_length, np.array(sc.vehicle.inertia)
+    rows, ctrl, p = sim._alloc.rows, sim.controller, sim.plant
+    out = []
+    gen = sim.episode(task)
+    try:
+        next(gen)
+        while True:
+            # the last step's allocation and the factors it flew with
+            o = rows[0]
+            T = o["thrust_gear"] * o["motor"] * (o["rotor_factor"] - 1.0)
+            q = sim.qpos[0, p.qpos_adr + 3:p.qpos_adr + 7]
+            th, ph, _ = euler1(*q)
+            d = ctrl.state[0]["torque_observer"][2]
+            dem = ctrl.state[0]["demand"]
+            out.append((L * (T[0] - T[1]), L * (T[2] - T[3]), J[1] * d[0], J[0] * d[1],
+                        th - dem[1], ph - dem[2]))
+            gen.send(None)
+    except StopIteration as stop:
+        res = stop.value
+    return np.array(out), res, task
+
+
+@pytest.mark.slow
+def test_the_torque_observer_cancels_the_airwake_gradients_torque():
+    # waiting at decision height over the spot in 15 m/s of head wind over deck, each rotor in
+    # its own downwash (turbulence off): the roof's shear layer gives the aft rotor less thrust
+    # than the forward one. With the observer its estimate J d matches that torque and the
+    # pitch error falls; without it the error is the torque over kp.
+    err = {}
+    for omega in (0.0, 8.0):
+        sc = _waiting(**{"wind.speed": 15.0, "controller.torque_observer": omega})
+        assert sc.wind.airwake.per_rotor
+        tr, res, task = _gradient_torque_and_estimate(sc)
+        rec = res.recording
+        end = int(res.end_step[0])
+        t = rec.t[:end]
+        waiting = (rec.extra["phase"][:end, 0] == DESCEND) & (t > task.plan_start[0]
+                                                               + task.plan_T1[0] + 5.0)
+        assert waiting.sum() > 1000
+        w = tr[:end][waiting]
+        torque, est, e = w[:, :2].mean(0), w[:, 2:4].mean(0), w[:, 4:6].mean(0)
+        kp = sc.controller.gains.theta.kp
+        print(f"observer {omega:g} rad/s: gradient torque (pitch, roll) {np.round(torque, 3)} "
+              f"N m, estimate J d {np.round(est, 3)} N m, mean attitude error "
+              f"{np.round(np.degrees(e), 3)} deg (torque / kp {np.degrees(torque[0] / kp):.3f})")
+        err[omega] = e
+        assert abs(torque[0]) > 0.2                 # the gradient is there, nose up or down
+        if omega > 0:
+            assert est[0] == pytest.approx(torque[0], rel=0.15)
+            assert abs(est[1] - torque[1]) < 0.15 * abs(torque[0])
+    # the steady pitch error: torque / kp without the observer, a fraction of it with it
+    assert abs(err[8.0][0]) < 0.25 * abs(err[0.0][0])

@@ -14,8 +14,14 @@ import numpy as np
 
 from mjlander.config import Controller, Vehicle
 from mjlander.jit import clip1, kernel, layout, max1, wrap1
-from mjlander.observer import DisturbanceObserver, observer_thrust, observer_update
-from mjlander.sensors import lowpass1
+from mjlander.observer import (
+    DisturbanceObserver,
+    TorqueObserver,
+    observer_thrust,
+    observer_update,
+    torque_observer_input,
+)
+from mjlander.pid import anti_windup, filter_reference, pid3
 
 # loop order of the gain arrays
 LOOPS = ("z", "x", "y", "theta", "phi", "psi")
@@ -43,6 +49,7 @@ CONTROLLER_STATE = layout(
     # compensated, saturated), theta_d, phi_d, psi_d rad; and u_z, theta, phi before saturation
     ("demand", "f8", (4,)),
     ("raw", "f8", (3,)),
+    ("torque_observer", "f8", (4, 3)),   # TorqueObserver's (p, v, d, a): theta, phi, unused
 )
 
 # the cascade's constants and options (CascadePID.prm)
@@ -64,6 +71,12 @@ CONTROLLER_PARAMS = layout(
     ("anti_windup", "?"),
     ("filter_reference", "?"),
     ("observer", "?"),
+    ("torque_observer", "?"),
+    ("t1", "f8"), ("t2", "f8"), ("t3", "f8"),   # the torque observer's gains
+    ("t_max", "f8"),                   # rad/s^2, its bound
+    ("j_theta", "f8"), ("j_phi", "f8"),   # kg m^2
+    ("t_lag", "f8"),                   # the motors' lag over a period, 1 - exp(-dt / tau)
+    ("rate_limit", "f8"),              # rad/s, attitude_rate_limit (0: none)
 )
 
 
@@ -123,6 +136,12 @@ class CascadePID:
       filter_reference: the position reference (and its velocity) passes through the same
         first-order filter as the position measurement, so that the filter's lag (1 / omega_c,
         77 ms at 13 rad/s) cancels instead of leaving the vehicle v / omega_c behind its path.
+      torque_observer: omega_o of an observer of the external angular acceleration about the
+        pitch and roll axes (mjlander.observer.TorqueObserver), J d subtracted from u_theta,
+        u_phi: a steady torque (the airwake's rotor-to-rotor gradient) leaves no steady error.
+      attitude_rate_limit: bound, rad/s, on the attitude demand's rate fed forward (feedforward
+        with derivative_on_measurement): a demand that jumps to the tilt limit in one period
+        (the approach's start) kicks the loop with kd x rate otherwise.
 
     Args:
       cfg: controller settings (gains of Table 3, tilt limit, options).
@@ -183,6 +202,12 @@ class CascadePID:
         p["derivative_filter"] = cfg.derivative_filter > 0
         p["anti_windup"], p["filter_reference"] = cfg.anti_windup, cfg.filter_reference
         p["observer"] = self.observer is not None
+        tob = TorqueObserver(cfg.torque_observer, vehicle.inertia, lim.u_rp_max,
+                             vehicle.motor_time_constant, dt)
+        p["torque_observer"] = cfg.torque_observer > 0
+        p["t1"], p["t2"], p["t3"], p["t_max"] = tob.l1, tob.l2, tob.l3, tob.d_max
+        p["j_theta"], p["j_phi"], p["t_lag"] = tob.j_theta, tob.j_phi, tob.lag
+        p["rate_limit"] = cfg.attitude_rate_limit
         self._zero3 = np.zeros((nsim, 3))
 
     def attitude_gains(self) -> tuple[np.ndarray, np.ndarray]:
@@ -254,7 +279,7 @@ def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, prm, st
         for j in range(3):
             pd[j], vd[j] = pos_d[i, j], vel_d[i, j]
         if c.filter_reference:
-            _filter_reference(r, pd, vd, started)
+            filter_reference(r, pd, vd, started)
         theta, phi, psi = euler[i, 0], euler[i, 1], euler[i, 2]
         # position loops, eqs. (24), (26), (27): columns z, x, y of world axes 2, 0, 1
         for k in range(3):
@@ -262,7 +287,7 @@ def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, prm, st
             yv[k] = pos[i, ax]
             e[k] = pd[ax] - yv[k]
             vref[k] = vd[ax] if (ff and has_vel) else 0.0
-        _pid(r, 0, e, yv, vref, ff and has_vel, started, c, out)
+        pid3(r, 0, e, yv, vref, ff and has_vel, started, c, out)
         u_zb, u_x, u_y = out[0], out[1], out[2]
         if c.gravity_feedforward:
             u_zb = u_zb + mass * g
@@ -299,6 +324,7 @@ def _inner(euler, demand, st, prm, started, cmd):
     yv = np.empty(6)
     vref = np.zeros(6)
     out = np.empty(6)
+    att = np.zeros(3)
     for i in range(euler.shape[0]):
         r = st[i]
         theta, phi, psi = euler[i, 0], euler[i, 1], euler[i, 2]
@@ -307,7 +333,7 @@ def _inner(euler, demand, st, prm, started, cmd):
         phi_d = clip1(demand[i, 2], -max_tilt, max_tilt)
         psi_d = demand[i, 3]
         for k in range(3):
-            e[k] = r.prev[k]   # the position loops' errors of this step (_pid keeps them)
+            e[k] = r.prev[k]   # the position loops' errors of this step (pid3 keeps them)
         # attitude loops, eqs. (30)-(34)
         # the yaw error the shorter way round, eqs. (33)-(34)
         e[3], e[4], e[5] = theta_d - theta, phi_d - phi, wrap1(psi_d - psi)
@@ -319,80 +345,30 @@ def _inner(euler, demand, st, prm, started, cmd):
                 vref[3] = (theta_d - r.prev_att_d[0]) / dt
                 vref[4] = (phi_d - r.prev_att_d[1]) / dt
                 vref[5] = wrap1(psi_d - r.prev_att_d[2]) / dt
+                if c.rate_limit > 0.0:   # attitude_rate_limit: a demand's jump is no rate
+                    for k in range(3, 6):
+                        vref[k] = clip1(vref[k], -c.rate_limit, c.rate_limit)
             r.prev_att_d[0], r.prev_att_d[1], r.prev_att_d[2] = theta_d, phi_d, psi_d
-        _pid(r, 3, e, yv, vref, has_aref, started, c, out)
+        pid3(r, 3, e, yv, vref, has_aref, started, c, out)
+        if c.torque_observer:
+            # the external angular acceleration cancelled (TorqueObserver)
+            t = r.torque_observer
+            att[0], att[1] = theta, phi
+            observer_update(t, att, started, dt, c.t1, c.t2, c.t3, c.t_max)
+            out[3] = out[3] - c.j_theta * t[2, 0]
+            out[4] = out[4] - c.j_phi * t[2, 1]
         o = cmd[i]
         o.u[0] = u_z
         o.u[1] = clip1(out[3], -u_rp_max, u_rp_max)
         o.u[2] = clip1(out[4], -u_rp_max, u_rp_max)
         o.u[3] = clip1(out[5], -u_psi_max, u_psi_max)
         if c.anti_windup:
-            _anti_windup(r, c, e, out, r.raw[0], r.raw[1], r.raw[2])
+            anti_windup(r, c, e, out, r.raw[0], r.raw[1], r.raw[2])
         if c.observer:
             observer_thrust(r.observer, u_z, theta, phi, psi, mass, g)
+        if c.torque_observer:
+            torque_observer_input(r.torque_observer, o.u[1], o.u[2], c.j_theta, c.j_phi,
+                                  c.t_lag)
         o.angle_d[0], o.angle_d[1] = theta_d, phi_d
         for k in range(6):
             o.error[k] = e[k]
-
-
-@kernel
-def _filter_reference(r, pd, vd, started):
-    """filter_reference: the desired position pd and velocity vd (3,) through LowPass(omega_c),
-    in place (row r's filter state)."""
-    for j in range(3):
-        if started:
-            r.ref_y[j] = lowpass1(r.ref_y[j], pd[j], r.a_ref, False)
-            r.vel_y[j] = lowpass1(r.vel_y[j], vd[j], r.a_ref, False)
-        else:
-            r.ref_y[j], r.vel_y[j] = pd[j], vd[j]
-        pd[j], vd[j] = r.ref_y[j], r.vel_y[j]
-
-
-@kernel
-def _anti_windup(r, c, e, out, u_z_raw, theta_raw, phi_raw):
-    """anti_windup: an integrator's step (row r) is undone where its loop's output is saturated
-    by its error (e, the loops' errors; out, the PID outputs; the unsaturated thrust N and tilt
-    demands rad)."""
-    dt = c.dt
-    ez = e[0]
-    if ((u_z_raw >= c.uz_max) and (ez > 0)) or ((u_z_raw <= 0) and (ez < 0)):
-        r.integral[0] -= ez * dt
-    if abs(theta_raw) > c.max_tilt or abs(phi_raw) > c.max_tilt:
-        r.integral[1] -= e[1] * dt
-        r.integral[2] -= e[2] * dt
-    for k in range(3, 6):
-        m = c.u_psi_max if k == 5 else c.u_rp_max
-        if abs(out[k]) > m and out[k] * e[k] > 0:
-            r.integral[k] -= e[k] * dt
-
-
-@kernel
-def _pid(r, c0, e, y, vref, has_vref, started, prm, out):
-    """Three PID loops, columns c0..c0+2 of one simulation's state r (a CONTROLLER_STATE row;
-    derivative on the error or on the measurement, optionally filtered); the last attitude
-    column (psi) differences wrapped. prm: a CONTROLLER_PARAMS row."""
-    dt = prm.dt
-    for c in range(c0, c0 + 3):
-        r.integral[c] += e[c] * dt
-        if not started:
-            d = 0.0
-        elif prm.derivative_on_measurement:
-            d = y[c] - r.prev_y[c]
-            if c == 5:
-                d = wrap1(d)
-            d = d / -dt
-            if has_vref:
-                d = d + vref[c]
-        else:
-            d = e[c] - r.prev[c]
-            if c == 5:   # psi: the difference of wrapped errors, wrapped
-                d = wrap1(d)
-            d = d / dt
-        r.prev[c] = e[c]
-        r.prev_y[c] = y[c]
-        if prm.derivative_filter:
-            f = r.dfilt[c]
-            f = f + (prm.a_d * (d - f) if started else d - f)
-            r.dfilt[c] = f
-            d = f
-        out[c] = r.kp[c] * e[c] + r.ki[c] * r.integral[c] + r.kd[c] * d

@@ -1,6 +1,9 @@
-"""The disturbance observer: the external acceleration on the vehicle (wind, drag) estimated
-from the filtered position and the commanded thrust, per world axis (controller option
-disturbance_observer)."""
+"""Disturbance observers: the external acceleration on the vehicle (wind, drag) estimated from
+the filtered position and the commanded thrust, per world axis (controller option
+disturbance_observer); and the external angular acceleration about the pitch and roll axes (the
+airwake's rotor-to-rotor gradient, an uneven ground effect) from the filtered attitude and the
+commanded torques of eqs. (19)-(20) (controller option torque_observer). Both are the same
+third-order observer, observer_update."""
 
 from __future__ import annotations
 
@@ -85,3 +88,39 @@ def observer_thrust(o, u_z, theta, phi, psi, mass, gravity):
     o[3, 0] = f * (cphi * st * cp + sphi * sp)
     o[3, 1] = f * (cphi * st * sp - sphi * cp)
     o[3, 2] = f * (cphi * math.cos(theta)) - gravity
+
+
+class TorqueObserver:
+    """The gains and bounds of the attitude's disturbance observer (controller.torque_observer).
+
+    Model, eqs. (19)-(20) with an unknown angular acceleration d: theta'' = u_theta / J_theta +
+    d_theta, phi'' = u_phi / J_phi + d_phi, the commanded torques seen through the motors' lag
+    (first order, vehicle.motor_time_constant) and the measurement the filtered angle. The
+    observer (observer_update: poles at -omega_o) runs on the cascade's rows; the attitude loops
+    subtract J d from their torque (CascadePID.inner), so a steady torque leaves no steady
+    attitude error. The estimate is bounded by what the rotors can cancel, u_rp_max / J.
+
+    Args:
+      omega: observer bandwidth omega_o, rad/s.
+      inertia: (J_phi, J_theta, J_psi) = the vehicle's (I_xx, I_yy, I_zz), kg m^2.
+      u_rp_max: N m, the Table 2 torque limit.
+      motor_time_constant: s (0: no lag).
+      dt: control period, s.
+    """
+
+    def __init__(self, omega: float, inertia, u_rp_max: float, motor_time_constant: float,
+                 dt: float):
+        self.l1, self.l2, self.l3 = 3.0 * omega, 3.0 * omega ** 2, omega ** 3
+        self.j_theta, self.j_phi = float(inertia[1]), float(inertia[0])
+        self.d_max = u_rp_max / max(self.j_theta, self.j_phi)
+        tau = motor_time_constant
+        self.lag = 1.0 - math.exp(-dt / tau) if tau > 0 else 1.0
+
+
+@kernel
+def torque_observer_input(o, u_theta, u_phi, j_theta, j_phi, lag):
+    """The angular acceleration the commanded torques (N m) give over the coming period, into
+    the observer's state o (4, 3; columns theta, phi, unused), through the motors' lag (lag =
+    1 - exp(-dt / tau), 1 without one)."""
+    o[3, 0] = o[3, 0] + lag * (u_theta / j_theta - o[3, 0])
+    o[3, 1] = o[3, 1] + lag * (u_phi / j_phi - o[3, 1])

@@ -152,6 +152,15 @@ class Controller:
                                         doc="bandwidth of an observer of the external (wind, "
                                             "drag) acceleration, fed forward into tilt and "
                                             "thrust; 0: off")
+    torque_observer: float = param(0.0, "rad/s", nonnegative,
+                                   doc="bandwidth of an observer of the external angular "
+                                       "acceleration about the pitch and roll axes (the "
+                                       "airwake's rotor-to-rotor gradient), cancelled in "
+                                       "their torques; 0: off")
+    attitude_rate_limit: float = param(0.0, "rad/s", nonnegative,
+                                       doc="bound on the attitude demand's rate fed forward "
+                                           "(feedforward with derivative_on_measurement); 0: "
+                                           "none")
     mixer: str = param("desaturate", "-", one_of(*MIXERS),
                        doc="desaturate: keep roll/pitch, then thrust, give up yaw first; "
                            "clip: each motor clipped to [0, omega_max] (a real ESC; not in the "
@@ -173,9 +182,9 @@ class Airwake:
     downwash: float = param(0.15, "-", fraction, doc="downwash in the roof's shear layer")
     intensity: float = param(0.15, "-", fraction, doc="added turbulence intensity there")
     decay: float = param(2.0, "hangar heights", positive, doc="the deficit's decay length aft")
-    per_rotor: bool = param(False, "-", doc="the downwash at each rotor (its gradient a torque); "
-                            "default: the centre's on all four (docs/air.md: the paper's "
-                            "attitude loops cannot take a 2 % thrust asymmetry)")
+    per_rotor: bool = param(True, "-", doc="the downwash at each rotor (its gradient a torque); "
+                            "false: the centre's on all four (docs/air.md: the paper's "
+                            "attitude loops cannot take the gradient)")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
