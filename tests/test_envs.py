@@ -189,3 +189,41 @@ def test_outcomes_terminated_and_truncated():
     assert sp.limits.uz_max == 2000.0 and sp.limits.max_tilt == pytest.approx(math.pi / 4)
     demand = np.array([[981.123456789, 0.123456789, -0.7, -3.1]])
     assert np.array_equal(sp.override(sp.normalise_demand(demand)).attitude, demand)
+
+
+@pytest.mark.parametrize("env_id", ["mjlander/ShipLanding-v0", "mjlander/Hover-v0"])
+def test_rgb_array_frames_only_read_the_state(env_id):
+    from gymnasium.utils.env_checker import check_env
+
+    env = gymnasium.make(env_id, render_mode="rgb_array", width=320, height=184)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warnings.filterwarnings("ignore", message=".*infinity.*")
+        check_env(env.unwrapped)
+    assert env.metadata["render_fps"] == 100   # one frame per 10 ms control period
+    plain = MjlanderEnv(env.unwrapped.scenario)
+    u = env.unwrapped
+    obs_r, _ = env.reset(seed=4)
+    obs_p, _ = plain.reset(seed=4)
+    frames = []
+    for k in range(60):
+        a = u.autopilot_action()
+        assert np.array_equal(a, plain.autopilot_action())
+        obs_r = env.step(a)[0]
+        obs_p = plain.step(a)[0]
+        assert np.array_equal(obs_r, obs_p)        # rendering changes nothing
+        if k % 20 == 0:
+            frames.append(env.render())
+    f = frames[-1]
+    assert f.shape == (184, 320, 3) and f.dtype == np.uint8 and f.std() > 10
+    assert not np.array_equal(frames[0], frames[-1])   # the clock in the overlay at least
+    env.close()
+    plain.close()
+    with pytest.raises(ValueError, match="render_mode"):
+        MjlanderEnv("hover", render_mode="human")
+    silent = MjlanderEnv("hover")
+    silent.reset(seed=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert silent.render() is None
+    silent.close()

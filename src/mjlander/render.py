@@ -10,6 +10,7 @@ from __future__ import annotations
 import ctypes.util
 import math
 import os
+import weakref
 from pathlib import Path
 
 import numpy as np
@@ -70,6 +71,8 @@ INSET_EVERY = 3         # the side view is drawn every third frame (it costs a s
 INSET_SEA_HALF = 4      # its sea: tiles each side of the spot
 
 
+SMOOTH_GAP = 0.1        # s: a live view's frames further apart are framed each alone
+
 # the chase camera keeps the vehicle within this fraction of the half field of view (vertical,
 # the narrower), plus VEHICLE_MARGIN m for the vehicle's own size
 FRAME_FRACTION = 0.7
@@ -95,6 +98,10 @@ class Camera:
         self.cam.type = mujoco.mjtCamera.mjCAMERA_FREE
         self._az = None
         self._look = None
+
+    def snap(self) -> None:
+        """Forget the smoothing: the next update frames its instant alone."""
+        self._az = self._look = None
 
     def update(self, vehicle: np.ndarray, deck: np.ndarray | None, deck_yaw: float | None):
         c = self.cam
@@ -230,6 +237,47 @@ def render_video(plant, series: dict, path: str | Path, *, width: int = 640, hei
             if small is not None:
                 small.close()
     return len(idx)
+
+
+class LiveView:
+    """Frames of a running simulation, drawn as the video draws a recording's rows (the chase or
+    wide camera, the moving sea, the wind arrow, the setpoint and the text overlay): the
+    Gymnasium environments' render_mode "rgb_array".
+
+    Args:
+      plant: the simulation's mjlander.model.Plant.
+      width, height: pixels.
+      camera: "chase" or "wide".
+      sea: a mjlander.sea_surface.SeaSurface for a landing (None: the model's flat sea).
+    """
+
+    def __init__(self, plant, width: int = 640, height: int = 360, camera: str = "chase",
+                 sea=None):
+        import mujoco
+
+        self.plant, self.sea = plant, sea
+        self._d = mujoco.MjData(plant.model)
+        self._r = _renderer(plant.model, height, width)
+        self._cam = Camera(camera, float(plant.model.vis.global_.fovy))
+        # freed at the latest at exit, while the GL backend is still loaded (a Renderer left
+        # to its __del__ at shutdown fails inside MuJoCo)
+        self._close = weakref.finalize(self, self._r.close)
+        self._t: float | None = None
+
+    def frame(self, state: dict) -> np.ndarray:
+        """The frame of one instant: state holds a recording row's channels (t s, qpos, wind
+        m/s, pos_ref m, pos m, vel m/s and, for a landing, phase, deck_pos m, deck_vel m/s,
+        deck_yaw rad); (height, width, 3) uint8."""
+        series = {k: np.asarray(v)[None] for k, v in state.items()}
+        t = float(state["t"])
+        if self._t is None or not 0.0 <= t - self._t <= SMOOTH_GAP:
+            self._cam.snap()   # frames far apart: no smoothing across the gap
+        self._t = t
+        return _frame(self._r, self.plant.model, self._d, self.plant, self._cam, series, 0,
+                      self.sea)
+
+    def close(self) -> None:
+        self._close()
 
 
 def _even(x: float, mult: int) -> int:

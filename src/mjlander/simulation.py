@@ -233,7 +233,7 @@ class BatchSim:
             cmd = ctrl.inner(euler_f, None if over is None else over.attitude)
             task.shape_command(t, cmd)
             # allocation, wind drag and their writes into MuJoCo (held over the substeps)
-            air = self.wind.velocity(t, pos, vel, quat, self.dt)
+            air = self.air = self.wind.velocity(t, pos, vel, quat, self.dt)   # m/s, (nsim, 3)
             alloc.rows["rotor_factor"] = self.wind.rotor_factor
             allocate_rows(cmd.u, aprm, alloc.rows)
             if over is not None and over.motors is not None:

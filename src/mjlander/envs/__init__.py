@@ -20,6 +20,10 @@ from __future__ import annotations
 
 import gymnasium
 
+from mjlander.render import choose_backend
+
+choose_backend()   # MUJOCO_GL before mujoco's first import: render_mode "rgb_array" offscreen
+
 from mjlander.envs.single import MjlanderEnv
 from mjlander.envs.vector import MjlanderVectorEnv
 

@@ -104,6 +104,22 @@ class Episodes:
             out["touchdown"] = self.task.report(i, status, self.sim.reason[i])
         return out
 
+    def live_state(self, i: int) -> dict:
+        """Episode i now, as a recording row's channels (mjlander.render.LiveView.frame): t s,
+        qpos, the air at the vehicle m/s, the setpoint m, the vehicle's position m and
+        velocity m/s and, for a landing, the phase and the deck's position m, velocity m/s and
+        yaw rad."""
+        v, sim = self.view, self.sim
+        air = getattr(sim, "air", None)
+        st = {"t": v.t, "qpos": sim.qpos[i].copy(), "pos_ref": v.setpoint.pos[i].copy(),
+              "wind": np.zeros(3) if air is None else air[i].copy(),
+              "pos": v.pos[i].copy(), "vel": v.vel[i].copy()}
+        if self.landing:
+            d = self.task.deck.state()
+            st.update(phase=int(self.task.phase[i]), deck_pos=d.pos[i].copy(),
+                      deck_vel=d.vel[i].copy(), deck_yaw=float(d.yaw[i]))
+        return st
+
     def close(self) -> None:
         """Stop the loop (the generator) if it is still running."""
         self._steps.close()

@@ -48,15 +48,22 @@ class MjlanderEnv(gymnasium.Env):
       scenario: a shipped scenario's name, a YAML path or a Scenario.
       action: "thrust_attitude" or "motors" (mjlander.envs.spaces).
       set: overrides, {dotted key: value} or ["key=value", ...] as `--set`.
-      render_mode: None (the video is `mjlander render` of a run).
+      render_mode: None, or "rgb_array": render() returns the present instant as the video
+        draws it (mjlander.render.LiveView: the camera, the moving sea, the overlay), an
+        (height, width, 3) uint8 array; rendering only reads the state. MUJOCO_GL must be set
+        before mujoco is first imported (importing mjlander.envs first sets it).
+      width, height: pixels of render()'s frames.
+      camera: "chase" or "wide".
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 
     def __init__(self, scenario="ship_landing", action: str = "thrust_attitude", set=None,
-                 render_mode=None):
-        if render_mode is not None:
-            raise ValueError(f"render_mode: none is supported, got {render_mode!r}")
+                 render_mode=None, width: int = 640, height: int = 360, camera: str = "chase"):
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode: None or one of {self.metadata['render_modes']}, "
+                             f"got {render_mode!r}")
+        self.render_mode = render_mode
         self.scenario = load(scenario, set)
         self.action = action
         self._plant = for_scenario(self.scenario)   # compiled once, for every episode
@@ -64,6 +71,10 @@ class MjlanderEnv(gymnasium.Env):
         self._base: int | None = None
         self._count = 0
         self._episodes: Episodes | None = None
+        self._frame_size, self._camera, self._view = (width, height), camera, None
+        # one frame per control period plays in real time
+        self.metadata = dict(self.metadata,
+                             render_fps=round(1.0 / self.scenario.simulation.control_period))
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -77,7 +88,31 @@ class MjlanderEnv(gymnasium.Env):
             self._episodes.close()
         s = self._base + self._count
         self._episodes = Episodes(self.scenario, [s], self.action, self._plant)
+        if self._view is not None:   # a new episode: a new camera, the new seed's sea
+            self._view.close()
+            self._view = None
         return self._episodes.obs[0].copy(), {"seed": s}
+
+    def render(self):
+        """The present instant as an RGB frame (render_mode "rgb_array"); None without a
+        render_mode."""
+        if self.render_mode is None:
+            gymnasium.logger.warn("render() without a render_mode: make the environment with "
+                                  "render_mode='rgb_array'")
+            return None
+        if self._episodes is None:
+            raise gymnasium.error.ResetNeeded("render() before reset()")
+        if self._view is None:
+            from mjlander.render import LiveView
+
+            sea = None
+            if self._episodes.landing:
+                from mjlander.sea_surface import SeaSurface
+
+                sea = SeaSurface(self.scenario.ship, int(self._episodes.seeds[0]))
+            w, h = self._frame_size
+            self._view = LiveView(self._plant, w, h, self._camera, sea)
+        return self._view.frame(self._episodes.live_state(0))
 
     def step(self, action):
         ep = self._episodes
@@ -93,3 +128,6 @@ class MjlanderEnv(gymnasium.Env):
         if self._episodes is not None:
             self._episodes.close()
             self._episodes = None
+        if self._view is not None:
+            self._view.close()
+            self._view = None
