@@ -31,6 +31,9 @@ controller:
     theta: {kp: 25.0, kd: 2.8}     # N m/rad, N m s/rad
     phi: {kp: 25.0, kd: 2.8}
   torque_observer: 8.0             # rad/s
+  # N m: twice the gradient's largest torque over the spot (4.7 N m at 35 m/s from ahead); a
+  # larger estimate is the small-angle model's error in a large transient, not the airwake
+  torque_observer_limit: 10.0
   attitude_rate_limit: 3.0         # rad/s
 landing:
   predictor: ar

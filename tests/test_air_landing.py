@@ -152,8 +152,9 @@ def test_the_torque_observer_cancels_the_airwake_gradients_torque():
     # than the forward one. With the observer its estimate J d matches that torque and the
     # pitch error falls; without it the error is the torque over kp.
     err = {}
-    for omega in (0.0, 8.0):
-        sc = _waiting(**{"wind.speed": 15.0, "controller.torque_observer": omega})
+    for omega, limit in ((0.0, 10.0), (8.0, 10.0), (8.0, 1.0)):
+        sc = _waiting(**{"wind.speed": 15.0, "controller.torque_observer": omega,
+                         "controller.torque_observer_limit": limit})
         assert sc.wind.airwake.per_rotor
         tr, res, task = _gradient_torque_and_estimate(sc)
         rec = res.recording
@@ -168,10 +169,13 @@ def test_the_torque_observer_cancels_the_airwake_gradients_torque():
         print(f"observer {omega:g} rad/s: gradient torque (pitch, roll) {np.round(torque, 3)} "
               f"N m, estimate J d {np.round(est, 3)} N m, mean attitude error "
               f"{np.round(np.degrees(e), 3)} deg (torque / kp {np.degrees(torque[0] / kp):.3f})")
-        err[omega] = e
+        err[omega, limit] = e
         assert abs(torque[0]) > 0.2                 # the gradient is there, nose up or down
-        if omega > 0:
+        if omega > 0 and limit > abs(torque[0]):
             assert est[0] == pytest.approx(torque[0], rel=0.15)
             assert abs(est[1] - torque[1]) < 0.15 * abs(torque[0])
+        elif omega > 0:   # bounded: the estimate sits at the limit, the rest an error again
+            assert 0.95 * limit < abs(est[0]) <= limit * (1 + 1e-9)
     # the steady pitch error: torque / kp without the observer, a fraction of it with it
-    assert abs(err[8.0][0]) < 0.25 * abs(err[0.0][0])
+    assert abs(err[8.0, 10.0][0]) < 0.25 * abs(err[0.0, 10.0][0])
+    assert abs(err[8.0, 1.0][0]) > 0.4 * abs(err[0.0, 10.0][0])

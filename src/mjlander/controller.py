@@ -202,7 +202,8 @@ class CascadePID:
         p["derivative_filter"] = cfg.derivative_filter > 0
         p["anti_windup"], p["filter_reference"] = cfg.anti_windup, cfg.filter_reference
         p["observer"] = self.observer is not None
-        tob = TorqueObserver(cfg.torque_observer, vehicle.inertia, lim.u_rp_max,
+        tob = TorqueObserver(cfg.torque_observer, vehicle.inertia,
+                             min(cfg.torque_observer_limit or lim.u_rp_max, lim.u_rp_max),
                              vehicle.motor_time_constant, dt)
         p["torque_observer"] = cfg.torque_observer > 0
         p["t1"], p["t2"], p["t3"], p["t_max"] = tob.l1, tob.l2, tob.l3, tob.d_max

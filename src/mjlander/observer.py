@@ -98,21 +98,25 @@ class TorqueObserver:
     (first order, vehicle.motor_time_constant) and the measurement the filtered angle. The
     observer (observer_update: poles at -omega_o) runs on the cascade's rows; the attitude loops
     subtract J d from their torque (CascadePID.inner), so a steady torque leaves no steady
-    attitude error. The estimate is bounded by what the rotors can cancel, u_rp_max / J.
+    attitude error. The estimate is bounded by limit / J: by default what the rotors can
+    cancel, u_rp_max; the envelope scenarios bound it near the largest torque the airwake's
+    gradient gives, because in a large transient (the heavy vehicle's start in a 50 m/s true
+    wind, tilted 35-45 deg) the small-angle model's error is read as a torque of 10-30 N m, and
+    cancelling it tumbled that vehicle.
 
     Args:
       omega: observer bandwidth omega_o, rad/s.
       inertia: (J_phi, J_theta, J_psi) = the vehicle's (I_xx, I_yy, I_zz), kg m^2.
-      u_rp_max: N m, the Table 2 torque limit.
+      limit: N m, the bound on J d (the Table 2 torque limit u_rp_max or less).
       motor_time_constant: s (0: no lag).
       dt: control period, s.
     """
 
-    def __init__(self, omega: float, inertia, u_rp_max: float, motor_time_constant: float,
+    def __init__(self, omega: float, inertia, limit: float, motor_time_constant: float,
                  dt: float):
         self.l1, self.l2, self.l3 = 3.0 * omega, 3.0 * omega ** 2, omega ** 3
         self.j_theta, self.j_phi = float(inertia[1]), float(inertia[0])
-        self.d_max = u_rp_max / max(self.j_theta, self.j_phi)
+        self.d_max = limit / max(self.j_theta, self.j_phi)
         tau = motor_time_constant
         self.lag = 1.0 - math.exp(-dt / tau) if tau > 0 else 1.0
 

@@ -153,14 +153,13 @@ class Controller:
                                             "drag) acceleration, fed forward into tilt and "
                                             "thrust; 0: off")
     torque_observer: float = param(0.0, "rad/s", nonnegative,
-                                   doc="bandwidth of an observer of the external angular "
-                                       "acceleration about the pitch and roll axes (the "
-                                       "airwake's rotor-to-rotor gradient), cancelled in "
-                                       "their torques; 0: off")
+                                   doc="bandwidth of an observer of the external pitch and roll "
+                                       "torque (the airwake's gradient), cancelled; 0: off")
+    torque_observer_limit: float = param(0.0, "N m", nonnegative,
+                                         doc="bound on its estimate; 0: the Table 2 limit")
     attitude_rate_limit: float = param(0.0, "rad/s", nonnegative,
-                                       doc="bound on the attitude demand's rate fed forward "
-                                           "(feedforward with derivative_on_measurement); 0: "
-                                           "none")
+                                       doc="bound on the attitude demand's rate fed forward; "
+                                           "0: none")
     mixer: str = param("desaturate", "-", one_of(*MIXERS),
                        doc="desaturate: keep roll/pitch, then thrust, give up yaw first; "
                            "clip: each motor clipped to [0, omega_max] (a real ESC; not in the "
