@@ -12,7 +12,11 @@ import pytest
 
 from mjlander.cli import main
 
-XVFB = ["xvfb-run", "-a", "-s", "-screen 0 1280x720x24 +extension GLX +render"]
+# -a takes the first free display from -n on; two xvfb-run started at once (the suite's two
+# workers) both find the same one free and one of them hangs: each process starts its search
+# from its own number
+XVFB = ["xvfb-run", "-a", "-n", str(100 + 7 * (os.getpid() % 400)), "-s",
+        "-screen 0 1280x720x24 +extension GLX +render"]
 MJLANDER = str(Path(sys.executable).parent / "mjlander")
 
 
