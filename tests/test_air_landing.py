@@ -148,9 +148,10 @@ def _gradient_torque_and_estimate(sc, seed=2):
 @pytest.mark.slow
 def test_the_torque_observer_cancels_the_airwake_gradients_torque():
     # waiting at decision height over the spot in 15 m/s of head wind over deck, each rotor in
-    # its own downwash (turbulence off): the roof's shear layer gives the aft rotor less thrust
-    # than the forward one. With the observer its estimate J d matches that torque and the
-    # pitch error falls; without it the error is the torque over kp.
+    # its own downwash (turbulence off): the roof's shear layer, descending aft, gives the
+    # forward rotor less thrust than the aft one. With the observer its estimate J d matches
+    # that torque and the pitch error falls; without it the error is the torque over kp; with
+    # a bound below the torque the estimate sits at the bound.
     err = {}
     for omega, limit in ((0.0, 10.0), (8.0, 10.0), (8.0, 1.0)):
         sc = _waiting(**{"wind.speed": 15.0, "controller.torque_observer": omega,
