@@ -69,8 +69,6 @@ INSET_AFTER = 3.0       # s after it
 INSET_SCALE = 0.36      # of the frame's width and height
 INSET_EVERY = 3         # the side view is drawn every third frame (it costs a second render)
 INSET_SEA_HALF = 4      # its sea: tiles each side of the spot
-
-
 SMOOTH_GAP = 0.1        # s: a live view's frames further apart are framed each alone
 
 # the chase camera keeps the vehicle within this fraction of the half field of view (vertical,

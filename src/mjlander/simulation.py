@@ -93,6 +93,7 @@ class BatchSim:
                                    translation_cutoff=prm["sensors.translation_cutoff"][:, None],
                                    rotation_cutoff=prm["sensors.rotation_cutoff"][:, None])
         self.wind = wind_field(scenario, self.seeds, prm, self.plant)
+        self.air = np.zeros((n, 3))   # m/s, the air at each vehicle over the last period
         self.k_d = drag_coefficient(scenario.vehicle, scenario.wind.air_density)
         self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt,
                                      gains=gains,
@@ -233,7 +234,7 @@ class BatchSim:
             cmd = ctrl.inner(euler_f, None if over is None else over.attitude)
             task.shape_command(t, cmd)
             # allocation, wind drag and their writes into MuJoCo (held over the substeps)
-            air = self.air = self.wind.velocity(t, pos, vel, quat, self.dt)   # m/s, (nsim, 3)
+            air = self.air = self.wind.velocity(t, pos, vel, quat, self.dt)
             alloc.rows["rotor_factor"] = self.wind.rotor_factor
             allocate_rows(cmd.u, aprm, alloc.rows)
             if over is not None and over.motors is not None:

@@ -110,10 +110,8 @@ class Episodes:
         velocity m/s and, for a landing, the phase and the deck's position m, velocity m/s and
         yaw rad."""
         v, sim = self.view, self.sim
-        air = getattr(sim, "air", None)
         st = {"t": v.t, "qpos": sim.qpos[i].copy(), "pos_ref": v.setpoint.pos[i].copy(),
-              "wind": np.zeros(3) if air is None else air[i].copy(),
-              "pos": v.pos[i].copy(), "vel": v.vel[i].copy()}
+              "wind": sim.air[i].copy(), "pos": v.pos[i].copy(), "vel": v.vel[i].copy()}
         if self.landing:
             d = self.task.deck.state()
             st.update(phase=int(self.task.phase[i]), deck_pos=d.pos[i].copy(),
