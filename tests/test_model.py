@@ -62,3 +62,30 @@ def test_vehicle_overrides_reach_the_model():
     np.testing.assert_allclose(m.actuator_ctrlrange[plant.thrust_ids], [[0, 300]] * 4)
     np.testing.assert_allclose(m.site("rotor2").pos[:2], [1.0, 0.0])
     np.testing.assert_allclose(m.site("rotor3").pos[:2], [0.0, 1.0])
+
+
+@pytest.mark.parametrize("name", ["ship_landing", "ship_landing_envelope"])
+def test_flight_physics_leaves_the_constraint_stage_nothing(name):
+    # simulation.FLIGHT_PHYSICS["full"] skips MuJoCo's constraint stage as well as contacts and
+    # limits: that is exact only while nothing else makes a constraint (frictionloss, tendon
+    # limits, an engaged weld) on the vehicle or the deck in flight
+    from mjlander.resources import scenarios_dir
+    from mjlander.simulation import FLIGHT_PHYSICS
+
+    plant = model.for_scenario(config.load_scenario(scenarios_dir() / f"{name}.yaml"))
+    m = plant.model
+    assert not m.dof_frictionloss.any() and m.ntendon == 0 and not m.eq_active0.any()
+    limits_off = int(mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_LIMIT)
+    assert FLIGHT_PHYSICS["full"] == limits_off | int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
+    runs = []
+    for flags in (limits_off, FLIGHT_PHYSICS["full"]):
+        m.opt.disableflags = flags
+        d = mujoco.MjData(m)
+        mujoco.mj_resetDataKeyframe(m, d, m.key("hover").id)
+        d.qpos[plant.qpos_adr + 2] = 20.0      # 20 m above the deck, the legs at their stops
+        d.qvel[plant.deck_qvel_adr] = 0.5     # the deck moving on its driven joints
+        for _ in range(200):
+            mujoco.mj_step(m, d)
+            assert d.nefc == 0
+        runs.append(np.concatenate([d.qpos, d.qvel, d.qacc_warmstart]))
+    assert np.array_equal(runs[0], runs[1])

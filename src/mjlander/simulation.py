@@ -45,11 +45,15 @@ from mjlander.wind import drag, drag_coefficient, wind_field
 #     and off at |q| ~ 1e-6 m and costs ~25 % of a step. Without it a leg floats ~1e-6 m about
 #     the stop; the stops are back before any foot can touch the deck. Landings differ from
 #     "off" by ~1e-9 m at touchdown; only where the outcome is chaotic anyway (filter cut-offs at
-#     the tumble or divergence edge of Figure 12) can that flip it.
+#     the tumble or divergence edge of Figure 12) can that flip it. With contacts and limits off
+#     nothing is left for the constraint stage (no joint has frictionloss, the deck lock's weld
+#     is engaged only after landing), so it is skipped too: bit-identical to contacts and limits
+#     off, ~10 % of the closed loop at nsim 1024 (issue 18).
 #   "off": every step with full contact and limit handling.
 FLIGHT_PHYSICS = {"off": 0, "contact": int(mujoco.mjtDisableBit.mjDSBL_CONTACT),
                   "full": int(mujoco.mjtDisableBit.mjDSBL_CONTACT
-                              | mujoco.mjtDisableBit.mjDSBL_LIMIT)}
+                              | mujoco.mjtDisableBit.mjDSBL_LIMIT
+                              | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)}
 
 
 class BatchSim:
