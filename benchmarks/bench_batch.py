@@ -8,7 +8,9 @@ controller, mixer, wind in compiled kernels between Batch.step calls; recording 
 Monte Carlo or sweep chunk does) beside Batch.step alone on the same
 model with fixed controls and the loop's flight physics (the physics limit), their ratio, and
 Batch.step with full contact and limit handling. --full also times one complete
-landing (real-time factor, median of 3) beside Batch.step alone for as many control steps.
+landing (real-time factor, median of 3) beside Batch.step alone for as many control steps, and
+the time the landing itself spends in Batch.step (the ceiling of one run: its physics with no
+other work).
 """
 
 from __future__ import annotations
@@ -84,16 +86,63 @@ def main() -> None:
         off = n * args.seconds / physics(n, "off")
         print(f"{n:6d} {loop:20.1f} {raw:20.1f} {loop / raw:7.2f} {off:23.1f}")
     if args.full:
-        walls, raws = [], []
+        walls, raws, inside, replays = [], [], [], []
         for _ in range(3):
             res, task = landing.run_landing(sc, [3])
             t = res.recording.t[res.end_step[0]]
             walls.append(res.wall_time)
             raws.append(physics(1, "full", int(round(t / sc.simulation.control_period))))
-        w, r = statistics.median(walls), statistics.median(raws)
+            spent, calls = _batch_steps(lambda: landing.run_landing(sc, [3]))
+            inside.append(spent)
+            replays.append(_replay(plant.model, calls))
+        w, r, s, p = (statistics.median(x) for x in (walls, raws, inside, replays))
         print(f"one full landing (seed 3, median of 3): {t:.1f} s simulated in {w:.2f} s = "
               f"{t / w:.1f}x real time ({res.status[0].name.lower()}); Batch.step alone for "
               f"as many control steps in flight physics: {t / r:.1f}x")
+        print(f"  the landing's own {len(calls)} Batch.step calls ({sum(c[0] for c in calls)} "
+              f"physics steps, its 1 ms steps near the deck included): {s:.2f} s inside the "
+              f"loop = {t / s:.1f}x; replayed alone in a tight loop: {p:.2f} s = {t / p:.1f}x")
+
+
+def _batch_steps(run) -> tuple[float, list]:
+    """Wall seconds that run() spends inside Batch.step, and its calls (nstep, the physics
+    step and the disable flags of the first simulation stepped): a separate, instrumented run,
+    so the timer is not in the real-time figure."""
+    spent, calls = [0.0], []
+    step = mjbatch.Batch.step
+
+    def timed(self, ids=None, nstep=1, **kw):
+        i = 0 if ids is None else int(ids[0])
+        ts, flags = self.expanded("opt.timestep"), self.expanded("opt.disableflags")
+        calls.append((nstep, self.model.opt.timestep if ts is None else float(ts[i]),
+                      self.model.opt.disableflags if flags is None else int(flags[i])))
+        t0 = time.perf_counter()
+        try:
+            return step(self, ids, nstep, **kw)
+        finally:
+            spent[0] += time.perf_counter() - t0
+
+    mjbatch.Batch.step = timed
+    try:
+        run()
+    finally:
+        mjbatch.Batch.step = step
+    return spent[0], calls
+
+
+def _replay(m, calls) -> float:
+    """Wall seconds of Batch.step alone for one simulation making those calls (hover controls):
+    the physics of the landing with nothing between the steps."""
+    b = mjbatch.Batch(m, 1, 1)
+    b.reset(keyframe=np.zeros(1, np.int32))
+    ts, flags = b.expand("opt.timestep"), b.expand("opt.disableflags")
+    spent = 0.0
+    for nstep, h, f in calls:
+        ts[0], flags[0] = h, f
+        t0 = time.perf_counter()
+        b.step(nstep=nstep)
+        spent += time.perf_counter() - t0
+    return spent
 
 
 if __name__ == "__main__":

@@ -435,3 +435,36 @@ def test_the_multirate_step_in_flight_lands_as_the_reference(table5):
         assert abs(a["relative_vertical_speed"] - b["relative_vertical_speed"]) < 0.02
         assert abs(a["first_contact_time"] - b["first_contact_time"]) < 0.05
         assert a["position_error"] != b["position_error"]   # it did step differently
+
+
+@pytest.mark.slow
+def test_the_locked_step_changes_nothing_before_the_lock(table5):
+    """simulation.locked_timestep: once the deck lock has welded the vehicle to the deck, the
+    2 ms step (the default) instead of the 1 ms reference. Everything before the lock is the
+    same bit for bit (touchdown figures included); after it the vehicle's place on the deck
+    stays within 1 mm of the reference's."""
+    sc = config.override(table5, "ship.start", [30.0, 10.0])
+    sc = config.override(sc, "simulation.duration", 120.0)
+    assert sc.simulation.locked_substeps == 5
+    ref = config.override(sc, "simulation.locked_timestep", sc.simulation.timestep)
+    assert ref.simulation.locked_substeps == 0
+    runs = {}
+    for name, s in (("locked step", sc), ("reference", ref)):
+        res, task = landing.run_landing(s, [0])
+        runs[name] = (res, task, task.report(0, res.status[0], res.reason[0]))
+    (res, task, rep), (res_ref, task_ref, rep_ref) = runs["locked step"], runs["reference"]
+    assert rep["status"] == rep_ref["status"] == "landed"
+    lock = int(round(task.locked_at[0] / sc.simulation.control_period))
+    assert lock == int(round(task_ref.locked_at[0] / sc.simulation.control_period))
+    assert res.end_step[0] == res_ref.end_step[0] > lock + 100     # 3 s simulated after the lock
+    q, q_ref = res.recording.qpos[:, 0], res_ref.recording.qpos[:, 0]
+    assert np.array_equal(q[: lock + 1], q_ref[: lock + 1])
+    assert not np.array_equal(q[lock + 1:], q_ref[lock + 1:])      # it did step differently
+    for key in ("first_contact_time", "position_error", "relative_vertical_speed",
+                "peak_normal_force", "peak_leg_force", "creep_before_lock"):
+        assert rep[key] == rep_ref[key], key
+    pa = task.sim.plant
+    rel = q[lock:, pa.qpos_adr:pa.qpos_adr + 3] - q[lock:, pa.deck_qpos_adr:pa.deck_qpos_adr + 3]
+    rel_ref = (q_ref[lock:, pa.qpos_adr:pa.qpos_adr + 3]
+               - q_ref[lock:, pa.deck_qpos_adr:pa.deck_qpos_adr + 3])
+    assert np.abs(rel - rel_ref).max() < 1e-3

@@ -111,8 +111,10 @@ class BatchSim:
         self.nactive = n      # active.sum(), kept by finish()
         self._all = np.arange(n)
         self._flags = None    # MuJoCo's disable flags per simulation, for flight physics
-        self._flight_substeps = sim.flight_substeps   # multi-rate physics in flight (0: off)
-        self._timestep = b.expand("opt.timestep") if self._flight_substeps else None
+        # multi-rate physics (0: off): in flight, and for a vehicle locked to the deck
+        self._flight_substeps, self._locked_substeps = sim.flight_substeps, sim.locked_substeps
+        self._timestep = b.expand("opt.timestep") \
+            if self._flight_substeps or self._locked_substeps else None
         p = self.plant
         self._pos = slice(p.qpos_adr, p.qpos_adr + 3)
         self._quat = slice(p.qpos_adr + 3, p.qpos_adr + 7)
@@ -295,13 +297,22 @@ class BatchSim:
 
     def _multirate(self, plan: StepPlan, k: int) -> None:
         """The coarse simulations of plan: those in flight physics at flight_timestep, the
-        others at timestep."""
-        far = plan.coarse & plan.flight
+        locked ones at locked_timestep, the others at timestep."""
+        sim = self.scenario.simulation
         ts = self._timestep   # timestep everywhere outside this call
-        ts[far] = self.scenario.simulation.flight_step
-        self.step(np.flatnonzero(far), self._flight_substeps, k)
-        ts[far] = self.scenario.simulation.timestep
-        self.step(np.flatnonzero(plan.coarse & ~far), self.substeps, k)
+        rest = plan.coarse
+        for mask, h, n in ((plan.flight, sim.flight_step, self._flight_substeps),
+                           (plan.locked, sim.locked_step, self._locked_substeps)):
+            if mask is None or not n:
+                continue
+            group = rest & mask
+            if not group.any():
+                continue
+            ts[group] = h
+            self.step(np.flatnonzero(group), n, k)
+            ts[group] = sim.timestep
+            rest = rest & ~group
+        self.step(np.flatnonzero(rest), self.substeps, k)
 
     def _advance(self, task: Task, plan: StepPlan | None, t: float, k: int) -> None:
         """One control period of physics as the task's plan says (None: all coarsely)."""
@@ -316,7 +327,7 @@ class BatchSim:
                     self.scenario.simulation.flight_physics]
             _flight_flags(self._flags, self._flags_base, self._flags_flight, plan.flight)
         ncoarse, nfine, nwatch = plan.counts
-        if ncoarse and self._flight_substeps and plan.flight is not None:
+        if ncoarse and self._timestep is not None:
             self._multirate(plan, k)
         elif ncoarse:
             self.step(self._all if ncoarse == self.nsim else np.flatnonzero(plan.coarse),

@@ -97,18 +97,20 @@ STEP_PLAN = layout(
     ("fine", "?"),      # one physics step at a time, observed after each
     ("flight", "?"),    # in flight physics (where the plan asks for it)
     ("watch", "?"),     # of the coarse ones: observed after their step
+    ("locked", "?"),    # of the coarse ones: held to the deck by an engaged constraint, stepped
+                        # at simulation.locked_timestep
 )
 
 
 class StepPlan:
     """How the loop steps one control period: the masks coarse, fine, flight (None: flight
-    physics off) and watch, (nsim,) views of rows (STEP_PLAN, the array kernels fill), and
-    counts: how many are (coarse, fine, watched), set by whoever fills the rows."""
+    physics off), watch and locked, (nsim,) views of rows (STEP_PLAN, the array kernels fill),
+    and counts: how many are (coarse, fine, watched), set by whoever fills the rows."""
 
     def __init__(self, n: int, *, flight: bool = True):
         self.rows = np.zeros(n, STEP_PLAN)
-        self.coarse, self.fine, self.watch = (self.rows["coarse"], self.rows["fine"],
-                                              self.rows["watch"])
+        self.coarse, self.fine, self.watch, self.locked = (
+            self.rows["coarse"], self.rows["fine"], self.rows["watch"], self.rows["locked"])
         self.flight = self.rows["flight"] if flight else None
         self.counts = (0, 0, 0)
 

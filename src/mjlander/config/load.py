@@ -174,12 +174,13 @@ def _check_defaults(obj: Any, prefix: str) -> None:
             raise ConfigError(
                 f"{prefix}control_period [s]: must be a whole number of physics steps "
                 f"({prefix}timestep = {obj.timestep!r} s), got {obj.control_period!r}")
-        n, m = obj.control_period / obj.flight_step, obj.flight_step / obj.timestep
-        if abs(n - round(n)) > 1e-9 * n or abs(m - round(m)) > 1e-9 * m or round(m) < 1:
-            raise ConfigError(
-                f"{prefix}flight_timestep [s]: must be a whole number of timesteps "
-                f"({obj.timestep!r} s) that divides control_period ({obj.control_period!r} s), "
-                f"got {obj.flight_timestep!r}")
+        for key, h in (("flight_timestep", obj.flight_step), ("locked_timestep", obj.locked_step)):
+            n, m = obj.control_period / h, h / obj.timestep
+            if abs(n - round(n)) > 1e-9 * n or abs(m - round(m)) > 1e-9 * m or round(m) < 1:
+                raise ConfigError(
+                    f"{prefix}{key} [s]: must be a whole number of timesteps "
+                    f"({obj.timestep!r} s) that divides control_period "
+                    f"({obj.control_period!r} s), got {getattr(obj, key)!r}")
 
 
 def _check_ranges(obj: Randomize, prefix: str) -> None:

@@ -92,6 +92,12 @@ class Simulation:
         doc="landings, where flight physics applies: the physics step there, a whole number of "
             "timesteps that divides control_period; 0: control_period (one step per control "
             "step); the reference (every step at timestep): timestep (docs/speed.md)")
+    locked_timestep: float = param(
+        0.002, "s", positive,
+        doc="landings, the vehicle welded to the deck (locked): the physics step there (not "
+            "below timestep), a whole number of timesteps that divides control_period; at most "
+            "half the feet's contact time constant (5 ms), which MuJoCo would otherwise soften; "
+            "the reference: timestep (docs/speed.md)")
 
     @property
     def substeps(self) -> int:
@@ -106,6 +112,18 @@ class Simulation:
     def flight_substeps(self) -> int:
         """Physics steps per control period in flight; 0: the same as elsewhere (off)."""
         h = self.flight_step
+        return 0 if h == self.timestep else round(self.control_period / h)
+
+    @property
+    def locked_step(self) -> float:
+        """The physics step of a vehicle welded to the deck, s (locked_timestep, not below
+        timestep)."""
+        return max(self.locked_timestep, self.timestep)
+
+    @property
+    def locked_substeps(self) -> int:
+        """Physics steps per control period while locked; 0: the same as elsewhere (off)."""
+        h = self.locked_step
         return 0 if h == self.timestep else round(self.control_period / h)
 
 

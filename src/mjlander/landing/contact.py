@@ -7,7 +7,9 @@ Step plan (what the landing asks of the loop each control step):
   coarse   the rest: control_period / timestep steps at once;
   flight   (simulation.flight_physics not "off") every foot more than CULL_MARGIN above the
            deck's top after this control period, whatever the attitude: no contact is possible,
-           so the loop steps it in flight physics (see mjlander.simulation.FLIGHT_PHYSICS).
+           so the loop steps it in flight physics (see mjlander.simulation.FLIGHT_PHYSICS);
+  locked   of the coarse ones, the vehicle welded to the deck (LOCKED): the loop steps it at
+           simulation.locked_timestep.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import mujoco
 import numpy as np
 
 from mjlander.jit import clip1, kernel, max1
-from mjlander.landing.phases import LANDED, TOUCHDOWN, enter
+from mjlander.landing.phases import LANDED, LOCKED, TOUCHDOWN, enter
 from mjlander.landing.touchdown import elapsed1
 
 # m between the legs' feet (extended) and the deck under which the loop steps one physics step at
@@ -33,7 +35,8 @@ CULL_MARGIN = 0.1
 def step_plan(qpos, qvel, z_adr, vz_adr, deck, active, phase, first_contact, clearance, reach,
               dt, plan):
     """The step plan of every simulation into plan (STEP_PLAN rows; see the module docstring;
-    watch: the landed ones, stepped coarsely and observed after). deck: the true deck
+    watch: the landed ones, stepped coarsely and observed after; locked: the welded ones of
+    those). deck: the true deck
     (DECK_STATE rows); clearance: m from the vehicle's origin down to its soles; reach: m, the
     radius about its origin that holds every foot. Returns how many are (coarse, fine, watched,
     marked for flight physics)."""
@@ -47,6 +50,7 @@ def step_plan(qpos, qvel, z_adr, vz_adr, deck, active, phase, first_contact, cle
         p.fine = near
         p.coarse = active[i] and not near
         p.watch = p.coarse and landed
+        p.locked = p.coarse and phase[i] == LOCKED
         # every foot more than CULL_MARGIN above the deck's top after this control period,
         # whatever the attitude: no contact is possible
         closing = abs(qvel[i, vz_adr] - d.vel[2]) * dt
