@@ -18,7 +18,7 @@ thrust_loss * |delta / delta_max|^thrust_loss_exponent (2) of its propeller's th
 compensates the loss. These numbers are ours: the paper gives K_r as a constant without a value
 and one CFD point (net thrust 96.2 % of gross at 15 deg, 200 rad/s).
 The rudder gains and the thrust loss reach MuJoCo as actuator gain and gear, so they show in
-``qfrc_actuator``.
+``qfrc_actuator``; ``actuate`` writes them, the controls and the wind's drag into MuJoCo.
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ from mjlander.config.schema import MIXERS
 from mjlander.jit import clip1, kernel, layout, max1, min1
 from mjlander.model import ROTOR_DIRECTIONS, SPIN
 from mjlander.rotations import rownorm
+from mjlander.wind import drag
 
 
 def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
@@ -251,3 +252,33 @@ def set_motors(motors, rows, prm, out):
             for k in range(4):
                 o.motor[k] = clip1(motors[i, k], 0.0, c.omega_max)
             _rudders(o, clip1(motors[i, 4], -1.0, 1.0), c)
+
+
+# where the allocation goes in MuJoCo: the thrust and rudder actuator ids and the vehicle's body
+ACTUATOR_IDS = layout(
+    ("thrust", "i8", (4,)),
+    ("rudder", "i8", (4,)),
+    ("body", "i8"),
+)
+
+
+@kernel
+def actuate(aprm, k_d, vel, air, ctrl, gear, gain, xfrc, ids, alloc, force):
+    """The allocation alloc (ALLOCATION rows, allocate_rows'), the wind drag (k_d, the
+    vehicle's velocity and the air's, m/s) into force N, and both written into MuJoCo's
+    bound ctrl (nsim, nu), actuator_gear (nsim, nu, 6), actuator_gainprm (nsim, nu, 10) and
+    xfrc_applied (nsim, nbody, 6) (ids: ACTUATOR_IDS): motor speeds and rudder angles as
+    controls, the thrust actuators' gear z (thrust loss), the rudders' gain, the wind force on
+    the body."""
+    drag(k_d, vel, air, force)
+    a = ids[0]
+    for i in range(ctrl.shape[0]):
+        o = alloc[i]
+        for j in range(a.thrust.shape[0]):
+            ctrl[i, a.thrust[j]] = o.motor[j]
+            gear[i, a.thrust[j], 2] = o.thrust_gear * o.rotor_factor[j]
+        for j in range(a.rudder.shape[0]):
+            ctrl[i, a.rudder[j]] = o.rudder[j]
+            gain[i, a.rudder[j], 0] = o.rudder_gain[j]
+        for j in range(3):
+            xfrc[i, a.body, j] = force[i, j]

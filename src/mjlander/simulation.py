@@ -24,18 +24,25 @@ from mujoco import batch as mjbatch
 
 from mjlander import interrupt as _interrupt
 from mjlander import model as model_mod
-from mjlander.actuation import Allocation, Allocator, allocate_rows, set_motors
+from mjlander.actuation import (
+    ACTUATOR_IDS,
+    Allocation,
+    Allocator,
+    actuate,
+    allocate_rows,
+    set_motors,
+)
 from mjlander.checks import FAR, NONFINITE, TILT, WARNING, check_state
 from mjlander.config import Scenario
 from mjlander.controller import CascadePID
-from mjlander.jit import kernel, layout
+from mjlander.jit import kernel
 from mjlander.limits import check_memory
 from mjlander.recording import BatchResult, Recording
 from mjlander.reference import PathReference, Setpoint
 from mjlander.sensors import SensorSuite
 from mjlander.task import Ends, ExitStatus, Observation, StepPlan, StepView, Task
 from mjlander.variation import parameters
-from mjlander.wind import drag, drag_coefficient, wind_field
+from mjlander.wind import drag_coefficient, wind_field
 
 # Flight physics (simulation.flight_physics), for the simulations a task's StepPlan marks as
 # unable to touch anything before the next control step:
@@ -245,7 +252,7 @@ class BatchSim:
             allocate_rows(cmd.u, aprm, alloc.rows)
             if over is not None and over.motors is not None:
                 set_motors(over.motors, over.motor_rows, aprm, alloc.rows)
-            _actuate(aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc, ids,
+            actuate(aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc, ids,
                      alloc.rows, fw)
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
@@ -353,36 +360,6 @@ def _flight_flags(flags, base, flight_flags, flight):
     """MuJoCo's disable flags per simulation: flight physics where flight, else the model's."""
     for i in range(flags.shape[0]):
         flags[i] = flight_flags[i] if flight[i] else base[i]
-
-
-# where the allocation goes in MuJoCo: the thrust and rudder actuator ids and the vehicle's body
-ACTUATOR_IDS = layout(
-    ("thrust", "i8", (4,)),
-    ("rudder", "i8", (4,)),
-    ("body", "i8"),
-)
-
-
-@kernel
-def _actuate(aprm, k_d, vel, air, ctrl, gear, gain, xfrc, ids, alloc, force):
-    """The allocation alloc (ALLOCATION rows, allocate_rows'), the wind drag (k_d, the
-    vehicle's velocity and the air's, m/s) into force N, and both written into MuJoCo's
-    bound ctrl (nsim, nu), actuator_gear (nsim, nu, 6), actuator_gainprm (nsim, nu, 10) and
-    xfrc_applied (nsim, nbody, 6) (ids: ACTUATOR_IDS): motor speeds and rudder angles as
-    controls, the thrust actuators' gear z (thrust loss), the rudders' gain, the wind force on
-    the body."""
-    drag(k_d, vel, air, force)
-    a = ids[0]
-    for i in range(ctrl.shape[0]):
-        o = alloc[i]
-        for j in range(a.thrust.shape[0]):
-            ctrl[i, a.thrust[j]] = o.motor[j]
-            gear[i, a.thrust[j], 2] = o.thrust_gear * o.rotor_factor[j]
-        for j in range(a.rudder.shape[0]):
-            ctrl[i, a.rudder[j]] = o.rudder[j]
-            gain[i, a.rudder[j], 0] = o.rudder_gain[j]
-        for j in range(3):
-            xfrc[i, a.body, j] = force[i, j]
 
 
 class PathTask(Task):
