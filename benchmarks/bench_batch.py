@@ -1,7 +1,7 @@
 """Benchmark (not a test): batched closed-loop throughput of the Table 5 landing.
 
   .venv/bin/python benchmarks/bench_batch.py [--seconds 5] [--sizes 1 64 1024] [--full]
-                                              [--timestep 0.001]
+      [--timestep 0.001] [--flight-timestep 0.001] [--locked-timestep 0.001]
 
 For each nsim, simulated seconds per wall second of the closed loop (sensing, landing logic,
 controller, mixer, wind in compiled kernels between Batch.step calls; recording lean, as a
@@ -25,7 +25,7 @@ import numpy as np
 from mujoco import batch as mjbatch
 
 from mjlander import config, landing, model
-from mjlander.simulation import FLIGHT_PHYSICS
+from mjlander.stepping import FLIGHT_PHYSICS
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -40,12 +40,20 @@ def main() -> None:
     ap.add_argument("--flight-timestep", type=float, default=None,
                     help="physics step in flight, s (simulation.flight_timestep; default the "
                          "scenario's)")
+    ap.add_argument("--locked-timestep", type=float, default=None,
+                    help="physics step once locked to the deck, s (simulation.locked_timestep; "
+                         "default the scenario's)")
+    ap.add_argument("--landings", type=int, default=0,
+                    help="also fly this many whole landings in one batch (a Monte Carlo chunk): "
+                         "simulated s per wall s and the time inside Batch.step")
     args = ap.parse_args()
     sc = config.load_scenario(ROOT / "scenarios" / "ship_landing.yaml")
     if args.timestep is not None:
         sc = config.override(sc, "simulation.timestep", args.timestep)
     if args.flight_timestep is not None:
         sc = config.override(sc, "simulation.flight_timestep", args.flight_timestep)
+    if args.locked_timestep is not None:
+        sc = config.override(sc, "simulation.locked_timestep", args.locked_timestep)
     short = config.override(sc, "simulation.duration", args.seconds)
     cores = os.cpu_count()
     sim = sc.simulation
@@ -56,7 +64,7 @@ def main() -> None:
           f"{1e3 * sim.timestep:g} ms ({1e3 * flight_dt:g} ms in flight), control "
           f"{1e3 * sim.control_period:g} ms")
     # the first seconds are flown high above the deck, where the loop steps every simulation
-    # in flight physics (simulation.FLIGHT_PHYSICS["full"]); the physics limit uses the same,
+    # in flight physics (stepping.FLIGHT_PHYSICS["full"]); the physics limit uses the same,
     # and the last column the full contact and limit handling for comparison
     print(f"{'nsim':>6s} {'closed loop sim-s/s':>20s} {'Batch.step sim-s/s':>20s} {'ratio':>7s}"
           f" {'Batch.step, no culling':>23s}")
@@ -85,6 +93,15 @@ def main() -> None:
         raw = n * args.seconds / (0.5 * (before + after))
         off = n * args.seconds / physics(n, "off")
         print(f"{n:6d} {loop:20.1f} {raw:20.1f} {loop / raw:7.2f} {off:23.1f}")
+    if args.landings:
+        seeds = np.arange(args.landings)
+        res, _ = landing.run_landing(sc, seeds, lean=True)
+        flown = float(res.recording.t[res.end_step].sum())
+        spent, calls = _batch_steps(lambda: landing.run_landing(sc, seeds, lean=True))
+        print(f"{args.landings} whole landings in one batch: {flown:.0f} s simulated in "
+              f"{res.wall_time:.1f} s = {flown / res.wall_time:.0f} sim-s/s "
+              f"({sum(s.name == 'LANDED' for s in res.status)} landed); an instrumented rerun "
+              f"spent {spent:.1f} s in {len(calls)} Batch.step calls")
     if args.full:
         walls, raws, inside, replays = [], [], [], []
         for _ in range(3):

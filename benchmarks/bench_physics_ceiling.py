@@ -22,7 +22,7 @@ from mujoco import batch as mjbatch
 
 from mjlander import config, model
 from mjlander.resources import scenarios_dir
-from mjlander.simulation import FLIGHT_PHYSICS
+from mjlander.stepping import FLIGHT_PHYSICS
 
 STEP = 0.01   # s, the flight step: one physics step per control period
 

@@ -66,11 +66,11 @@ def test_vehicle_overrides_reach_the_model():
 
 @pytest.mark.parametrize("name", ["ship_landing", "ship_landing_envelope"])
 def test_flight_physics_leaves_the_constraint_stage_nothing(name):
-    # simulation.FLIGHT_PHYSICS["full"] skips MuJoCo's constraint stage as well as contacts and
+    # stepping.FLIGHT_PHYSICS["full"] skips MuJoCo's constraint stage as well as contacts and
     # limits: that is exact only while nothing else makes a constraint (frictionloss, tendon
     # limits, an engaged weld) on the vehicle or the deck in flight
     from mjlander.resources import scenarios_dir
-    from mjlander.simulation import FLIGHT_PHYSICS
+    from mjlander.stepping import FLIGHT_PHYSICS
 
     plant = model.for_scenario(config.load_scenario(scenarios_dir() / f"{name}.yaml"))
     m = plant.model

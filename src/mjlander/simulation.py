@@ -18,7 +18,6 @@ from __future__ import annotations
 import os
 import time as _time
 
-import mujoco
 import numpy as np
 from mujoco import batch as mjbatch
 
@@ -35,32 +34,14 @@ from mjlander.actuation import (
 from mjlander.checks import FAR, NONFINITE, TILT, WARNING, check_state
 from mjlander.config import Scenario
 from mjlander.controller import CascadePID
-from mjlander.jit import kernel
 from mjlander.limits import check_memory
 from mjlander.recording import BatchResult, Recording
 from mjlander.reference import PathReference, Setpoint
 from mjlander.sensors import SensorSuite
+from mjlander.stepping import FLIGHT_PHYSICS, coarse_groups, flight_flags
 from mjlander.task import Ends, ExitStatus, Observation, StepPlan, StepView, Task
 from mjlander.variation import parameters
 from mjlander.wind import drag_coefficient, wind_field
-
-# Flight physics (simulation.flight_physics), for the simulations a task's StepPlan marks as
-# unable to touch anything before the next control step:
-#   "contact": collision detection off. It finds nothing there: bit-identical, ~17 % of a step.
-#   "full" (default): also the joint limits off. In flight a leg rests at its lower stop with no
-#     load (its spring is relaxed there, its mass 0.1 g): the stop only toggles a constraint on
-#     and off at |q| ~ 1e-6 m and costs ~25 % of a step. Without it a leg floats ~1e-6 m about
-#     the stop; the stops are back before any foot can touch the deck. Landings differ from
-#     "off" by ~1e-9 m at touchdown; only where the outcome is chaotic anyway (filter cut-offs at
-#     the tumble or divergence edge of Figure 12) can that flip it. With contacts and limits off
-#     nothing is left for the constraint stage (no joint has frictionloss, the deck lock's weld
-#     is engaged only after landing), so it is skipped too: bit-identical to contacts and limits
-#     off, ~10 % of the closed loop at nsim 1024 (issue 18).
-#   "off": every step with full contact and limit handling.
-FLIGHT_PHYSICS = {"off": 0, "contact": int(mujoco.mjtDisableBit.mjDSBL_CONTACT),
-                  "full": int(mujoco.mjtDisableBit.mjDSBL_CONTACT
-                              | mujoco.mjtDisableBit.mjDSBL_LIMIT
-                              | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)}
 
 
 class BatchSim:
@@ -305,21 +286,16 @@ class BatchSim:
     def _multirate(self, plan: StepPlan, k: int) -> None:
         """The coarse simulations of plan: those in flight physics at flight_timestep, the
         locked ones at locked_timestep, the others at timestep."""
-        sim = self.scenario.simulation
-        ts = self._timestep   # timestep everywhere outside this call
-        rest = plan.coarse
-        for mask, h, n in ((plan.flight, sim.flight_step, self._flight_substeps),
-                           (plan.locked, sim.locked_step, self._locked_substeps)):
-            if mask is None or not n:
-                continue
-            group = rest & mask
-            if not group.any():
-                continue
-            ts[group] = h
-            self.step(np.flatnonzero(group), n, k)
-            ts[group] = sim.timestep
-            rest = rest & ~group
-        self.step(np.flatnonzero(rest), self.substeps, k)
+        sim, ts = self.scenario.simulation, self._timestep   # timestep everywhere outside this
+        far, locked, rest = coarse_groups(
+            plan.rows, plan.flight is not None and self._flight_substeps > 0,
+            self._locked_substeps > 0, ts, sim.flight_step, sim.locked_step)
+        self.step(far, self._flight_substeps, k)
+        self.step(locked, self._locked_substeps, k)
+        self.step(rest, self.substeps, k)
+        for ids in (far, locked):
+            if len(ids):
+                ts[ids] = sim.timestep
 
     def _advance(self, task: Task, plan: StepPlan | None, t: float, k: int) -> None:
         """One control period of physics as the task's plan says (None: all coarsely)."""
@@ -332,7 +308,7 @@ class BatchSim:
                 self._flags_base = self._flags.copy()
                 self._flags_flight = self._flags_base | FLIGHT_PHYSICS[
                     self.scenario.simulation.flight_physics]
-            _flight_flags(self._flags, self._flags_base, self._flags_flight, plan.flight)
+            flight_flags(self._flags, self._flags_base, self._flags_flight, plan.flight)
         ncoarse, nfine, nwatch = plan.counts
         if ncoarse and self._timestep is not None:
             self._multirate(plan, k)
@@ -353,13 +329,6 @@ class BatchSim:
             if len(ids) == 0:
                 break
             task.observe_contact(ids, t + (j + 1) * h, h, k)
-
-
-@kernel
-def _flight_flags(flags, base, flight_flags, flight):
-    """MuJoCo's disable flags per simulation: flight physics where flight, else the model's."""
-    for i in range(flags.shape[0]):
-        flags[i] = flight_flags[i] if flight[i] else base[i]
 
 
 class PathTask(Task):

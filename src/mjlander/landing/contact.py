@@ -7,7 +7,7 @@ Step plan (what the landing asks of the loop each control step):
   coarse   the rest: control_period / timestep steps at once;
   flight   (simulation.flight_physics not "off") every foot more than CULL_MARGIN above the
            deck's top after this control period, whatever the attitude: no contact is possible,
-           so the loop steps it in flight physics (see mjlander.simulation.FLIGHT_PHYSICS);
+           so the loop steps it in flight physics (see mjlander.stepping.FLIGHT_PHYSICS);
   locked   of the coarse ones, the vehicle welded to the deck (LOCKED): the loop steps it at
            simulation.locked_timestep.
 """
