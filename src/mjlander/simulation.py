@@ -101,6 +101,7 @@ class BatchSim:
         self._flags = None    # MuJoCo's disable flags per simulation, for flight physics
         # multi-rate physics (0: off): in flight, and for a vehicle locked to the deck
         self._flight_substeps, self._locked_substeps = sim.flight_substeps, sim.locked_substeps
+        self._steps = (sim.timestep, sim.flight_step, sim.locked_step)   # s, read every step
         self._timestep = b.expand("opt.timestep") \
             if self._flight_substeps or self._locked_substeps else None
         p = self.plant
@@ -286,16 +287,17 @@ class BatchSim:
     def _multirate(self, plan: StepPlan, k: int) -> None:
         """The coarse simulations of plan: those in flight physics at flight_timestep, the
         locked ones at locked_timestep, the others at timestep."""
-        sim, ts = self.scenario.simulation, self._timestep   # timestep everywhere outside this
+        ts = self._timestep   # timestep everywhere outside this call
+        h, h_flight, h_locked = self._steps
         far, locked, rest = coarse_groups(
             plan.rows, plan.flight is not None and self._flight_substeps > 0,
-            self._locked_substeps > 0, ts, sim.flight_step, sim.locked_step)
+            self._locked_substeps > 0, ts, h_flight, h_locked)
         self.step(far, self._flight_substeps, k)
         self.step(locked, self._locked_substeps, k)
         self.step(rest, self.substeps, k)
         for ids in (far, locked):
             if len(ids):
-                ts[ids] = sim.timestep
+                ts[ids] = h
 
     def _advance(self, task: Task, plan: StepPlan | None, t: float, k: int) -> None:
         """One control period of physics as the task's plan says (None: all coarsely)."""
