@@ -19,6 +19,13 @@ def table5():
     return config.load_scenario(SCENARIOS / "ship_landing.yaml")
 
 
+@pytest.fixture(scope="module")
+def near_start(table5):
+    """The Table 5 landing started 30 m aft and 10 m abeam of the spot, 120 s: a short one."""
+    sc = config.override(table5, "ship.start", [30.0, 10.0])
+    return config.override(sc, "simulation.duration", 120.0)
+
+
 class Parked(landing.ShipLanding):
     """Vehicle standing on the landing spot, motors off; lock at lock_at (s) if given."""
 
@@ -120,14 +127,13 @@ def test_table5_landing_beats_the_papers_touchdown(gentle):
 
 
 @pytest.mark.slow
-def test_flight_physics_far_above_the_deck_changes_nothing_measurable(table5):
+def test_flight_physics_far_above_the_deck_changes_nothing_measurable(near_start):
     # far above the deck the loop switches MuJoCo's collision detection off (it could find no
     # contact there: bit-identical) and, by default, the legs' joint limits (a leg floats ~1e-6 m
     # about its unloaded stop instead of resting on it)
-    sc = config.override(table5, "ship.start", [30.0, 10.0])
-    sc = config.override(sc, "simulation.duration", 120.0)
     # at the reference physics step in flight too (the multi-rate step has its own test)
-    sc = config.override(sc, "simulation.flight_timestep", sc.simulation.timestep)
+    sc = config.override(near_start, "simulation.flight_timestep",
+                         near_start.simulation.timestep)
     runs = {}
     for cull in ("contact", "off", "full"):
         res, task = landing.run_landing(config.override(sc, "simulation.flight_physics", cull),
@@ -257,11 +263,10 @@ class CutShort(landing.ShipLanding):
 
 @pytest.mark.slow
 def test_a_simulation_that_ended_mid_descent_keeps_its_landing_state_while_the_batch_flies_on(
-        table5):
+        near_start):
     # its frozen vehicle drifts off the moving deck in the landing logic's eyes: that must not
     # count go-arounds, replan or log phases for it (its report would differ from a run alone)
-    sc = config.override(table5, "ship.start", [30.0, 10.0])
-    sc = config.override(sc, "simulation.duration", 120.0)
+    sc = near_start
     seeds = [4, 5]
     sim = simulation.BatchSim(sc, seeds)
     task = CutShort(sc, seeds, sim.params)
@@ -410,13 +415,12 @@ def test_the_sea_state_scenarios_run_and_report(scenario_dir):
 
 
 @pytest.mark.slow
-def test_the_multirate_step_in_flight_lands_as_the_reference(table5):
+def test_the_multirate_step_in_flight_lands_as_the_reference(near_start):
     """simulation.flight_timestep: far above the deck one physics step per control period
     (the default) instead of ten; near it, and from first contact, the 1 ms step. Against the
     reference (flight_timestep = timestep): the same outcome, touchdown figures within the
     issue's tolerances (5 mm, 0.02 m/s), the legs extended in flight."""
-    sc = config.override(table5, "ship.start", [30.0, 10.0])
-    sc = config.override(sc, "simulation.duration", 120.0)
+    sc = near_start
     assert sc.simulation.flight_substeps == 1
     ref = config.override(sc, "simulation.flight_timestep", sc.simulation.timestep)
     assert ref.simulation.flight_substeps == 0
@@ -438,13 +442,12 @@ def test_the_multirate_step_in_flight_lands_as_the_reference(table5):
 
 
 @pytest.mark.slow
-def test_the_locked_step_changes_nothing_before_the_lock(table5):
+def test_the_locked_step_changes_nothing_before_the_lock(near_start):
     """simulation.locked_timestep: once the deck lock has welded the vehicle to the deck, the
     2 ms step (the default) instead of the 1 ms reference. Everything before the lock is the
     same bit for bit (touchdown figures included); after it the vehicle's place on the deck
     stays within 1 mm of the reference's."""
-    sc = config.override(table5, "ship.start", [30.0, 10.0])
-    sc = config.override(sc, "simulation.duration", 120.0)
+    sc = near_start
     assert sc.simulation.locked_substeps == 5
     ref = config.override(sc, "simulation.locked_timestep", sc.simulation.timestep)
     assert ref.simulation.locked_substeps == 0

@@ -235,7 +235,7 @@ class BatchSim:
             if over is not None and over.motors is not None:
                 set_motors(over.motors, over.motor_rows, aprm, alloc.rows)
             actuate(aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc, ids,
-                     alloc.rows, fw)
+                    alloc.rows, fw)
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
             if lean:

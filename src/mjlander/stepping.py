@@ -36,34 +36,21 @@ def coarse_groups(plan, use_flight, use_locked, ts, h_flight, h_locked):
     physics (if use_flight) at h_flight s, locked (if use_locked) at h_locked s, and the rest;
     the first two groups' steps written into ts (opt.timestep per simulation). Returns the
     three groups' ids."""
-    n = plan.shape[0]
-    group = np.full(n, -1, np.int64)
+    ids = np.empty((3, plan.shape[0]), np.int64)   # row g: group g's ids, count[g] of them
     count = np.zeros(3, np.int64)
-    for i in range(n):
+    for i in range(plan.shape[0]):
         p = plan[i]
         if not p.coarse:
             continue
         if use_flight and p.flight:
-            group[i], ts[i] = 0, h_flight
+            g, ts[i] = 0, h_flight
         elif use_locked and p.locked:
-            group[i], ts[i] = 1, h_locked
+            g, ts[i] = 1, h_locked
         else:
-            group[i] = 2
-        count[group[i]] += 1
-    far, locked, rest = (np.empty(count[0], np.int64), np.empty(count[1], np.int64),
-                         np.empty(count[2], np.int64))
-    j = np.zeros(3, np.int64)
-    for i in range(n):
-        g = group[i]
-        if g == 0:
-            far[j[0]] = i
-        elif g == 1:
-            locked[j[1]] = i
-        elif g == 2:
-            rest[j[2]] = i
-        if g >= 0:
-            j[g] += 1
-    return far, locked, rest
+            g = 2
+        ids[g, count[g]] = i
+        count[g] += 1
+    return ids[0, :count[0]], ids[1, :count[1]], ids[2, :count[2]]
 
 
 @kernel

@@ -111,8 +111,7 @@ class Simulation:
     @property
     def flight_substeps(self) -> int:
         """Physics steps per control period in flight; 0: the same as elsewhere (off)."""
-        h = self.flight_step
-        return 0 if h == self.timestep else round(self.control_period / h)
+        return self._substeps(self.flight_step)
 
     @property
     def locked_step(self) -> float:
@@ -123,7 +122,10 @@ class Simulation:
     @property
     def locked_substeps(self) -> int:
         """Physics steps per control period while locked; 0: the same as elsewhere (off)."""
-        h = self.locked_step
+        return self._substeps(self.locked_step)
+
+    def _substeps(self, h: float) -> int:
+        """Physics steps of h s per control period; 0 where h is timestep (no second rate)."""
         return 0 if h == self.timestep else round(self.control_period / h)
 
 
