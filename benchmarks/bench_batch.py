@@ -24,8 +24,10 @@ from pathlib import Path
 import numpy as np
 from mujoco import batch as mjbatch
 
-from mjlander import config, landing, model
-from mjlander.stepping import FLIGHT_PHYSICS
+from mjlander import config
+from mjlander.sim.stepping import FLIGHT_PHYSICS
+from mjlander.tasks import landing
+from mjlander.vehicle import model
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -16,7 +16,9 @@ from pathlib import Path
 import numpy as np
 from mujoco import batch as mjbatch
 
-from mjlander import config, model, simulation
+from mjlander import config
+from mjlander.tasks.path import run_flight
+from mjlander.vehicle import model
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -31,7 +33,7 @@ def main() -> None:
     nctrl = int(round(args.duration / sc.simulation.control_period))
     loop, raw = [], []
     for _ in range(args.repeat):
-        res = simulation.run_flight(sc, [0], nthread=1)
+        res = run_flight(sc, [0], nthread=1)
         assert res.status[0].ok, res.reason[0]
         loop.append(res.wall_time)
         plant = model.load(sc.vehicle, with_deck=False)

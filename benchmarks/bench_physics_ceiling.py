@@ -20,9 +20,10 @@ import mujoco
 import numpy as np
 from mujoco import batch as mjbatch
 
-from mjlander import config, model
+from mjlander import config
 from mjlander.resources import scenarios_dir
-from mjlander.stepping import FLIGHT_PHYSICS
+from mjlander.sim.stepping import FLIGHT_PHYSICS
+from mjlander.vehicle import model
 
 STEP = 0.01   # s, the flight step: one physics step per control period
 

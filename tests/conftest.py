@@ -2,7 +2,7 @@ from pathlib import Path
 
 import pytest
 
-from mjlander.render import choose_backend
+from mjlander.viz.render import choose_backend
 
 choose_backend()  # MUJOCO_GL must be set before the first import of mujoco
 

@@ -6,8 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjlander import config, model
-from mjlander.actuation import Allocator, mixer_matrix
+from mjlander import config
+from mjlander.vehicle import model
+from mjlander.vehicle.actuation import Allocator, mixer_matrix
 
 
 def body_wrench(plant, motor, rudder=np.zeros(4), thrust_gear=None, rudder_gain=None):
@@ -142,7 +143,7 @@ def test_ideal_actuator_applies_the_inverse_mixer_unclipped_in_mujoco(plant):
 
 
 def test_a_scenario_with_the_ideal_mixer_flies_an_unlimited_model(scenario_dir):
-    from mjlander.simulation import BatchSim
+    from mjlander.sim.loop import BatchSim
 
     sc = config.override(config.load_scenario(scenario_dir / "hover.yaml"), "controller.mixer",
                          "ideal")

@@ -1,11 +1,11 @@
-"""The air near the ship (mjlander.air): the airwake's values where they are configured and
+"""The air near the ship (mjlander.world.air.airwake): the airwake's values where they are configured and
 nowhere else, and the Cheeseman-Bennett ground effect."""
 
 import math
 
 import pytest
 
-from mjlander.air import GROUND_EFFECT_CAP, airwake, ground_effect
+from mjlander.world.air.airwake import GROUND_EFFECT_CAP, airwake, ground_effect
 
 HANGAR = dict(hangar_x=10.0, height=6.0, half_width=7.0, deficit=0.4, downwash=0.15,
               intensity=0.15, decay=2.0)

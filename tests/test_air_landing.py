@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.landing.phases import DESCEND
-from mjlander.landing.task import run_landing
+from mjlander.tasks.landing.phases import DESCEND
+from mjlander.tasks.landing.task import run_landing
 
 
 def _waiting(**sets):
@@ -48,10 +48,10 @@ def test_holding_over_the_spot_in_head_wind_needs_more_thrust_in_the_airwake():
 def test_on_the_deck_each_rotor_gets_the_cheeseman_bennett_factor_of_its_height():
     # a still deck and steady air; once landed, each rotor's thrust factor is the formula at its
     # hub's height above the deck (the airwake off: no inflow change)
-    from mjlander.air import ground_effect
-    from mjlander.landing.task import ShipLanding
-    from mjlander.rotations import rotate1
-    from mjlander.simulation import BatchSim
+    from mjlander.core.geometry import rotate1
+    from mjlander.sim.loop import BatchSim
+    from mjlander.tasks.landing.task import ShipLanding
+    from mjlander.world.air.airwake import ground_effect
 
     sc = config.load_scenario("ship_landing_envelope")
     for k, v in (("wind.speed", 5.0), ("wind.turbulence", False), ("ship.sea.model", "sinusoid"),
@@ -82,7 +82,7 @@ def test_the_touchdown_reports_the_wind_over_deck_it_was_given():
     assert rep["wind_over_deck_speed"] == pytest.approx(12.0, abs=1e-6)
     assert rep["wind_over_deck_from_deg"] == pytest.approx(30.0, abs=1e-6)
     # the paper's wind: its steady part relative to the ship, in the ship's frame
-    from mjlander.wind import over_deck
+    from mjlander.world.air.wind import over_deck
 
     v = over_deck(np.array([10.0]), np.array([0.0]), np.array([0.0]), np.array([15.0]),
                   np.array([np.pi / 2]))[0]     # ship heading west (yaw 90 deg) at 15 m/s
@@ -94,7 +94,7 @@ def test_the_touchdown_reports_the_wind_over_deck_it_was_given():
 
 @pytest.mark.slow
 def test_the_envelope_command_flies_every_cell_and_writes_its_outputs(tmp_path):
-    from mjlander.cli import main
+    from mjlander.app.cli import main
 
     out = tmp_path / "env"
     assert main(["envelope", "ship_landing_envelope", "--speeds", "0,20", "--directions",
@@ -117,9 +117,9 @@ def _gradient_torque_and_estimate(sc, seed=2):
     thrust factors (the airwake's gradient, N m, in the sense of eq. (10)'s u_theta, u_phi),
     the torque observer's estimate J d (N m) and the pitch and roll error (true minus demanded,
     rad); returns them with the recording."""
-    from mjlander.landing.task import ShipLanding
-    from mjlander.rotations import euler1
-    from mjlander.simulation import BatchSim
+    from mjlander.core.geometry import euler1
+    from mjlander.sim.loop import BatchSim
+    from mjlander.tasks.landing.task import ShipLanding
 
     sim = BatchSim(sc, [seed])
     task = ShipLanding(sc, [seed], sim.params)

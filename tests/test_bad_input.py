@@ -1,5 +1,5 @@
 """Every class of bad input ends as one line on stderr, exit code 2, no traceback and nothing
-written (mjlander.cli's promise), and the output policy: no folder or file overwritten by
+written (mjlander.app.cli's promise), and the output policy: no folder or file overwritten by
 accident, --force replacing only what mjlander wrote."""
 
 import json
@@ -8,8 +8,10 @@ import signal
 import numpy as np
 import pytest
 
-from mjlander import config, executor, interrupt
-from mjlander.cli import main
+from mjlander import config
+from mjlander.app.cli import main
+from mjlander.core import interrupt
+from mjlander.studies import executor
 
 
 @pytest.fixture

@@ -5,13 +5,20 @@ import json
 import numpy as np
 import pytest
 
-from mjlander import config, montecarlo
-from mjlander.executor import DaskExecutor, LocalExecutor, auto_chunk, chunk_payloads, run_chunk
-from mjlander.landing import run_landing
-from mjlander.metrics import final_error
-from mjlander.recording import Recording
-from mjlander.simulation import run_flight
-from mjlander.variation import parameters
+from mjlander import config
+from mjlander.sim.recording import Recording
+from mjlander.sim.variation import parameters
+from mjlander.studies import montecarlo
+from mjlander.studies.executor import (
+    DaskExecutor,
+    LocalExecutor,
+    auto_chunk,
+    chunk_payloads,
+    run_chunk,
+)
+from mjlander.studies.metrics import final_error
+from mjlander.tasks.landing import run_landing
+from mjlander.tasks.path import run_flight
 
 
 @pytest.fixture(scope="module")
@@ -160,7 +167,7 @@ def test_grid_parsing_and_errors():
 
 def test_a_sweep_cells_figure12_metric_recomputed_by_hand_from_the_time_series(tmp_path,
                                                                                 near_ship):
-    from mjlander.figure12 import figure12_markdown
+    from mjlander.studies.paper.figure12 import figure12_markdown
 
     grids = [("sensors.translation_cutoff", np.array([13.0, 31.0])),
              ("sensors.rotation_cutoff", np.array([31.0]))]
@@ -189,7 +196,7 @@ def test_a_failed_monte_carlo_seed_reruns_alone_with_the_studys_options(tmp_path
     # gives the row's landing again
     import shlex
 
-    from mjlander.cli import main
+    from mjlander.app.cli import main
 
     sets = ["ship.start=[30.0, 10.0]", "simulation.duration=120",
             "landing.success.max_position_error=0.001"]

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from mjlander import montecarlo
-from mjlander.cli import main
+from mjlander.app.cli import main
+from mjlander.studies import montecarlo
 
 BIN = Path(sys.executable).parent
 SETS = ["ship.start=[30.0, 10.0]", "simulation.duration=120"]

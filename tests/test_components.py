@@ -6,10 +6,12 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.controller import CascadePID
-from mjlander.rotations import euler_to_quat, nautical_to_yaw, quat_to_euler, wrap
-from mjlander.sensors import HeldNoise, LowPass
-from mjlander.wind import WindField, drag_coefficient, drag_force
+from mjlander.core.filters import LowPass
+from mjlander.core.geometry import euler_to_quat, nautical_to_yaw, quat_to_euler, wrap
+from mjlander.vehicle.controller import CascadePID
+from mjlander.vehicle.drag import drag_coefficient, drag_force
+from mjlander.vehicle.sensors import HeldNoise
+from mjlander.world.air.wind import WindField
 
 
 def test_drag_opposes_relative_velocity_with_paper_magnitude():

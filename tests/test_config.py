@@ -5,7 +5,8 @@ import sys
 
 import pytest
 
-from mjlander import cli, config
+from mjlander import config
+from mjlander.app import cli
 
 
 def write(tmp_path, text):
@@ -52,7 +53,7 @@ def test_cli_reports_bad_input_in_one_line_with_exit_code_2(tmp_path, capsys, te
 
 def test_cli_subprocess_has_no_traceback(tmp_path):
     p = write(tmp_path, "vehicle: {mass: -1}")
-    r = subprocess.run([sys.executable, "-m", "mjlander.cli", "run", str(p)],
+    r = subprocess.run([sys.executable, "-m", "mjlander.app.cli", "run", str(p)],
                        capture_output=True, text=True)
     assert r.returncode == 2
     assert r.stderr.strip() == "mjlander: error: vehicle.mass [kg]: must be > 0, got -1.0"

@@ -14,7 +14,7 @@ import mjlander.envs  # noqa: E402,F401
 from mjlander.config import load_scenario  # noqa: E402
 from mjlander.envs import MjlanderEnv, MjlanderVectorEnv  # noqa: E402
 from mjlander.envs.spaces import FAILURE_REWARD, HOVER_OBS, LANDING_OBS  # noqa: E402
-from mjlander.landing import run_landing  # noqa: E402
+from mjlander.tasks.landing import run_landing  # noqa: E402
 
 
 @pytest.mark.parametrize("env_id", ["mjlander/ShipLanding-v0", "mjlander/Hover-v0"])

@@ -1,4 +1,4 @@
-"""mjlander.equivalence: two studies' outcomes and distributions compared (the faster physics
+"""mjlander.studies.equivalence: two studies' outcomes and distributions compared (the faster physics
 setting against the reference)."""
 
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("scipy")
 
-from mjlander.equivalence import compare, main, table  # noqa: E402
+from mjlander.studies.equivalence import compare, main, table  # noqa: E402
 
 
 def _rows(errors, success):

@@ -5,8 +5,11 @@ import json
 import numpy as np
 import pytest
 
-from mjlander import cli, config, simulation
-from mjlander.metrics import tracking_metrics
+from mjlander import config
+from mjlander.app import cli
+from mjlander.sim import loop
+from mjlander.studies.metrics import tracking_metrics
+from mjlander.tasks.path import PathTask, run_flight
 
 
 def short(sc, duration=5.0):
@@ -16,9 +19,9 @@ def short(sc, duration=5.0):
 @pytest.mark.slow
 def test_same_seed_gives_identical_runs_and_other_seeds_differ(scenario_dir):
     sc = short(config.load_scenario(scenario_dir / "lissajous_wind.yaml"))
-    a = simulation.run_flight(sc, [4]).recording
-    b = simulation.run_flight(sc, [4]).recording
-    c = simulation.run_flight(sc, [5]).recording
+    a = run_flight(sc, [4]).recording
+    b = run_flight(sc, [4]).recording
+    c = run_flight(sc, [5]).recording
     for name, arr in a.arrays().items():
         np.testing.assert_array_equal(arr, b.arrays()[name], err_msg=name)
     assert not np.array_equal(a.pos, c.pos)
@@ -26,8 +29,8 @@ def test_same_seed_gives_identical_runs_and_other_seeds_differ(scenario_dir):
 
 def test_simulation_in_a_batch_is_bit_identical_to_the_same_seed_alone(scenario_dir):
     sc = short(config.load_scenario(scenario_dir / "hover_wind.yaml"))
-    batch = simulation.run_flight(sc, [3, 7, 11], nthread=2).recording
-    alone = simulation.run_flight(sc, [7], nthread=1).recording
+    batch = run_flight(sc, [3, 7, 11], nthread=2).recording
+    alone = run_flight(sc, [7], nthread=1).recording
     for name, arr in alone.arrays().items():
         if arr.ndim == 1:
             continue
@@ -42,10 +45,10 @@ PAPER = {"hover": 0.013, "hover_wind": 0.048, "lissajous": 0.022, "lissajous_win
 @pytest.mark.parametrize("name", list(PAPER))
 def test_table4_scenario_flies_120_s_without_diverging(scenario_dir, name):
     sc = config.load_scenario(scenario_dir / f"{name}.yaml")
-    res = simulation.run_flight(sc, [0, 1])
+    res = run_flight(sc, [0, 1])
     r = res.recording
     for i in range(2):
-        assert res.status[i] == simulation.ExitStatus.COMPLETED, res.reason[i]
+        assert res.status[i] == loop.ExitStatus.COMPLETED, res.reason[i]
         m = tracking_metrics(r.t, r.pos[:, i], r.pos_ref[:, i], sc.metrics)
         if name.startswith("hover"):
             # hover is close to the paper: 0.013 m (no wind) and 0.048 m (wind)
@@ -59,10 +62,10 @@ def test_table4_scenario_flies_120_s_without_diverging(scenario_dir, name):
 
 def test_paper_per_motor_clip_tumbles_on_the_lissajous_where_desaturation_flies(scenario_dir):
     sc = short(config.load_scenario(scenario_dir / "lissajous.yaml"), 10.0)
-    ok = simulation.run_flight(config.override(sc, "controller.mixer", "desaturate"), [0])
-    bad = simulation.run_flight(config.override(sc, "controller.mixer", "clip"), [0])
-    assert ok.status[0] == simulation.ExitStatus.COMPLETED
-    assert bad.status[0] == simulation.ExitStatus.TUMBLED
+    ok = run_flight(config.override(sc, "controller.mixer", "desaturate"), [0])
+    bad = run_flight(config.override(sc, "controller.mixer", "clip"), [0])
+    assert ok.status[0] == loop.ExitStatus.COMPLETED
+    assert bad.status[0] == loop.ExitStatus.TUMBLED
     assert "tilt above 90 deg" in bad.reason[0]
 
 
@@ -92,13 +95,13 @@ def test_cli_run_writes_metrics_config_and_timeseries(tmp_path, scenario_dir, ca
 def test_nan_state_is_reported_as_diverged(scenario_dir, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working directory
     sc = short(config.load_scenario(scenario_dir / "hover.yaml"), 1.0)
-    sim = simulation.BatchSim(sc, [0, 1])
+    sim = loop.BatchSim(sc, [0, 1])
 
-    class Poison(simulation.PathTask):
+    class Poison(PathTask):
         def before_step(self, t, s):
             if t > 0.5:
                 s.qvel[1, 0] = np.nan
 
     res = sim.run(Poison(sc, 2))
-    assert res.status[0] == simulation.ExitStatus.COMPLETED
-    assert res.status[1] in (simulation.ExitStatus.DIVERGED, simulation.ExitStatus.UNSTABLE)
+    assert res.status[0] == loop.ExitStatus.COMPLETED
+    assert res.status[1] in (loop.ExitStatus.DIVERGED, loop.ExitStatus.UNSTABLE)

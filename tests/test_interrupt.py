@@ -12,8 +12,10 @@ import time
 
 import pytest
 
-from mjlander import config, interrupt, montecarlo
-from mjlander.executor import LocalExecutor, chunk_payloads, run_chunk
+from mjlander import config
+from mjlander.core import interrupt
+from mjlander.studies import montecarlo
+from mjlander.studies.executor import LocalExecutor, chunk_payloads, run_chunk
 from tests.conftest import ROOT, SCENARIOS
 
 NEAR = f"""include: {SCENARIOS / 'ship_landing.yaml'}
@@ -96,7 +98,7 @@ def _alive(pid: int) -> bool:
 
 
 def _mjlander(*args):
-    return [sys.executable, "-m", "mjlander.cli", *map(str, args)]
+    return [sys.executable, "-m", "mjlander.app.cli", *map(str, args)]
 
 
 def _interrupt_monte_carlo(near, out, sig) -> tuple[subprocess.CompletedProcess, set[int]]:

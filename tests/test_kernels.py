@@ -1,4 +1,4 @@
-"""The compiled per-step kernels (mjlander.jit) compute what their Python source says.
+"""The compiled per-step kernels (mjlander.core.jit) compute what their Python source says.
 
 numba compiles the same source that NUMBA_DISABLE_JIT=1 runs as plain Python; the two use the
 same libm, so a landing flown both ways must agree to rounding (a wrong translation, say of
@@ -16,13 +16,13 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.landing import run_landing
+from mjlander.tasks.landing import run_landing
 
 SCRIPT = textwrap.dedent("""
     import sys
     import numpy as np
     from mjlander import config
-    from mjlander.landing import run_landing
+    from mjlander.tasks.landing import run_landing
     sc = config.load_scenario(sys.argv[1])
     sc = config.override(sc, "ship.start", [30.0, 10.0])
     sc = config.override(sc, "simulation.duration", float(sys.argv[3]))

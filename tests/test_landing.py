@@ -6,10 +6,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjlander import cli, config, landing, simulation
-from mjlander.landing.phases import DESCEND, TRANSITIONS, Phase
-from mjlander.landing.touchdown import deck_frame
-from mjlander.rotations import euler_to_quat, tilt
+from mjlander import config
+from mjlander.app import cli
+from mjlander.core.geometry import euler_to_quat, tilt
+from mjlander.sim import loop
+from mjlander.tasks import landing
+from mjlander.tasks.landing.phases import DESCEND, TRANSITIONS, Phase
+from mjlander.tasks.landing.touchdown import deck_frame
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +70,7 @@ class Parked(landing.ShipLanding):
 def parked_run(sc, duration, lock_at=None):
     sc = sc.replace(simulation=config.Simulation(duration=duration),
                     wind=config.Wind(enabled=False))
-    sim = simulation.BatchSim(sc, [0])
+    sim = loop.BatchSim(sc, [0])
     task = Parked(sc, [0], lock_at)
     res = sim.run(task)
     return res, task, np.array(task.spot_xy)[:, 0]
@@ -76,7 +79,7 @@ def parked_run(sc, duration, lock_at=None):
 @pytest.mark.slow
 def test_parked_vehicle_moves_with_the_turning_heaving_deck_and_the_lock_holds_it(table5):
     res, task, xy = parked_run(table5, 70.0, lock_at=10.0)
-    assert res.status[0] == simulation.ExitStatus.COMPLETED, res.reason[0]
+    assert res.status[0] == loop.ExitStatus.COMPLETED, res.reason[0]
     assert np.isfinite(xy).all()
     before = xy[: int(10.0 / 0.01)]
     after = xy[int(10.0 / 0.01):]
@@ -141,7 +144,7 @@ def test_flight_physics_far_above_the_deck_changes_nothing_measurable(near_start
         runs[cull] = (res, task, [task.report(i, res.status[i], res.reason[i]) for i in range(2)])
     legs = task.sim.plant.leg_qpos_adr
     (on, task_on, rep_on), (off, task_off, rep_off) = runs["contact"], runs["off"]
-    assert all(s == simulation.ExitStatus.LANDED for s in on.status), on.reason
+    assert all(s == loop.ExitStatus.LANDED for s in on.status), on.reason
     steps = int((on.end_step + 1).sum())
     assert 0.5 * steps < task_on.culled < steps and task_off.culled == 0
     a, b = on.recording.arrays(), off.recording.arrays()
@@ -206,7 +209,7 @@ def test_off_the_spot_below_the_decision_height_goes_around(table5):
     sc = config.override(table5, "landing.decision_error", 0.02)
     sc = config.override(sc, "landing.max_go_arounds", 0)
     res, task = landing.run_landing(sc, [3])
-    assert res.status[0] == simulation.ExitStatus.ABORTED, res.reason[0]
+    assert res.status[0] == loop.ExitStatus.ABORTED, res.reason[0]
     names = [p for p, _ in task.phase_log[0]]
     assert names[-2:] == ["descend", "go_around"]
     k = round(task.phase_log[0][-1][1] / sc.simulation.control_period)
@@ -257,7 +260,7 @@ class CutShort(landing.ShipLanding):
     def after_step(self, t, sim, ends):
         super().after_step(t, sim, ends)
         if sim.active[0] and self.phase[0] == DESCEND and t > self.plan_start[0] + 2.0:
-            ends.add(np.arange(self.n) == 0, simulation.ExitStatus.DIVERGED, "cut short")
+            ends.add(np.arange(self.n) == 0, loop.ExitStatus.DIVERGED, "cut short")
             self.at_end = (self.go_arounds[0], self.plan_crest[0], list(self.phase_log[0]))
 
 
@@ -268,11 +271,11 @@ def test_a_simulation_that_ended_mid_descent_keeps_its_landing_state_while_the_b
     # count go-arounds, replan or log phases for it (its report would differ from a run alone)
     sc = near_start
     seeds = [4, 5]
-    sim = simulation.BatchSim(sc, seeds)
+    sim = loop.BatchSim(sc, seeds)
     task = CutShort(sc, seeds, sim.params)
     res = sim.run(task)
-    assert res.status[0] == simulation.ExitStatus.DIVERGED and res.reason[0] == "cut short"
-    assert res.status[1] == simulation.ExitStatus.LANDED, res.reason[1]
+    assert res.status[0] == loop.ExitStatus.DIVERGED and res.reason[0] == "cut short"
+    assert res.status[1] == loop.ExitStatus.LANDED, res.reason[1]
     assert res.end_step[1] > res.end_step[0] + 500      # the batch flew on for 5 s or more
     assert (task.go_arounds[0], task.plan_crest[0], task.phase_log[0]) == task.at_end
     alone, alone_task = landing.run_landing(sc, [5])
@@ -286,7 +289,7 @@ def test_a_ship_faster_than_the_vehicle_ends_early_as_cannot_close(table5):
     sc = config.override(table5, "ship.speed", 35.0)
     res, task = landing.run_landing(sc, [0])
     t_end = float(res.recording.t[res.end_step[0]])
-    assert res.status[0] == simulation.ExitStatus.ABORTED
+    assert res.status[0] == loop.ExitStatus.ABORTED
     assert res.reason[0].startswith("cannot close on the ship")
     # patience: 30 s + 2 (35 + 8) m/s / 1 m/s^2 = 116 s without coming 1 m closer, not 600 s
     assert t_end < 300.0
@@ -380,11 +383,11 @@ def test_a_locked_vehicle_stays_on_its_spot_on_a_deck_rolling_in_sea_state_6(tab
     sc = sc.replace(simulation=config.Simulation(duration=61.0),
                     wind=config.Wind(enabled=False))
     assert sc.ship.rolls
-    sim = simulation.BatchSim(sc, [0])
+    sim = loop.BatchSim(sc, [0])
     assert sim.plant.deck_joints == 6
     task = ParkedOnRollingDeck(sc, [0], lock_at=1.0)
     res = sim.run(task)
-    assert res.status[0] == simulation.ExitStatus.COMPLETED, res.reason[0]
+    assert res.status[0] == loop.ExitStatus.COMPLETED, res.reason[0]
     rel = np.array(task.rel)
     locked = rel[100:]                         # from the lock (t = 1 s) on
     drift = np.linalg.norm(locked - locked[0], axis=1).max()
@@ -393,7 +396,7 @@ def test_a_locked_vehicle_stays_on_its_spot_on_a_deck_rolling_in_sea_state_6(tab
     assert np.degrees(roll.std()) > 0.5 and np.degrees(pitch.std()) > 0.3   # it really moves
     # the spot's height in MuJoCo = the centre's + the lever's, to first order in the angles:
     # z_s = z_c + l_z + l_y roll - l_x pitch (l = 45 m aft, 5 m up); the rest is second order
-    from mjlander.ship_motion import SPOT_LEVER
+    from mjlander.world.ship.wave_motion import SPOT_LEVER
 
     lx, ly, lz = SPOT_LEVER
     spot_z, centre_z = np.array(task.heights).T

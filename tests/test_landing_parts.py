@@ -6,17 +6,19 @@ import math
 import numpy as np
 import pytest
 
-from mjlander import config, simulation
-from mjlander.landing import phases, planner
-from mjlander.landing.deck import Deck
-from mjlander.landing.estimator import (
+from mjlander import config
+from mjlander.core.contract import Ends, ExitStatus, Task
+from mjlander.sim import loop
+from mjlander.tasks.landing import phases, planner
+from mjlander.tasks.landing.deck import Deck
+from mjlander.tasks.landing.estimator import (
     amplitude_gain,
     heave_phase_amplitude,
     update_amplitude,
     update_sink_rate,
 )
-from mjlander.landing.guidance import LANDING_PARAMS
-from mjlander.task import Ends, ExitStatus, Task
+from mjlander.tasks.landing.guidance import LANDING_PARAMS
+from mjlander.tasks.path import PathTask
 
 
 @pytest.fixture(scope="module")
@@ -143,7 +145,7 @@ def test_flight_guards(table5):
 
 
 def test_phase_table_names_real_guards_and_covers_every_phase():
-    from mjlander.landing import contact
+    from mjlander.tasks.landing import contact
 
     entered = {tr.target for tr in phases.TRANSITIONS}
     assert entered == set(phases.Phase) - {phases.Phase.APPROACH}
@@ -157,7 +159,7 @@ def test_phase_table_names_real_guards_and_covers_every_phase():
 
 # --- deck ---------------------------------------------------------------------------------------
 def test_deck_drive_writes_the_ships_state_into_the_active_simulations_only(table5):
-    sim = simulation.BatchSim(table5, [0, 1])
+    sim = loop.BatchSim(table5, [0, 1])
     deck = Deck(table5, [0, 1], sim.params)
     deck.bind(sim)
     deck.ship.advance(3.0)
@@ -192,7 +194,7 @@ def test_the_loop_calls_the_hooks_in_order_and_ends_what_a_task_asks(table5):
     sc = config.override(sc, "simulation.duration", 0.05)
     calls = []
 
-    class Probe(simulation.PathTask):
+    class Probe(PathTask):
         def allocate(self, sim, nrec):
             calls.append(("allocate", nrec))
 
@@ -214,7 +216,7 @@ def test_the_loop_calls_the_hooks_in_order_and_ends_what_a_task_asks(table5):
         def finalize(self, sim, ends):
             calls.append(("finalize",))
 
-    sim = simulation.BatchSim(sc, [0, 1])
+    sim = loop.BatchSim(sc, [0, 1])
     res = sim.run(Probe(sc, 2))
     assert calls[:6] == [("allocate", 6), ("setpoint", 0.0), ("shape_command", 0.0),
                          ("before_step", 0.0), ("after_step", 0.01), ("setpoint", 0.01)]
@@ -238,7 +240,7 @@ def test_ends_keeps_the_first_reason_and_the_alive_mask():
 
 
 def test_the_commit_profile_meets_the_deck_at_touchdown_speed_without_acceleration():
-    from mjlander.landing.tracking import COMMIT_SHAPE, _commit_profile, _rest_to_rest
+    from mjlander.tasks.landing.tracking import COMMIT_SHAPE, _commit_profile, _rest_to_rest
 
     h1, v = 2.0, 1.0
     T = COMMIT_SHAPE * h1 / v

@@ -4,7 +4,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjlander import config, model
+from mjlander import config
+from mjlander.vehicle import model
 
 
 @pytest.mark.parametrize("with_deck", [False, True])
@@ -70,7 +71,7 @@ def test_flight_physics_leaves_the_constraint_stage_nothing(name):
     # limits: that is exact only while nothing else makes a constraint (frictionloss, tendon
     # limits, an engaged weld) on the vehicle or the deck in flight
     from mjlander.resources import scenarios_dir
-    from mjlander.stepping import FLIGHT_PHYSICS
+    from mjlander.sim.stepping import FLIGHT_PHYSICS
 
     plant = model.for_scenario(config.load_scenario(scenarios_dir() / f"{name}.yaml"))
     m = plant.model

@@ -1,4 +1,4 @@
-"""The deck measurement (mjlander.landing.mru): the ship's MRU reports the spot, heading, roll,
+"""The deck measurement (mjlander.tasks.landing.mru): the ship's MRU reports the spot, heading, roll,
 pitch and their rates with the configured noise about the truth, nothing on a flat deck's
 attitude, and the same draws for the same seed, alone or in a batch."""
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.landing.deck import Deck
-from mjlander.landing.mru import MotionReferenceUnit
-from mjlander.variation import parameters
+from mjlander.sim.variation import parameters
+from mjlander.tasks.landing.deck import Deck
+from mjlander.tasks.landing.mru import MotionReferenceUnit
 
 
 def _record(sc, seeds, steps=3000, dt=0.01):

@@ -1,4 +1,4 @@
-"""The deck-motion predictor (mjlander.landing.predictor): Burg's fit against a reference and a
+"""The deck-motion predictor (mjlander.tasks.landing.predictor): Burg's fit against a reference and a
 known process, and its forecast error on the sea-state-5 deck against a bound derived here and
 against the paper's sinusoid estimator."""
 
@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.landing.deck import Deck
-from mjlander.landing.predictor import burg
-from mjlander.prediction import forecast_errors, rms
-from mjlander.variation import parameters
+from mjlander.sim.variation import parameters
+from mjlander.studies.prediction_horizon import forecast_errors, rms
+from mjlander.tasks.landing.deck import Deck
+from mjlander.tasks.landing.predictor import burg
 
 
 def _burg_reference(x, p):
@@ -78,8 +78,8 @@ def test_two_second_heave_forecast_beats_the_best_present_state_predictor_in_sea
 def test_a_clean_oscillation_is_forecast_far_ahead_on_time():
     # a pure 9 s oscillation of the spot's height, roll and pitch measured without noise: the
     # model carries it 8 s on; a timing slip of one control step would show as 0.7 % of A
-    from mjlander.landing.mru import MEASUREMENT
-    from mjlander.landing.predictor import (
+    from mjlander.tasks.landing.mru import MEASUREMENT
+    from mjlander.tasks.landing.predictor import (
         forecast_at,
         initial_state,
         predictor_params,

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from mjlander.rao import ShipResponse
+from mjlander.world.ship.rao import ShipResponse
 
 
 @pytest.fixture(scope="module")

@@ -4,8 +4,12 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from mjlander import cli, config, model, plots, simulation
-from mjlander.render import RenderError, frame_indices, render_video
+from mjlander import config
+from mjlander.app import cli
+from mjlander.tasks.path import run_flight
+from mjlander.vehicle import model
+from mjlander.viz import plots
+from mjlander.viz.render import RenderError, frame_indices, render_video
 
 
 @pytest.fixture(scope="module")
@@ -14,7 +18,7 @@ def flight(tmp_path_factory):
 
     sc = config.load_scenario(SCENARIOS / "spiral_wind.yaml")
     sc = sc.replace(simulation=config.Simulation(duration=1.0))
-    res = simulation.run_flight(sc, [0])
+    res = run_flight(sc, [0])
     return sc, res.recording.select(0, int(res.end_step[0]))
 
 
@@ -99,7 +103,7 @@ def test_the_cli_chooses_the_gl_backend_before_anything_imports_mujoco():
     import subprocess
     import sys
 
-    out = subprocess.run([sys.executable, "-c", "import sys, mjlander.cli; "
+    out = subprocess.run([sys.executable, "-c", "import sys, mjlander.app.cli; "
                           "print('mujoco' in sys.modules)"], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
@@ -112,8 +116,8 @@ def test_the_chase_camera_keeps_the_vehicle_in_the_frame_in_every_phase():
     # of the half field of view, vertically and horizontally (16:9), in every frame
     import mujoco
 
-    from mjlander.landing import run_landing
-    from mjlander.render import Camera
+    from mjlander.tasks.landing import run_landing
+    from mjlander.viz.render import Camera
 
     sc = config.load_scenario("ship_landing")
     res, _ = run_landing(sc, [3])

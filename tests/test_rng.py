@@ -1,9 +1,9 @@
-"""Seeded streams (mjlander.rng): each simulation's stream of each purpose is the child of its
+"""Seeded streams (mjlander.core.rng): each simulation's stream of each purpose is the child of its
 seed's SeedSequence, and a batch serves every simulation the draws it would get alone."""
 
 import numpy as np
 
-from mjlander.rng import STREAMS, BlockStream, generators
+from mjlander.core.rng import STREAMS, BlockStream, generators
 
 
 def test_streams_are_the_children_of_the_seed_sequence():

@@ -1,4 +1,4 @@
-"""The irregular sea (mjlander.sea) against first principles: the spectra's moments, a 30-min
+"""The irregular sea (mjlander.world.sea.waves) against first principles: the spectra's moments, a 30-min
 synthesized record's significant height and Welch spectrum, no repeat inside an hour, the
 spreading function's normalisation, the encounter frequency, seeds."""
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.sea import (
+from mjlander.world.sea.waves import (
     G,
     SeaComponents,
     encounter_frequency,

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.landing.task import run_landing
-from mjlander.task import ExitStatus
+from mjlander.core.contract import ExitStatus
+from mjlander.tasks.landing.task import run_landing
 
 
 def _scenario(name, **sets):

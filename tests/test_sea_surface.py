@@ -1,4 +1,4 @@
-"""The video's sea surface (mjlander.sea_surface): the sinusoid in phase with the deck's heave,
+"""The video's sea surface (mjlander.viz.sea_surface): the sinusoid in phase with the deck's heave,
 the irregular sea the same elevation as the sea model's, tiles that fit the surface."""
 
 import math
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from mjlander.config import load_scenario
-from mjlander.sea import SeaComponents
-from mjlander.sea_surface import FREEBOARD, HALF, SeaSurface
+from mjlander.viz.sea_surface import FREEBOARD, HALF, SeaSurface
+from mjlander.world.sea.waves import SeaComponents
 
 
 def test_the_sinusoid_is_the_deck_heave_at_the_spot_and_a_wave_around_it():
@@ -40,7 +40,7 @@ def test_the_irregular_sea_is_the_sea_models_elevation():
 def test_the_tiles_fill_the_scene_on_the_surface():
     import mujoco
 
-    from mjlander import model as model_mod
+    from mjlander.vehicle import model as model_mod
 
     sc = load_scenario("ship_landing_ss5")
     m = model_mod.for_scenario(sc).model
@@ -65,8 +65,8 @@ def test_the_tiles_fill_the_scene_on_the_surface():
 
 
 def test_the_side_view_is_inset_for_the_seconds_around_first_contact():
-    from mjlander.landing.phases import Phase
-    from mjlander.render import INSET_AFTER, _inset_window, _with_inset
+    from mjlander.tasks.landing.phases import Phase
+    from mjlander.viz.render import INSET_AFTER, _inset_window, _with_inset
 
     t = np.arange(0.0, 20.0, 0.01)
     phase = np.where(t >= 15.0, int(Phase.TOUCHDOWN), int(Phase.DESCEND))

@@ -1,4 +1,4 @@
-"""Seakeeping statistics (mjlander.seakeeping) against first principles and a time-domain
+"""Seakeeping statistics (mjlander.world.ship.seakeeping) against first principles and a time-domain
 record of the same sea through the same response."""
 
 import math
@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.rao import ShipResponse
-from mjlander.sea import SeaComponents, encounter_frequency
-from mjlander.seakeeping import SPOT, motion_rms, seakeeping_markdown
+from mjlander.world.sea.waves import SeaComponents, encounter_frequency
+from mjlander.world.ship.rao import ShipResponse
+from mjlander.world.ship.seakeeping import SPOT, motion_rms, seakeeping_markdown
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from mjlander.rotations import nautical_to_yaw, wrap
-from mjlander.ship import Ship
+from mjlander.core.geometry import nautical_to_yaw, wrap
+from mjlander.world.ship.ship import Ship
 
 
 def make(**kw):

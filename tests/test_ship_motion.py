@@ -1,4 +1,4 @@
-"""The ship's motion in the time domain (mjlander.ship_motion): it rides a long swell with the
+"""The ship's motion in the time domain (mjlander.world.ship.wave_motion): it rides a long swell with the
 spot following the sea surface (phase and sign conventions), its statistics equal the spectral
 ones, its rates are the derivatives of its values, and each simulation's depends on its seed."""
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from mjlander import config
-from mjlander.seakeeping import SPOT, motion_rms
-from mjlander.ship_motion import ShipMotion
+from mjlander.world.ship.seakeeping import SPOT, motion_rms
+from mjlander.world.ship.wave_motion import ShipMotion
 
 
 def _track(m, t, heading_deg, speed):
@@ -107,8 +107,8 @@ def test_between_table_headings_the_response_is_tame():
     # the heading interpolation (Catmull-Rom) passes through the table and, midway between two
     # headings, stays within a quarter above the larger of the two (plus a tenth of the table's
     # largest value): no ringing
-    from mjlander.rao import DOFS, ShipResponse
-    from mjlander.ship_motion import _catmull_rom, heading_table
+    from mjlander.world.ship.rao import DOFS, ShipResponse
+    from mjlander.world.ship.wave_motion import _catmull_rom, heading_table
 
     resp = ShipResponse()
     b, w = resp.heading, resp.omega

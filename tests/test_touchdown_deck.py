@@ -1,4 +1,4 @@
-"""The touchdown monitor's figures in the deck's frame (mjlander.landing.touchdown) on a tilted,
+"""The touchdown monitor's figures in the deck's frame (mjlander.tasks.landing.touchdown) on a tilted,
 still and on a rolling deck, against values computed here by hand with rotation matrices."""
 
 import math
@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from mjlander.landing.touchdown import Body, DeckAttitude, DeckPose, TouchdownMonitor
+from mjlander.tasks.landing.touchdown import Body, DeckAttitude, DeckPose, TouchdownMonitor
 
 
 def _rz(a):

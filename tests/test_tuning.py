@@ -4,9 +4,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjlander import config, model, simulation, tune
-from mjlander.controller import CascadePID
-from mjlander.metrics import tracking_metrics
+from mjlander import config
+from mjlander.sim import loop
+from mjlander.studies import tune
+from mjlander.studies.metrics import tracking_metrics
+from mjlander.tasks.path import run_flight
+from mjlander.vehicle import model
+from mjlander.vehicle.controller import CascadePID
 
 
 def short(sc, duration):
@@ -15,8 +19,8 @@ def short(sc, duration):
 
 def test_gravity_feedforward_removes_the_initial_altitude_loss(scenario_dir):
     sc = short(config.load_scenario(scenario_dir / "hover.yaml"), 5.0)
-    plain = simulation.run_flight(sc, [0]).recording.pos[:, 0, 2].min()
-    ff = simulation.run_flight(config.override(sc, "controller.gravity_feedforward", True),
+    plain = run_flight(sc, [0]).recording.pos[:, 0, 2].min()
+    ff = run_flight(config.override(sc, "controller.gravity_feedforward", True),
                                [0]).recording.pos[:, 0, 2].min()
     assert plain < -2.0          # the paper's "initially loses altitude"
     assert ff > -0.1
@@ -28,7 +32,7 @@ def test_filtering_the_reference_cancels_the_sensor_filter_lag(scenario_dir):
     sc = short(config.load_scenario(scenario_dir / "lissajous.yaml", profile="mjlander"), 40.0)
 
     def err(s):
-        r = simulation.run_flight(s, [0]).recording
+        r = run_flight(s, [0]).recording
         return tracking_metrics(r.t, r.pos[:, 0], r.pos_ref[:, 0], s.metrics)["mean_error"]
 
     lagged = err(config.override(sc, "controller.filter_reference", False))
@@ -112,8 +116,8 @@ def test_tuner_lowers_the_cost_from_the_papers_gains(scenario_dir):
 @pytest.mark.slow
 def test_mjlander_profile_is_stable_over_many_seeds(scenario_dir, name):
     sc = short(config.load_scenario(scenario_dir / f"{name}.yaml", profile="mjlander"), 40.0)
-    res = simulation.run_flight(sc, list(range(100, 108)))
-    assert all(s == simulation.ExitStatus.COMPLETED for s in res.status), res.reason
+    res = run_flight(sc, list(range(100, 108)))
+    assert all(s == loop.ExitStatus.COMPLETED for s in res.status), res.reason
     r = res.recording
     errs = [tracking_metrics(r.t, r.pos[:, i], r.pos_ref[:, i], sc.metrics)["max_error"]
             for i in range(8)]
@@ -123,7 +127,7 @@ def test_mjlander_profile_is_stable_over_many_seeds(scenario_dir, name):
 def test_disturbance_observer_converges_to_a_constant_external_acceleration():
     # a point mass pushed by thrust along body z at a fixed attitude plus an unknown constant
     # acceleration d: the estimate converges to d (three poles at -omega_o)
-    from mjlander.observer import DisturbanceObserver
+    from mjlander.vehicle.observer import DisturbanceObserver
 
     dt, m, omega, g = 0.01, 100.0, 2.0, 9.81
     d_true = np.array([[-3.0, 1.5, 0.8]])
@@ -151,7 +155,7 @@ def test_disturbance_observer_removes_the_wind_offset_of_a_slow_vehicle(scenario
     sc = short(config.load_scenario(y), 60.0)
 
     def err(s):
-        r = simulation.run_flight(s, [0]).recording
+        r = run_flight(s, [0]).recording
         return tracking_metrics(r.t, r.pos[:, 0], r.pos_ref[:, 0], s.metrics)["mean_error"]
 
     plain = err(sc)

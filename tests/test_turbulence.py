@@ -1,11 +1,11 @@
-"""Dryden turbulence (mjlander.turbulence): the kernels' records have the MIL-F-8785C
+"""Dryden turbulence (mjlander.world.air.turbulence): the kernels' records have the MIL-F-8785C
 intensities and spectra, and the scales follow the standard's formulas."""
 
 
 import numpy as np
 import pytest
 
-from mjlander.turbulence import (
+from mjlander.world.air.turbulence import (
     FT,
     dryden_psd,
     dryden_scales,

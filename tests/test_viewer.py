@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from mjlander.cli import main
+from mjlander.app.cli import main
 
 # -a takes the first free display from -n on; two xvfb-run started at once (the suite's two
 # workers) both find the same one free and one of them hangs: each process starts its search
@@ -46,7 +46,7 @@ def test_a_landing_flown_live_in_the_viewer_lands_as_mjlander_land_does(tmp_path
         ("approach", "align", "hold", "descend", "touchdown", "landed", "locked"))]
     assert phases == ["approach", "align", "hold", "descend", "touchdown", "landed", "locked"]
     from mjlander.config import load_scenario
-    from mjlander.landing import run_landing
+    from mjlander.tasks.landing import run_landing
 
     res, task = run_landing(load_scenario("ship_landing"), [3], lean=True)
     sink = task.report(0, res.status[0], res.reason[0])["sink_rate_deck_normal"]

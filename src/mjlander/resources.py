@@ -1,8 +1,9 @@
 """Where the package's data lives: the MJCF models, the shipped scenarios and the tuned gains.
 
 They ship inside the package (``mjlander.models``, ``mjlander.scenarios``,
-``mjlander.scenarios.gains``; pyproject.toml maps the checkout's top-level ``models/`` and
-``scenarios/`` onto them), so a checkout, an editable install and an installed wheel find them
+``mjlander.scenarios.gains``: in the checkout, ``src/mjlander/models`` and
+``src/mjlander/scenarios`` are links to the top-level ``models/`` and ``scenarios/``, one copy of
+each file, which the wheel carries as plain files), so a checkout, an editable install and an installed wheel find them
 the same way, with :mod:`importlib.resources`, as Menagerie-style packages do.
 """
 
@@ -14,7 +15,8 @@ from pathlib import Path
 
 def _folder(package: str) -> Path:
     """The folder of a data package on disk (MuJoCo and the YAML includes need real paths)."""
-    return Path(str(resources.files(package)))
+    # resolved: in a checkout, the top-level folder the package's link points to
+    return Path(str(resources.files(package))).resolve()
 
 
 def models_dir() -> Path:

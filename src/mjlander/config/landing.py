@@ -7,11 +7,11 @@ import dataclasses
 
 from mjlander.config.fields import nonnegative, one_of, param, positive, section
 
-# landing.predictor, in the kernels' numbering (mjlander.landing.guidance)
+# landing.predictor, in the kernels' numbering (mjlander.tasks.landing.guidance)
 PREDICTORS = ("sinusoid", "ar", "none")
 
 
-# the predictor's fixed buffers (mjlander.landing.predictor): samples kept and the shortest
+# the predictor's fixed buffers (mjlander.tasks.landing.predictor): samples kept and the shortest
 # sample period its 12 s forecast fits
 AR_WINDOW_MAX = 400
 AR_SAMPLE_PERIOD_MIN = 0.05    # s
@@ -19,7 +19,7 @@ AR_SAMPLE_PERIOD_MIN = 0.05    # s
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class ArModel:
-    """The deck-motion predictor's autoregressive model (mjlander.landing.predictor)."""
+    """The deck-motion predictor's autoregressive model (mjlander.tasks.landing.predictor)."""
 
     sample_period: float = param(
         0.25, "s", lambda v: None if AR_SAMPLE_PERIOD_MIN <= v <= 2.0 else

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import gymnasium
 
-from mjlander.render import choose_backend
+from mjlander.viz.render import choose_backend
 
 choose_backend()   # MUJOCO_GL before mujoco's first import: render_mode "rgb_array" offscreen
 

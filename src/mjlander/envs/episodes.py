@@ -13,10 +13,11 @@ from __future__ import annotations
 import numpy as np
 
 from mjlander.config import Scenario
+from mjlander.core.contract import ExitStatus
 from mjlander.envs import spaces
-from mjlander.landing.phases import TOUCHDOWN
-from mjlander.simulation import BatchSim, PathTask
-from mjlander.task import ExitStatus
+from mjlander.sim.loop import BatchSim
+from mjlander.tasks.landing.phases import TOUCHDOWN
+from mjlander.tasks.path import PathTask
 
 # the statuses of an episode that ended by a time limit (gymnasium's truncated), and those
 # still running
@@ -31,12 +32,12 @@ class Episodes:
         ShipLanding, any other its reference path (PathTask).
       seeds: one seed per episode, (n,).
       action: "thrust_attitude" or "motors" (mjlander.envs.spaces.ACTIONS).
-      plant: the scenario's compiled model (mjlander.model.for_scenario), to build once for
+      plant: the scenario's compiled model (mjlander.vehicle.model.for_scenario), to build once for
         many batches.
     """
 
     def __init__(self, scenario: Scenario, seeds, action: str, plant=None):
-        from mjlander.landing import ShipLanding
+        from mjlander.tasks.landing import ShipLanding
 
         self.scenario, self.action = scenario, action
         self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
@@ -105,7 +106,7 @@ class Episodes:
         return out
 
     def live_state(self, i: int) -> dict:
-        """Episode i now, as a recording row's channels (mjlander.render.LiveView.frame): t s,
+        """Episode i now, as a recording row's channels (mjlander.viz.render.LiveView.frame): t s,
         qpos, the air at the vehicle m/s, the setpoint m, the vehicle's position m and
         velocity m/s and, for a landing, the phase and the deck's position m, velocity m/s and
         yaw rad."""

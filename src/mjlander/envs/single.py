@@ -7,7 +7,7 @@ import numpy as np
 
 from mjlander.envs import spaces
 from mjlander.envs.episodes import Episodes
-from mjlander.model import for_scenario
+from mjlander.vehicle.model import for_scenario
 
 
 def load(scenario, sets=None):
@@ -49,7 +49,7 @@ class MjlanderEnv(gymnasium.Env):
       action: "thrust_attitude" or "motors" (mjlander.envs.spaces).
       set: overrides, {dotted key: value} or ["key=value", ...] as `--set`.
       render_mode: None, or "rgb_array": render() returns the present instant as the video
-        draws it (mjlander.render.LiveView: the camera, the moving sea, the overlay), an
+        draws it (mjlander.viz.render.LiveView: the camera, the moving sea, the overlay), an
         (height, width, 3) uint8 array; rendering only reads the state. MUJOCO_GL must be set
         before mujoco is first imported (importing mjlander.envs first sets it).
       width, height: pixels of render()'s frames.
@@ -103,11 +103,11 @@ class MjlanderEnv(gymnasium.Env):
         if self._episodes is None:
             raise gymnasium.error.ResetNeeded("render() before reset()")
         if self._view is None:
-            from mjlander.render import LiveView
+            from mjlander.viz.render import LiveView
 
             sea = None
             if self._episodes.landing:
-                from mjlander.sea_surface import SeaSurface
+                from mjlander.viz.sea_surface import SeaSurface
 
                 sea = SeaSurface(self.scenario.ship, int(self._episodes.seeds[0]))
             w, h = self._frame_size

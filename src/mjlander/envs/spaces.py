@@ -54,9 +54,9 @@ import math
 import numpy as np
 
 from mjlander.config import Scenario
-from mjlander.controller import Limits
-from mjlander.jit import kernel, wrap1
-from mjlander.task import ExitStatus, Override
+from mjlander.core.contract import ExitStatus, Override
+from mjlander.core.jit import kernel, wrap1
+from mjlander.vehicle.controller import Limits
 
 ACTIONS = ("thrust_attitude", "motors")
 YAW_SCALE = 4.0                     # rad per unit of the yaw action (a power of two above pi)

@@ -17,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 
 from mjlander.envs.episodes import Episodes
 from mjlander.envs.single import boxes, load
-from mjlander.model import for_scenario
+from mjlander.vehicle.model import for_scenario
 
 
 class MjlanderVectorEnv(VectorEnv):

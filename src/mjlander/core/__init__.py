@@ -1,0 +1,1 @@
+"""Foundations with no physics of their own."""

@@ -1,0 +1,104 @@
+"""Ctrl-C (SIGINT) and SIGTERM, handled the same way in every command and worker.
+
+Outside a batch study a signal raises :class:`Interrupted` (a KeyboardInterrupt) at once: the
+atomic writes of mjlander.app.outputs remove their temporary files and the command exits with
+128 + the signal's number (130 for SIGINT, 143 for SIGTERM).
+
+Inside ``graceful()`` (the parent of a Monte Carlo or sweep) and in every worker process
+(``worker_init``), the first signal only sets a flag: the simulation loop polls
+``requested()`` once per control step, stops, and the chunk returns the runs that had already
+ended; the parent forwards the signal to its workers (``children``), collects what they return,
+writes it and exits with the same code. A second signal in the parent stops the workers at once
+(SIGKILL) and raises.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+from collections.abc import Iterator
+
+SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+_signum = 0                  # the first signal received, 0: none
+_graceful = False
+children: set[int] = set()   # worker process ids a graceful parent forwards signals to
+
+
+class Interrupted(KeyboardInterrupt):
+    """Raised by a signal outside graceful mode (or by a second one inside it)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+
+def exit_code(signum: int | None = None) -> int:
+    """128 + the signal's number: 130 for SIGINT, 143 for SIGTERM."""
+    return 128 + int(signum or _signum or signal.SIGINT)
+
+
+def requested() -> bool:
+    """Whether a signal asked this process to stop."""
+    return _signum != 0
+
+
+def received() -> int:
+    """The first signal's number (0: none)."""
+    return _signum
+
+
+def _forward(signum: int) -> None:
+    for pid in list(children):
+        with contextlib.suppress(OSError):
+            os.kill(pid, signum)
+
+
+def _handler(signum: int, frame) -> None:
+    global _signum
+    first = _signum == 0
+    if first:
+        _signum = signum
+    if _graceful and first:
+        _forward(signal.SIGTERM)
+        return
+    if _graceful:
+        _forward(signal.SIGKILL)
+    raise Interrupted(signum)
+
+
+def install() -> None:
+    """Handle SIGINT and SIGTERM in this (the command's) process."""
+    for s in SIGNALS:
+        signal.signal(s, _handler)
+
+
+def reset() -> None:
+    """Forget a received signal (tests that run several commands in one process)."""
+    global _signum
+    _signum = 0
+
+
+@contextlib.contextmanager
+def graceful() -> Iterator[None]:
+    """Within the block, the first signal sets the flag (and reaches the workers) instead of
+    raising."""
+    global _graceful
+    before = _graceful
+    _graceful = True
+    try:
+        yield
+    finally:
+        _graceful = before
+
+
+def _worker_handler(signum: int, frame) -> None:
+    global _signum
+    _signum = _signum or signum
+
+
+def worker_init() -> None:
+    """Initializer of a worker process: a signal only sets the flag (no traceback)."""
+    for s in SIGNALS:
+        signal.signal(s, _worker_handler)

@@ -1,0 +1,178 @@
+"""The ship-helicopter operating limits (SHOL) of a vehicle: landings over a polar grid of wind
+over deck, speed outward and direction around the bow, each cell marked by its success rate.
+
+An envelope is a two-key sweep (mjlander.studies.montecarlo.sweep: batched, local processes or Dask,
+the same progress, Ctrl-C and atomic outputs) of wind.speed and wind.direction_deg with the wind
+given over the deck (wind.model: dryden, wind.relative_to: ship), on a ship that holds its
+course. Outputs: envelope.csv (one row per run), envelope.json (per cell: success rate with its
+95 % interval, sink rate median and p95, touchdown error, peak leg force, go-arounds) and
+envelope.png, the polar diagram with the 95 % success contour.
+
+  python -m mjlander.studies.envelope DIR     # redraws DIR/envelope.png from DIR/envelope.json
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from mjlander.config import ConfigError, Scenario, override
+from mjlander.core.files import atomic_write
+from mjlander.studies.montecarlo import distribution, sweep, wilson
+
+SPEED, DIRECTION = "wind.speed", "wind.direction_deg"
+
+
+def envelope_scenario(sc: Scenario, sea_state: int | None = None) -> Scenario:
+    """sc with its wind given over the deck (Dryden, airwake, ground effect), in sea state
+    sea_state if given; the ship must hold its course."""
+    if sc.ship is None or sc.landing is None:
+        raise ConfigError(f"{sc.name}: an envelope needs a landing scenario (ship, landing)")
+    if sc.ship.turn_rate_deg != 0.0 or sc.ship.changes:
+        raise ConfigError(f"{sc.name}: an envelope needs a ship on a steady course "
+                          f"(ship.turn_rate_deg 0 and no ship.changes, got "
+                          f"{sc.ship.turn_rate_deg!r} deg/s): the wind over deck is fixed in "
+                          "the ship's frame")
+    sc = override(override(sc, "wind.model", "dryden"), "wind.relative_to", "ship")
+    if sea_state is not None:
+        sc = override(override(sc, "ship.sea.model", "spectrum"), "ship.sea.sea_state",
+                      sea_state)
+    return sc
+
+
+def envelope(sc: Scenario, speeds, directions, n: int, seed: int, out: Path, **kw) -> dict:
+    """Fly the envelope (n landings per cell, seeds seed .. seed + n - 1 in every cell) into
+    out; kw: sweep's executor, chunk, progress, done. Returns the per-cell summary."""
+    speeds, directions = np.asarray(speeds, float), np.asarray(directions, float)
+    grids = [(SPEED, speeds), (DIRECTION, directions)]
+    r = sweep(sc, grids, n, seed, out, **kw)
+    runs = out / "runs.csv"
+    if runs.exists():
+        shutil.copyfile(runs, out / "envelope.csv")
+    from mjlander.studies.montecarlo import read_csv
+
+    records = read_csv(runs) if runs.exists() else []
+    cells = summarize(records, speeds, directions)
+    sea = sc.ship.sea.sea_state if sc.ship.rolls else None
+    label = sc.name + (f", sea state {sea}" if sea is not None else "")
+    summary = {"scenario": label, "sea_state": sea, "runs": len(records), "seeds_per_cell": n,
+               "speeds": speeds.tolist(), "directions_deg": directions.tolist(),
+               "interrupted": r["interrupted"], "cells": cells}
+    atomic_write(out / "envelope.json", json.dumps(summary, indent=1))
+    polar(cells, speeds, directions, out / "envelope.png", label)
+    return summary
+
+
+def _stat(values, which: str):
+    """The median or p95 (mjlander.studies.montecarlo.distribution) of values; None where there is
+    none."""
+    d = distribution(values)
+    return d[which] if d else None
+
+
+def summarize(records: list[dict], speeds, directions) -> list[dict]:
+    """Per cell (speed, direction): runs, successes, rate and 95 % interval, sink rate along
+    the deck's normal median and p95, touchdown error median, peak leg force median and p95,
+    go-arounds per run."""
+    out = []
+    for s in speeds:
+        for d in directions:
+            rows = [r for r in records if r[SPEED] == s and r[DIRECTION] == d]
+            k = sum(bool(r["success"]) for r in rows)
+            lo, hi = wilson(k, len(rows))
+            col = {key: [r.get(key) for r in rows] for key in
+                   ("sink_rate_deck_normal", "position_error", "peak_leg_force", "go_arounds")}
+            out.append({
+                "speed": float(s), "direction_deg": float(d), "runs": len(rows),
+                "successes": k, "success_rate": k / len(rows) if rows else None,
+                "ci95": [lo, hi],
+                "sink_median": _stat(col["sink_rate_deck_normal"], "median"),
+                "sink_p95": _stat(col["sink_rate_deck_normal"], "p95"),
+                "error_median": _stat(col["position_error"], "median"),
+                "leg_force_median": _stat(col["peak_leg_force"], "median"),
+                "leg_force_p95": _stat(col["peak_leg_force"], "p95"),
+                "go_arounds": (float(np.mean([g or 0 for g in col["go_arounds"]]))
+                               if rows else None),
+            })
+    return out
+
+
+def polar(cells: list[dict], speeds, directions, path: Path, name: str) -> None:
+    """The SHOL-style polar diagram: direction off the bow around (0 up, starboard to the
+    right), wind over deck speed outward, each cell coloured by its success rate, the 95 %
+    contour drawn."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ns, nd = len(speeds), len(directions)
+    rate = np.full((ns, nd), np.nan)
+    for c in cells:
+        i = int(np.flatnonzero(speeds == c["speed"])[0])
+        j = int(np.flatnonzero(directions == c["direction_deg"])[0])
+        rate[i, j] = np.nan if c["success_rate"] is None else c["success_rate"]
+    ds = speeds[1] - speeds[0] if ns > 1 else 5.0
+    dd = directions[1] - directions[0] if nd > 1 else 360.0
+    r_edges = np.r_[speeds - ds / 2, speeds[-1] + ds / 2].clip(min=0.0)
+    t_edges = np.radians(np.r_[directions - dd / 2, directions[-1] + dd / 2])
+    fig = plt.figure(figsize=(6.4, 6.0))
+    ax = fig.add_subplot(projection="polar")
+    ax.set_theta_zero_location("N")
+    ax.set_theta_direction(-1)          # clockwise: starboard (Green) to the right
+    mesh = ax.pcolormesh(t_edges, r_edges, rate, cmap="RdYlGn", vmin=0.0, vmax=1.0,
+                         shading="flat")
+    if ns > 1 and nd > 1:
+        tt = np.radians(np.r_[directions, directions[0] + 360.0])
+        rr = np.c_[rate, rate[:, :1]]
+        ax.contour(tt, speeds, np.nan_to_num(rr, nan=0.0), levels=[0.95], colors="k",
+                   linewidths=1.6)
+    fig.colorbar(mesh, ax=ax, pad=0.1, shrink=0.8, label="landing success rate")
+    ax.set_title(f"{name}: landing success\nwind over deck, m/s outward; deg off the bow, "
+                 f"starboard right\nblack: the 95 % contour", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def grid_values(spec: str, what: str, hi_exclusive: bool = True) -> np.ndarray:
+    """'lo:hi:step' (hi excluded: 0:360:30 is twelve directions) or 'a,b,c'."""
+    try:
+        if ":" in spec:
+            lo, hi, step = (float(x) for x in spec.split(":"))
+            if not (math.isfinite(lo) and math.isfinite(hi) and math.isfinite(step)) or \
+                    step <= 0 or hi <= lo:
+                raise ValueError
+            v = lo + step * np.arange(math.ceil((hi - lo) / step - 1e-9))
+        else:
+            v = np.array([float(x) for x in spec.split(",")])
+        if not len(v) or not np.all(np.isfinite(v)) or len(v) > 1000:
+            raise ValueError
+    except ValueError:
+        raise ConfigError(f"--{what} {spec!r}: expected LO:HI:STEP (HI excluded, STEP > 0) or "
+                          "A,B,C, at most 1000 values") from None
+    return v
+
+
+def main(argv=None) -> int:
+    import sys
+
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 1 or not (Path(argv[0]) / "envelope.json").is_file():
+        print("usage: python -m mjlander.studies.envelope DIR (a finished envelope's folder)",
+              file=sys.stderr)
+        return 2
+    out = Path(argv[0])
+    e = json.loads((out / "envelope.json").read_text())
+    polar(e["cells"], np.array(e["speeds"]), np.array(e["directions_deg"]),
+          out / "envelope.png", e["scenario"])
+    print(f"wrote {out / 'envelope.png'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,206 @@
+"""Chunks of simulations, each chunk one batch, run by local processes or a Dask cluster.
+
+A chunk is plain data (the resolved scenario as a dict, seeds, per-simulation overrides), so it
+travels to another process or machine; ``run_chunk`` returns one summary record per simulation.
+Results do not depend on how the work is split: simulation i of any batch equals the same seed
+run alone.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import math
+import multiprocessing as mp
+import os
+import time
+from collections.abc import Callable, Iterable
+
+import numpy as np
+
+from mjlander.config import ConfigError, Scenario, from_dict, to_dict
+from mjlander.core import interrupt
+
+MAX_CHUNK = 256   # simulations per batch: past this the numpy work per step is amortised
+
+
+def auto_chunk(nruns: int, workers: int) -> int:
+    """Chunk size for nruns runs on workers: about four chunks per worker (so that a slow
+    chunk does not leave the others idle at the end), at most MAX_CHUNK simulations."""
+    return int(min(MAX_CHUNK, max(1, math.ceil(nruns / (4 * max(workers, 1))))))
+
+
+def chunk_payloads(sc: Scenario, seeds, overrides: dict | None, size: int,
+                   index=None) -> list[dict]:
+    """Split seeds (and per-simulation overrides) into chunks of at most size simulations.
+
+    index: each simulation's run index (default 0, 1, ...): what its record is filed under.
+    """
+    seeds = np.asarray(seeds, dtype=np.int64)
+    index = np.arange(len(seeds)) if index is None else np.asarray(index, dtype=np.int64)
+    data = to_dict(sc)
+    out = []
+    for a in range(0, len(seeds), size):
+        ov = {k: np.asarray(v, dtype=float)[a:a + size].tolist()
+              for k, v in (overrides or {}).items()}
+        out.append({"scenario": data, "seeds": seeds[a:a + size].tolist(), "overrides": ov,
+                    "index": index[a:a + size].tolist()})
+    return out
+
+
+def run_chunk(payload: dict) -> list[dict]:
+    """Run one chunk in this process (one thread); one record per simulation that ended.
+
+    After a graceful interrupt (mjlander.core.interrupt) the batch stops at the next control step and
+    only the simulations that had already ended have records (each the same as in a full run).
+    """
+    if interrupt.requested():
+        return []
+    from mjlander.core.contract import ExitStatus
+    from mjlander.studies.metrics import final_error, tracking_metrics
+    from mjlander.tasks.landing import run_landing
+    from mjlander.tasks.path import run_flight
+
+    sc = from_dict(Scenario, payload["scenario"])
+    seeds = payload["seeds"]
+    ov = {k: np.asarray(v) for k, v in payload["overrides"].items()} or None
+    records = []
+    t0 = time.perf_counter()
+    # a lean recording: a record needs only the path and its reference over time
+    if sc.ship is not None and sc.landing is not None:
+        res, task = run_landing(sc, seeds, nthread=1, overrides=ov, lean=True)
+    else:
+        res, task = run_flight(sc, seeds, nthread=1, overrides=ov, lean=True), None
+    wall = time.perf_counter() - t0
+    rec = res.recording
+    for j, seed in enumerate(seeds):
+        if res.status[j] == ExitStatus.INTERRUPTED:
+            continue
+        end = int(res.end_step[j])
+        r = {"index": payload["index"][j], "seed": int(seed), "status": res.status[j].name.lower(),
+             "reason": str(res.reason[j]), "sim_time": float(rec.t[end])}
+        r.update({f"param.{k}": float(v[j]) for k, v in res.params.items()})
+        t, pos = rec.t[:end + 1], rec.pos[:end + 1, j]
+        # the controller's own (filtered, lagged) reference: kept for comparison
+        r["mean_error_final10_ref"] = final_error(t, pos, rec.pos_ref[:end + 1, j])
+        if task is not None:
+            rep = task.report(j, res.status[j], res.reason[j])
+            # Figure 12: against the true spot and planned height, up to first contact
+            contact = rep["first_contact_time"]
+            r["mean_error_final10"] = final_error(t, pos, rec.extra["target"][:end + 1, j],
+                                                  contact)
+            r["success"] = rep["success"]
+            for key in ("position_error", "relative_vertical_speed", "relative_horizontal_speed",
+                        "deck_vertical_speed", "peak_normal_force", "load_factor",
+                        "first_contact_time", "bounces", "go_arounds", "creep_before_lock",
+                        "sink_rate_deck_normal", "deck_roll_at_contact_deg",
+                        "deck_pitch_at_contact_deg", "peak_leg_force", "slide_on_deck",
+                        "commits", "refusals"):
+                r[key] = rep[key]
+            r["time_to_land"] = rep["first_contact_time"] if rep["success"] else None
+        else:
+            r["mean_error_final10"] = r["mean_error_final10_ref"]   # a path: its reference
+            r["success"] = bool(res.status[j].ok)
+            if r["success"]:
+                m = tracking_metrics(rec.t[:end + 1], rec.pos[:end + 1, j],
+                                     rec.pos_ref[:end + 1, j], sc.metrics)
+                r["mean_error"] = m["mean_error"]
+        r["chunk_wall_time"] = wall
+        records.append(r)
+    return records
+
+
+def max_workers() -> int:
+    """At most four worker processes per core."""
+    return 4 * (os.cpu_count() or 1)
+
+
+class LocalExecutor:
+    """Chunks on local worker processes (default: one per core).
+
+    The workers take signals as mjlander.core.interrupt says (a flag, no traceback); after a
+    graceful interrupt the chunks not started are cancelled, the running ones return what had
+    ended, and every worker has exited when map() returns.
+    """
+
+    def __init__(self, workers: int | None = None):
+        if workers is not None and not 1 <= workers <= max_workers():
+            raise ConfigError(f"--workers: must be 1 to {max_workers()} (four per core), "
+                              f"got {workers}")
+        self.workers = workers or os.cpu_count() or 1
+
+    def map(self, fn: Callable, payloads: Iterable[dict]):
+        payloads = list(payloads)
+        if self.workers == 1 or len(payloads) == 1:
+            for p in payloads:
+                yield fn(p)
+            return
+        ctx = mp.get_context("spawn")
+        with cf.ProcessPoolExecutor(min(self.workers, len(payloads)), mp_context=ctx,
+                                    initializer=interrupt.worker_init) as pool:
+            futs = [pool.submit(fn, p) for p in payloads]
+            # the worker processes exist once submitted (spawn starts them on demand)
+            interrupt.children.update(pool._processes or {})
+            try:
+                for f in cf.as_completed(futs):
+                    if interrupt.requested():
+                        for g in futs:
+                            g.cancel()
+                    if not f.cancelled():
+                        yield f.result()
+            except BaseException:
+                for f in futs:
+                    f.cancel()
+                raise
+            finally:
+                interrupt.children.clear()
+
+
+CONNECT_TIMEOUT = 10   # s, for --scheduler to answer
+
+
+class DaskExecutor:
+    """Chunks on a Dask distributed cluster (``pip install mjlander[cluster]``).
+
+    An interrupt cancels the chunks not finished; the runs that had ended inside a running
+    chunk on the cluster are lost (they are not signalled).
+    """
+
+    def __init__(self, address):
+        try:
+            from dask.distributed import Client
+        except ImportError:  # pragma: no cover - depends on the optional extra
+            raise ConfigError("--scheduler needs dask.distributed: pip install "
+                              "'mjlander[cluster]'") from None
+        self._own = not hasattr(address, "submit")
+        if not self._own:
+            self.client = address
+            return
+        try:
+            self.client = Client(address, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as e:
+            raise ConfigError(f"--scheduler {address}: no Dask scheduler answered within "
+                              f"{CONNECT_TIMEOUT} s ({' '.join(str(e).split())[:160]})") from None
+
+    def close(self) -> None:
+        """Disconnect from the cluster (a client this executor opened; one passed in is the
+        caller's)."""
+        if self._own:
+            self.client.close()
+
+    @property
+    def workers(self) -> int:
+        """Worker threads on the cluster now."""
+        return max(1, sum(self.client.nthreads().values()))
+
+    def map(self, fn: Callable, payloads: Iterable[dict]):
+        from dask.distributed import as_completed
+
+        futs = [self.client.submit(fn, p, pure=False) for p in payloads]
+        try:
+            for f in as_completed(futs):
+                if interrupt.requested():
+                    break
+                yield f.result()
+        finally:   # after an interrupt (or an error): nothing left running on the cluster
+            for f in futs:
+                f.cancel()

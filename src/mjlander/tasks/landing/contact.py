@@ -1,0 +1,129 @@
+"""Near and on the deck: which simulations the loop steps finely, weight on the gear, the
+vehicle's attitude on its gear after touchdown, and the deck lock.
+
+Step plan (what the landing asks of the loop each control step):
+  fine     within NEAR_DECK of the deck or touched, not yet landed: one physics step at a time,
+           so that contact figures are resolved at the physics rate;
+  coarse   the rest: control_period / timestep steps at once;
+  flight   (simulation.flight_physics not "off") every foot more than CULL_MARGIN above the
+           deck's top after this control period, whatever the attitude: no contact is possible,
+           so the loop steps it in flight physics (see mjlander.sim.stepping.FLIGHT_PHYSICS);
+  locked   of the coarse ones, the vehicle welded to the deck (LOCKED): the loop steps it at
+           simulation.locked_timestep.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from mjlander.core.jit import clip1, kernel, max1
+from mjlander.tasks.landing.phases import LANDED, LOCKED, TOUCHDOWN, enter
+from mjlander.tasks.landing.touchdown import elapsed1
+
+# m between the legs' feet (extended) and the deck under which the loop steps one physics step at
+# a time: covers a 20 deg tilt of the 1 m foot circle and 10 ms of closing at 6 m/s
+NEAR_DECK = 1.0
+# m of vertical room, beyond the vehicle's bounding sphere and its closing over one control
+# period, above which no foot can reach the deck before the next control step
+CULL_MARGIN = 0.1
+
+
+@kernel
+def step_plan(qpos, qvel, z_adr, vz_adr, deck, active, phase, first_contact, clearance, reach,
+              dt, plan):
+    """The step plan of every simulation into plan (STEP_PLAN rows; see the module docstring;
+    watch: the landed ones, stepped coarsely and observed after; locked: the welded ones of
+    those). deck: the true deck
+    (DECK_STATE rows); clearance: m from the vehicle's origin down to its soles; reach: m, the
+    radius about its origin that holds every foot. Returns how many are (coarse, fine, watched,
+    marked for flight physics)."""
+    ncoarse, nfine, nwatch, nfar = 0, 0, 0, 0
+    for i in range(qpos.shape[0]):
+        p, d = plan[i], deck[i]
+        touched = math.isfinite(first_contact[i])
+        landed = phase[i] >= LANDED
+        dz = qpos[i, z_adr] - d.pos[2]
+        near = active[i] and not landed and (dz - clearance < NEAR_DECK or touched)
+        p.fine = near
+        p.coarse = active[i] and not near
+        p.watch = p.coarse and landed
+        p.locked = p.coarse and phase[i] == LOCKED
+        # every foot more than CULL_MARGIN above the deck's top after this control period,
+        # whatever the attitude: no contact is possible
+        closing = abs(qvel[i, vz_adr] - d.vel[2]) * dt
+        p.flight = (dz - reach - closing > CULL_MARGIN) and not landed and not touched
+        ncoarse += p.coarse
+        nfine += near
+        nwatch += p.watch
+        nfar += p.flight
+    return ncoarse, nfine, nwatch, nfar
+
+
+@kernel
+def weight_on_gear(qpos, leg_adr, phase, active, log, compression, touchdown_at, t,
+                   first_contact):
+    """The guard (in flight) -> touchdown: a leg compressed beyond compression m; the phase and
+    touchdown_at (s) set for the active simulations where it holds (log: PHASE_LOG). Returns
+    whether any active simulation has touched the deck."""
+    any_touched = False
+    for i in range(qpos.shape[0]):
+        comp = -np.inf
+        for j in leg_adr:
+            comp = max1(comp, qpos[i, j])
+        if active[i] and comp > compression and phase[i] < TOUCHDOWN:
+            touchdown_at[i] = t
+            enter(i, TOUCHDOWN, phase, active, log)
+        any_touched |= active[i] and math.isfinite(first_contact[i])
+    return any_touched
+
+
+@kernel
+def level_on_gear(t, euler, prev_euler, started, phase, touchdown_at, cut, kp, kd, lim, dt, u):
+    """After touchdown the thrust ramps to zero over cut s while a PD on the measured attitude
+    (the controller's own theta and phi gains kp, kd, (nsim, 2)) levels the vehicle on its gear,
+    within +-lim N m; yaw off. u: the controller's demands, (nsim, 4), changed in place."""
+    for i in range(euler.shape[0]):
+        r0 = (euler[i, 0] - prev_euler[i, 0]) / dt if started else 0.0
+        r1 = (euler[i, 1] - prev_euler[i, 1]) / dt if started else 0.0
+        prev_euler[i, 0], prev_euler[i, 1], prev_euler[i, 2] = euler[i, 0], euler[i, 1], euler[i, 2]
+        if phase[i] < TOUCHDOWN:
+            continue
+        s = clip1(elapsed1(touchdown_at[i], t) / cut, 0.0, 1.0)
+        keep = 1.0 - s
+        u[i, 0] *= keep
+        u[i, 1] = clip1(-kp[i, 0] * euler[i, 0] - kd[i, 0] * r0, -lim, lim) * keep
+        u[i, 2] = clip1(-kp[i, 1] * euler[i, 1] - kd[i, 1] * r1, -lim, lim) * keep
+        u[i, 3] = 0.0
+
+
+class DeckLock:
+    """The deck lock (a harpoon): a weld equality in the model that holds the vehicle (body2) at
+    its pose in the deck's (body1) frame once engaged."""
+
+    def __init__(self, sim):
+        self._sim = sim
+        self._eq_data = sim.batch.expand("eq_data")
+        self._eq_active = sim.batch.bind("eq_active")
+
+    def engage(self, ids: np.ndarray) -> None:
+        """Weld the vehicles of simulations ids to the deck where they stand now."""
+        sim = self._sim
+        p = sim.plant
+        for i in ids:
+            d = sim.batch.get_data(i)
+            m = sim.batch.get_model(i)
+            mujoco.mj_kinematics(m, d)
+            x1, q1 = d.xpos[p.deck], d.xquat[p.deck]
+            x2, q2 = d.xpos[p.body], d.xquat[p.body]
+            q1inv = np.array([q1[0], -q1[1], -q1[2], -q1[3]])
+            relpos = np.zeros(3)
+            mujoco.mju_rotVecQuat(relpos, x2 - x1, q1inv)
+            relq = np.zeros(4)
+            mujoco.mju_mulQuat(relq, q1inv, q2)
+            self._eq_data[i, p.lock, 0:3] = 0.0
+            self._eq_data[i, p.lock, 3:6] = relpos
+            self._eq_data[i, p.lock, 6:10] = relq
+        self._eq_active[ids, p.lock] = 1.0

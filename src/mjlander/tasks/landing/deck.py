@@ -1,0 +1,170 @@
+"""The ship's deck: its motion (the ship model of mjlander.world.ship.ship) and its drive in MuJoCo (what
+the landing controller measures of it: landing.mru).
+
+A mocap body has no velocity for the contact solver, so the deck rides on four driven joints
+(x, y, z, yaw) whose positions and velocities are set to the ship's every control step, with its
+acceleration applied as a force (gravity compensated). What moves the ship lives here alone: a
+new sea or ship model replaces Deck.ship and nothing else.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mjlander.config import Scenario
+from mjlander.core.geometry import lever_velocity1, rotate_zyx1
+from mjlander.core.jit import kernel
+from mjlander.tasks.landing.touchdown import DeckAttitude
+from mjlander.world.ship.ship import Ship, DeckState, SpectralShip
+
+
+def ship_from_config(sc: Scenario, params: dict, seeds=None) -> Ship:
+    """The batch's ship, with the per-simulation values of mjlander.sim.variation; in a spectral
+    sea (ship.sea) a SpectralShip whose sea comes from each simulation's seed."""
+    s = sc.ship
+    n = len(params["ship.speed"])
+    kw = dict(start=np.broadcast_to(s.start, (n, 2)), heading_deg=params["ship.heading_deg"],
+              speed=params["ship.speed"], turn_rate_deg=params["ship.turn_rate_deg"],
+              deck_height=s.deck_height, wave_amplitude=params["ship.wave_amplitude"],
+              wave_frequency=params["ship.wave_frequency"], wave_phase=params["ship.wave_phase"],
+              changes=[(c[0], c[1], c[2]) for c in s.changes])
+    if not s.rolls:
+        return Ship(**kw)
+    from mjlander.world.ship.wave_motion import ShipMotion
+
+    ship = SpectralShip(**kw, motion=ShipMotion(s.sea, seeds))
+    ship.freq[:] = 2 * math.pi / s.sea.peak_period   # what the controller is told: the peak
+    return ship
+
+
+class Deck:
+    """The batch's deck: true state and its drive into MuJoCo.
+
+    Args:
+      scenario: a scenario with a ship section.
+      seeds: per-simulation seeds, (nsim,).
+      params: the per-simulation values of mjlander.sim.variation.
+    """
+
+    def __init__(self, scenario: Scenario, seeds, params: dict):
+        self.ship = ship_from_config(scenario, params, seeds)
+        self.truth = DeckState.empty(len(np.atleast_1d(seeds)))
+        self._truth_t: float | None = None
+
+    @property
+    def wave_frequency(self) -> np.ndarray:
+        """The dominant wave frequency the landing controller is told, rad/s, (nsim,)."""
+        return self.ship.freq
+
+    def state(self) -> DeckState:
+        """The deck's true state now (self.truth, computed once per ship time)."""
+        if self._truth_t != self.ship.t:
+            self.ship.state(out=self.truth)
+            self._truth_t = self.ship.t
+        return self.truth
+
+    def bind(self, sim) -> None:
+        """The deck's joints and mass in sim's model."""
+        p = sim.plant
+        self._sim = sim
+        self._mass = float(p.model.body_mass[p.deck])
+        self._inertia = np.array(p.model.body_inertia[p.deck], dtype=float)
+        self._qpos_adr, self._qvel_adr = p.deck_qpos_adr, p.deck_qvel_adr
+        self._joints = p.deck_joints
+
+    def drive(self) -> None:
+        """Write the ship's state now into the deck joints of the active simulations, and its
+        acceleration as a force."""
+        sim = self._sim
+        if self._joints == 6:
+            _drive_rolling(sim.qpos, sim.qvel, sim.qfrc_applied, self._qpos_adr, self._qvel_adr,
+                           self._mass, self._inertia, self.ship.lever, self.state().rows,
+                           sim.active)
+            return
+        _drive(sim.qpos, sim.qvel, sim.qfrc_applied, self._qpos_adr, self._qvel_adr, self._mass,
+               self.state().rows, sim.active)
+
+    def advance(self, dt: float) -> None:
+        """Move the ship on by dt s."""
+        self.ship.advance(dt)
+
+    def spot_from_joints(self, q: np.ndarray, qd: np.ndarray):
+        """The landing spot's world position m, velocity m/s, the deck's yaw rad and yaw rate
+        rad/s from MuJoCo's state rows q (k, nq), qd (k, nv): the deck's joints as they are at a
+        physics step. A flat deck's slides are the spot; a rolling deck's carry the centre of
+        motion plus the unrotated lever, and the spot is the centre plus the rotated one."""
+        a, v = self._qpos_adr, self._qvel_adr
+        pos, vel = q[:, a:a + 3], qd[:, v:v + 3]
+        yaw, yaw_rate = q[:, a + 3], qd[:, v + 3]
+        if self._joints != 6:
+            return pos, vel, yaw, yaw_rate
+        spot, spot_vel = np.empty_like(pos), np.empty_like(vel)
+        _spot_from_joints(q, qd, a, v, self.ship.lever, spot, spot_vel)
+        return spot, spot_vel, yaw, yaw_rate
+
+    def attitude_from_joints(self, q: np.ndarray, qd: np.ndarray) -> DeckAttitude:
+        """The deck's pitch and roll, rad, and their rates, rad/s, from MuJoCo's state rows q (k,
+        nq), qd (k, nv): a rolling deck's hinges, zeros on a flat deck."""
+        a, v = self._qpos_adr, self._qvel_adr
+        if self._joints != 6:
+            z = np.zeros(len(q))
+            return DeckAttitude(z, z, z, z)
+        return DeckAttitude(np.ascontiguousarray(q[:, a + 4]), np.ascontiguousarray(q[:, a + 5]),
+                            np.ascontiguousarray(qd[:, v + 4]),
+                            np.ascontiguousarray(qd[:, v + 5]))
+
+
+@kernel
+def _drive(qpos, qvel, qfrc, a, v, mass, deck, active):
+    """The deck joints (x, y, z, yaw at qpos[a:a+4], qvel[v:v+4]) of the active simulations
+    set to the ship's state deck (DECK_STATE rows), and its acceleration applied as a force
+    (gravity compensated)."""
+    for i in range(qpos.shape[0]):
+        if not active[i]:
+            continue
+        d = deck[i]
+        for j in range(3):
+            qpos[i, a + j] = d.pos[j]
+            qvel[i, v + j] = d.vel[j]
+            qfrc[i, v + j] = mass * d.acc[j]
+        qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = d.yaw, d.yaw_rate, 0.0
+
+
+@kernel
+def _spot_from_joints(q, qd, a, v, lever, spot, spot_vel):
+    """A rolling deck's spot (position m, velocity m/s, (k, 3) into spot, spot_vel) from rows
+    of MuJoCo's state: the slides less the unrotated lever are the centre of motion."""
+    for i in range(q.shape[0]):
+        yaw, pitch, roll = q[i, a + 3], q[i, a + 4], q[i, a + 5]
+        rx, ry, rz = rotate_zyx1(yaw, pitch, roll, lever)
+        _, _, _, vx, vy, vz = lever_velocity1(yaw, pitch, qd[i, v + 3], qd[i, v + 4],
+                                              qd[i, v + 5], rx, ry, rz)
+        spot[i, 0] = q[i, a] - lever[0] + rx
+        spot[i, 1] = q[i, a + 1] - lever[1] + ry
+        spot[i, 2] = q[i, a + 2] - lever[2] + rz
+        spot_vel[i, 0] = qd[i, v] + vx
+        spot_vel[i, 1] = qd[i, v + 1] + vy
+        spot_vel[i, 2] = qd[i, v + 2] + vz
+
+
+@kernel
+def _drive_rolling(qpos, qvel, qfrc, a, v, mass, inertia, lever, deck, active):
+    """A rolling deck's six joints (x, y, z, yaw, pitch, roll): the slides carry the centre of
+    motion (less its offset from the spot, unrotated: every hinge turns about the centre), the
+    hinges the ship's angles; accelerations applied as forces and torques (the deck's mass sits
+    at the centre, so slides and hinges do not couple; the inertia is taken diagonal)."""
+    for i in range(qpos.shape[0]):
+        if not active[i]:
+            continue
+        d = deck[i]
+        for j in range(3):
+            qpos[i, a + j] = d.centre[j] + lever[j]
+            qvel[i, v + j] = d.centre_vel[j]
+            qfrc[i, v + j] = mass * d.centre_acc[j]
+        qpos[i, a + 3], qvel[i, v + 3], qfrc[i, v + 3] = d.yaw, d.yaw_rate, 0.0
+        qpos[i, a + 4], qvel[i, v + 4] = d.pitch[0], d.pitch[1]
+        qfrc[i, v + 4] = inertia[1] * d.pitch[2]
+        qpos[i, a + 5], qvel[i, v + 5] = d.roll[0], d.roll[1]
+        qfrc[i, v + 5] = inertia[0] * d.roll[2]

@@ -1,0 +1,338 @@
+"""ShipLanding: the landing as a task of the loop (mjlander.core.contract), tying the deck, the landing
+controller (guidance), the step plan near the deck, the touchdown monitor, the lock and the
+judging together. Each of those lives in its own module of this package."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mjlander.config import Scenario
+from mjlander.config.landing import PREDICTORS
+from mjlander.core.contract import Ends, ExitStatus, Observation, Setpoint, StepPlan, Task
+from mjlander.core.filters import LowPass
+from mjlander.core.geometry import rownorm
+from mjlander.sim.loop import BatchSim
+from mjlander.sim.variation import parameters
+from mjlander.tasks.landing.contact import DeckLock, level_on_gear, step_plan, weight_on_gear
+from mjlander.tasks.landing.deck import Deck
+from mjlander.tasks.landing.estimator import amplitude_gain, sink_rate_gain
+from mjlander.tasks.landing.guidance import (
+    GAVE_UP_CANNOT_CLOSE,
+    GAVE_UP_GO_AROUNDS,
+    LANDING_PARAMS,
+    LANDING_STATE,
+    PREDICT_AR,
+    guidance_step,
+)
+from mjlander.tasks.landing.judge import judge, touchdown_report
+from mjlander.tasks.landing.mru import MotionReferenceUnit
+from mjlander.tasks.landing.phases import APPROACH, KEYS, LANDED, LOCKED, PHASE_LOG, enter
+from mjlander.tasks.landing.predictor import initial_state as predictor_state
+from mjlander.tasks.landing.predictor import predictor_params, predictor_update
+from mjlander.tasks.landing.touchdown import Body, DeckPose, TouchdownMonitor, deck_frame, elapsed
+
+
+class ShipLanding(Task):
+    """The landing task for a batch (see mjlander.tasks.landing).
+
+    Args:
+      scenario: a scenario with ship and landing sections.
+      seeds: per-simulation seeds, (nsim,).
+      params: the per-simulation values of mjlander.sim.variation (default: from the seeds).
+    """
+
+    def __init__(self, scenario: Scenario, seeds, params: dict | None = None):
+        if scenario.ship is None or scenario.landing is None:
+            raise ValueError("a landing scenario needs ship and landing sections")
+        self.sc = scenario
+        self.cfg = scenario.landing
+        self.seeds = np.atleast_1d(seeds)
+        n = self.n = len(self.seeds)
+        params = parameters(scenario, self.seeds) if params is None else params
+        self.deck = Deck(scenario, self.seeds, params)
+        self.mru = MotionReferenceUnit(scenario, self.seeds)
+        self.phase = np.full(n, APPROACH, dtype=int)
+        self.phase_log: list[list[tuple[str, float]]] = [[(KEYS[APPROACH], 0.0)]
+                                                         for _ in range(n)]
+        # the deck-motion predictor (predictor: ar), fed every control step from the start
+        self.pred_prm = predictor_params(self.cfg.ar, scenario.simulation.control_period)
+        self.pred = predictor_state(n)
+        # the landing's constants (the vehicle's feet are filled in by allocate)
+        self.prm = landing_params(scenario, self.pred_prm)
+        self.predicts = self.prm[0]["predictor"] == PREDICT_AR
+        # the per-simulation state, one row per simulation; the named attributes are views of
+        # its fields (task.plan_crest, task.go_arounds, ...)
+        self.state = initial_state(scenario, params, self.deck.wave_frequency)
+        for name in LANDING_STATE.names:
+            setattr(self, name, self.state[name])
+        self.touchdown_at = np.full(n, np.nan)   # weight on gear detected, s
+        self.wod_at_contact = np.full((n, 2), np.nan)   # wind over deck: m/s, rad off the bow
+        self.locked_at = np.full(n, np.nan)
+        self.creep = np.full(n, np.nan)          # m/s, deck-frame drift before the lock
+        self._settle_xy = np.full((n, 2), np.nan)
+        self._started = False               # setpoint has been called
+        self._prev_euler = None
+        self.monitor = None   # TouchdownMonitor, made by allocate (it needs the model)
+        self.cull = scenario.simulation.flight_physics != "off"
+        self.culled = 0      # control steps x simulations stepped in flight physics
+        self._sp = Setpoint.empty(n)
+        self._plan = StepPlan(n, flight=self.cull)
+        self._log_rows = np.zeros(n, PHASE_LOG)   # phase changes in kernels, for phase_log
+
+    # --- the loop's hooks ------------------------------------------------------------------------
+    def allocate(self, sim: BatchSim, nrec: int) -> None:
+        p = sim.plant
+        m = p.model
+        self.sim = sim
+        fb = m.geom_bodyid[p.foot_geoms]
+        # foot centres in the vehicle frame (legs extended) and their radius, m
+        self.feet = np.ascontiguousarray(m.body_pos[fb] + m.geom_pos[p.foot_geoms], dtype=float)
+        self.foot_radius = float(m.geom_size[p.foot_geoms[0], 0])
+        self.clearance = float(-self.feet[:, 2].max() + self.foot_radius)
+        prm = self.prm[0]
+        prm["feet"], prm["foot_radius"], prm["clearance"] = self.feet, self.foot_radius, \
+            self.clearance
+        rec = sim.recording
+        # a lean recording (batch summaries) keeps the contact force, not the deck's track
+        rows = 0 if rec.lean else nrec
+        rec.extra.update(phase=np.zeros((rows, self.n), np.int8),
+                         deck_pos=np.zeros((rows, self.n, 3)),
+                         deck_vel=np.zeros((rows, self.n, 3)), deck_yaw=np.zeros((rows, self.n)),
+                         contact_force=np.zeros((nrec, self.n)),
+                         target=np.zeros((nrec, self.n, 3)))
+        self._target = rec.extra["target"]
+        if self.sc.ship.rolls:   # a rolling deck: its pitch and roll, rad, too
+            rec.extra.update(deck_pitch=np.zeros((rows, self.n)),
+                             deck_roll=np.zeros((rows, self.n)))
+        self.sensordata = sim.batch.bind("sensordata")
+        self.lock = DeckLock(sim)
+        # radius of the sphere about the vehicle's origin that holds every foot, any attitude
+        self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
+        self._leg_adr = np.asarray(p.leg_qpos_adr, dtype=np.int64)
+        self._z_adr, self._vz_adr = p.qpos_adr + 2, p.qvel_adr + 2
+        self._force = rec.extra["contact_force"]
+        self.monitor = TouchdownMonitor.of(p, self.n, self.sc.vehicle.mass, self.cfg)
+        self.deck.bind(sim)
+        sim.wind.follow(self.deck)      # the airwake and ground effect need the deck's pose
+        self.deck.drive()
+        sim.batch.forward()
+
+    def setpoint(self, t: float, obs: Observation, ends: Ends) -> Setpoint:
+        self._euler = obs.euler
+        meas = self.mru.measure(self.deck.state().rows)
+        if self.predicts:
+            predictor_update(t, meas, self.pred_prm, self.pred)
+        nabort = guidance_step(t, obs.pos, obs.euler, meas, self._started, self.prm, self.state,
+                               self.phase, self.sim.active, self._log_rows, self._sp.rows,
+                               self.pred)
+        self._started = True
+        self._log(t)
+        # what the vehicle should be at, truly: the deck's spot and the planned height (no lag)
+        k, truth = int(round(t / self.sim.dt)), self.deck.state()
+        self._target[k, :, :2] = truth.pos[:, :2]
+        self._target[k, :, 2] = self.state["target_z"]
+        if nabort:
+            ends.add(self.gave_up == GAVE_UP_GO_AROUNDS, ExitStatus.ABORTED,
+                     f"gave up after {self.cfg.max_go_arounds} go-arounds")
+            ends.add(self.gave_up == GAVE_UP_CANNOT_CLOSE, ExitStatus.ABORTED,
+                     "cannot close on the ship: no progress toward it (the ship is too fast "
+                     "or turns too hard for this vehicle)")
+        return self._sp
+
+    def shape_command(self, t: float, cmd) -> None:
+        """After touchdown: level the vehicle on its gear while thrust ramps to zero, yaw off."""
+        started = self._prev_euler is not None
+        if not started:
+            ctrl = self.sim.controller
+            self._prev_euler = np.empty((self.n, 3))
+            self._level_kp, self._level_kd = ctrl.attitude_gains()
+            self._level_lim = ctrl.limits.u_rp_max
+        level_on_gear(t, np.ascontiguousarray(self._euler), self._prev_euler, started,
+                      self.phase, self.touchdown_at, self.cfg.thrust_cut_time, self._level_kp,
+                      self._level_kd, self._level_lim, self.sim.dt, cmd.u)
+
+    def before_step(self, t: float, sim: BatchSim) -> None:
+        self.deck.drive()
+
+    def plan_step(self, t: float, sim: BatchSim, k: int) -> StepPlan:
+        """Coarse steps in flight and once settled; one physics step at a time from just above
+        the deck until settled, so that contact figures are resolved at the physics rate."""
+        self._force[k] = 0.0
+        plan = self._plan
+        ncoarse, nfine, nwatch, nfar = step_plan(
+            sim.qpos, sim.qvel, self._z_adr, self._vz_adr, self.deck.truth.rows, sim.active,
+            self.phase, self.monitor.first_contact, self.clearance, self.reach, sim.dt,
+            plan.rows)
+        plan.counts = (ncoarse, nfine, nwatch)
+        if self.cull:
+            self.culled += nfar
+        return plan
+
+    def observe_contact(self, ids: np.ndarray, t: float, dt: float, k: int) -> None:
+        """Feed the touchdown monitor and the contact force record."""
+        sim, p = self.sim, self.sim.plant
+        f = self.sensordata[ids][:, p.touch_adr]
+        self._force[k, ids] = np.maximum(self._force[k, ids], f.sum(axis=1))
+        q, qd = sim.qpos[ids], sim.qvel[ids]
+        vehicle = Body(pos=q[:, p.qpos_adr:p.qpos_adr + 3], vel=qd[:, p.qvel_adr:p.qvel_adr + 3],
+                       quat=q[:, p.qpos_adr + 3:p.qpos_adr + 7])
+        deck = DeckPose(*self.deck.spot_from_joints(q, qd))
+        self.monitor.update(ids, t, dt, f, vehicle, deck, self.deck.attitude_from_joints(q, qd))
+
+    def after_step(self, t: float, sim: BatchSim, ends: Ends) -> None:
+        cfg = self.cfg
+        self.deck.advance(sim.dt)
+        k = int(round(t / sim.dt)) - 1    # the control step just taken
+        rec = sim.recording.extra
+        st = self.deck.truth      # the deck at the step's start, t - dt
+        if not sim.recording.lean:
+            rec["phase"][k] = self.phase
+            rec["deck_pos"][k] = st.pos
+            rec["deck_vel"][k] = st.vel
+            rec["deck_yaw"][k] = st.yaw
+            if "deck_roll" in rec:
+                rec["deck_pitch"][k] = st.rows["pitch"][:, 0]
+                rec["deck_roll"][k] = st.rows["roll"][:, 0]
+        mon = self.monitor
+        touched = weight_on_gear(sim.qpos, self._leg_adr, self.phase, sim.active, self._log_rows,
+                                 cfg.contact_compression, self.touchdown_at, t,
+                                 mon.first_contact)
+        self._log(t)
+        if not touched:
+            return   # everything below concerns simulations that have touched the deck
+        new = mon.touched & np.isnan(self.wod_at_contact[:, 0])
+        if new.any():
+            self.wod_at_contact[new] = sim.wind.over_deck()[new]
+        self._judge_contact(t, sim, ends, st)
+
+    def _judge_contact(self, t, sim, ends, st) -> None:
+        """Failures after contact; landed -> locked; the end of a landing, judged."""
+        cfg, mon = self.cfg, self.monitor
+        s = cfg.success
+        dead = sim.active & mon.touched
+        ends.add(dead & (mon.max_tilt > math.radians(s.max_tilt_deg)), ExitStatus.TIPPED_OVER,
+                 f"tipped over: tilt above {s.max_tilt_deg:g} deg")
+        ends.add(dead & mon.off_deck, ExitStatus.SLID_OFF, "slid off the deck")
+        late = dead & ~np.isfinite(mon.settled_at) & (t - mon.first_contact > s.settle_within)
+        ends.add(late, ExitStatus.CRASHED,
+                 f"did not settle within {s.settle_within:g} s of first contact")
+        # on all four feet inside the grid -> landed; measure creep, then lock
+        alive = ends.alive
+        grounded = alive & np.isfinite(mon.grounded_at) & (self.phase < LANDED)
+        if grounded.any():
+            self._enter(grounded, LANDED, t)
+            self._settle_xy[grounded] = deck_frame(sim.pos, st.pos, st.yaw)[grounded]
+        # (once: without the lock, locked_at is when it would have engaged)
+        lock_now = alive & (self.phase == LANDED) & ~np.isfinite(self.locked_at) & \
+            (elapsed(mon.grounded_at, t) >= cfg.lock_delay)
+        if lock_now.any():
+            xy = deck_frame(sim.pos, st.pos, st.yaw)
+            self.creep[lock_now] = (rownorm(xy - self._settle_xy)
+                                    / max(cfg.lock_delay, 1e-9))[lock_now]
+            if cfg.lock:
+                self.lock.engage(np.flatnonzero(lock_now))
+                self.locked_at[lock_now] = t
+                self._enter(lock_now, LOCKED, t)
+            else:
+                self.locked_at[lock_now] = t
+        done = alive & np.isfinite(self.locked_at) & \
+            (t >= self.locked_at + cfg.post_landing_time - 1e-9)
+        for i in np.flatnonzero(done):
+            ok, why = self.judge(i)
+            ends.add(np.arange(self.n) == i, ExitStatus.LANDED if ok else ExitStatus.CRASHED,
+                     why)
+
+    def finalize(self, sim: BatchSim, ends: Ends) -> None:
+        ends.add(sim.active.copy(), ExitStatus.TIMED_OUT,
+                 f"never landed within {self.sc.simulation.duration:g} s")
+
+    def judge(self, i: int) -> tuple[bool, str]:
+        return judge(self.cfg.success, self.monitor, i)
+
+    def report(self, i: int, status: ExitStatus, reason: str) -> dict:
+        return touchdown_report(self, i, status, reason)
+
+    # --- the phase log ------------------------------------------------------------------------
+    def _log(self, t: float) -> None:
+        """Phase changes the kernels made this step into phase_log."""
+        n = self._log_rows["n"]
+        if np.count_nonzero(n):
+            events = self._log_rows["events"]
+            for i in np.flatnonzero(n):
+                for ph in events[i, :n[i]]:
+                    self.phase_log[i].append((KEYS[ph], round(t, 3)))
+            n[:] = 0
+
+    def _enter(self, mask: np.ndarray, phase: int, t: float) -> None:
+        """The simulations in mask into phase (the kernels' enter), logged."""
+        for i in np.flatnonzero(mask):
+            enter(i, phase, self.phase, self.sim.active, self._log_rows)
+        self._log(t)
+
+
+def landing_params(sc: Scenario, pred_prm: np.ndarray) -> np.ndarray:
+    """The landing's constants (LANDING_PARAMS, (1,)), but the vehicle's feet; pred_prm: the
+    predictor's (PREDICTOR_PARAMS), whose sample period and forecast length the descent reads."""
+    c, dt = sc.landing, sc.simulation.control_period
+    prm = np.zeros(1, LANDING_PARAMS)
+    p = prm[0]
+    p["dt"], p["approach_speed"] = dt, c.approach_speed
+    p["position_tolerance"], p["hold_time"] = c.position_tolerance, c.hold_time
+    p["deck_height"], p["hold_z"] = sc.ship.deck_height, sc.ship.deck_height + c.holding_altitude
+    p["touchdown_speed"], p["final_segment"] = c.touchdown_speed, c.final_segment
+    p["abort_error"], p["abort_height"] = c.abort_error, c.abort_height
+    p["abort_speed"], p["decision_error"] = c.abort_speed, c.decision_error
+    p["climb_rate"], p["max_descent_speed"] = c.climb_rate, c.max_descent_speed
+    p["max_go_arounds"] = c.max_go_arounds
+    # a controller that filters its reference itself (filter_reference) gets the raw spot and the
+    # undelayed profile: compensating here as well would count the lag twice
+    p["own_compensation"] = not sc.controller.filter_reference
+    p["compensate"] = c.compensation == "lag"
+    p["sink_rate_gain"], p["amplitude_gain"] = sink_rate_gain(dt), amplitude_gain(dt)
+    p["predictor"] = PREDICTORS.index(c.predictor)
+    q = c.quiescence
+    p["decision_height"] = c.decision_height
+    p["quiet_roll"], p["quiet_pitch"] = math.radians(q.roll_deg), math.radians(q.pitch_deg)
+    p["quiet_rate"], p["quiet_after"], p["lead"] = q.heave_rate, q.after, q.lead
+    p["max_deck_roll"] = math.radians(c.success.max_deck_roll_deg)
+    p["max_deck_pitch"] = math.radians(c.success.max_deck_pitch_deg)
+    p["ts"], p["nh"] = pred_prm[0]["ts"], pred_prm[0]["nh"]
+    return prm
+
+
+def initial_state(sc: Scenario, params: dict, wave_frequency: np.ndarray) -> np.ndarray:
+    """The landing's per-simulation state at the start (LANDING_STATE, (nsim,))."""
+    n, dt = len(wave_frequency), sc.simulation.control_period
+    st = np.zeros(n, LANDING_STATE)
+    for name in LANDING_STATE.names:
+        if LANDING_STATE[name] == np.float64:
+            st[name] = np.nan
+    st["z_ref"] = sc.ship.deck_height + sc.landing.holding_altitude
+    for name in ("vz_est", "prev_z", "height_bias", "prof_y", "close_since"):
+        st[name] = 0.0
+    st["close_best"] = np.inf
+    wc = params["sensors.translation_cutoff"]
+    # the spot's filter (LowPass(omega_c), as the vehicle's position); the height profile's
+    # filter (filter_reference) has the same gain
+    st["a_spot"] = LowPass(wc, dt).a
+    # the position filter delays the vehicle's height estimate by 1 / omega_c: the height
+    # profile is commanded that much late so that the true height follows it on time (a
+    # controller with filter_reference does this itself)
+    lagged = sc.landing.compensation == "lag" and not sc.controller.filter_reference
+    st["filter_lag"] = 1.0 / wc if lagged else 0.0 * wc
+    st["wave_frequency"] = wave_frequency
+    return st
+
+
+def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None,
+                overrides: dict | None = None, lean: bool = False):
+    """Land nsim = len(seeds) simulations; return the BatchResult and the task (its reports).
+
+    lean: a lean recording (mjlander.sim.recording.Recording.LEAN), for batch summaries."""
+    seeds = np.atleast_1d(seeds)
+    sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides)
+    task = ShipLanding(scenario, seeds, sim.params)
+    res = sim.run(task, progress=progress, lean=lean)
+    return res, task

@@ -1,0 +1,264 @@
+"""Model loader: the one module that reads MJCF.
+
+It loads ``models/scene.xml`` into a :class:`mujoco.MjSpec`, writes the scenario's vehicle
+parameters into it (mass, inertia, arm length, K, K_psi, omega_max, landing gear), removes the deck
+when the scenario has no ship, compiles, and wraps the result with the ids the rest of the package
+needs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import mujoco
+import numpy as np
+
+from mjlander.config import ConfigError, Vehicle
+from mjlander.resources import models_dir
+
+NROTOR = 4
+# eq. (10): rotor positions in units of L and the sign of each reaction torque
+ROTOR_DIRECTIONS = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+SPIN = np.array([1.0, 1.0, -1.0, -1.0])
+LEG_MASS = 1e-4  # kg, see quadrotor.xml
+
+
+@dataclasses.dataclass(frozen=True)
+class Plant:
+    """A compiled model and the indices into it.
+
+    Attributes:
+      model: the compiled MjModel.
+      vehicle: the vehicle parameters written into it.
+      thrust_ids, rudder_ids: actuator ids, shape (4,).
+      body: the vehicle body id.
+      qpos_adr, qvel_adr: start of the vehicle's free joint in qpos (7) and qvel (6).
+      deck: deck body id, or -1 without a ship.
+      deck_qpos_adr, deck_qvel_adr: start of the deck's joints (x, y, z, yaw, and on a rolling
+        deck pitch, roll), or -1.
+      deck_joints: how many (4 or 6; 0 without a ship).
+      foot_geoms, deck_geom: geom ids for touchdown analysis (deck_geom -1 without a ship).
+      leg_qpos_adr: qpos address of each leg joint, shape (4,).
+      touch_adr: sensordata address of each foot's touch sensor, shape (4,).
+      lock: id of the deck-lock weld equality, or -1.
+      rotor_offsets: each rotor hub (its thrust site) in the vehicle's frame, m, (4, 3).
+      hangar: the deck's superstructure block ("bridge"), whose lee holds the airwake: its aft
+        face's x from the landing spot along the deck, its height above the deck and its half
+        width, m, (3,); NaN without a ship.
+    """
+
+    model: mujoco.MjModel
+    vehicle: Vehicle
+    thrust_ids: np.ndarray
+    rudder_ids: np.ndarray
+    body: int
+    qpos_adr: int
+    qvel_adr: int
+    deck: int
+    deck_qpos_adr: int
+    deck_qvel_adr: int
+    deck_joints: int
+    foot_geoms: np.ndarray
+    deck_geom: int
+    leg_qpos_adr: np.ndarray
+    touch_adr: np.ndarray
+    lock: int
+    rotor_offsets: np.ndarray
+    hangar: np.ndarray
+
+
+def gravity(model: mujoco.MjModel) -> float:
+    """The model's gravitational acceleration, m/s^2 (positive; MuJoCo's gravity points down)."""
+    return float(-model.opt.gravity[2])
+
+
+def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g: float) -> None:
+    """What MuJoCo would refuse (a hub of mass or inertia below mjMINVAL once the legs' share
+    is taken off) or what cannot fly (hover above omega_max), as a config error with the key."""
+    if vehicle.mass < 10 * leg_mass:
+        raise ConfigError(f"vehicle.mass [kg]: must be >= {10 * leg_mass:g} (ten times the "
+                          f"landing legs' {leg_mass:g} kg), got {vehicle.mass!r}")
+    low = 2 * leg_inertia
+    if np.any(np.asarray(vehicle.inertia) < low):
+        raise ConfigError(f"vehicle.inertia [kg m^2]: must be >= [{low[0]:.3g}, {low[1]:.3g}, "
+                          f"{low[2]:.3g}] (twice the landing legs' share), got "
+                          f"{list(vehicle.inertia)!r}")
+    hover = vehicle.mass * g / NROTOR / vehicle.thrust_constant
+    if hover >= vehicle.omega_max:
+        raise ConfigError(f"vehicle.mass [kg]: {vehicle.mass:g} kg needs {hover:.4g} rad/s per "
+                          f"rotor to hover, not below vehicle.omega_max ({vehicle.omega_max:g} "
+                          "rad/s)")
+
+
+def _rolling_deck(spec: mujoco.MjSpec) -> None:
+    """The deck for a spectral sea: pitch and roll hinges after the yaw, every rotation about
+    the ship's centre of motion (mjlander.world.ship.wave_motion.SPOT_LEVER from the spot), and the deck's
+    mass centred there, so that rotations and slides do not couple. MuJoCo applies a body's
+    joints in order, each about the frame the previous left: the angles are the ship's yaw,
+    pitch (bow down) and roll (port up)."""
+    from mjlander.world.ship.wave_motion import SPOT_LEVER
+
+    centre = [-v for v in SPOT_LEVER]   # the centre of motion in the deck's (spot's) frame
+    body = spec.body("deck")
+    body.ipos = centre
+    spec.joint("deck_yaw").pos = centre
+    for name, axis in (("deck_pitch", [0, 1, 0]), ("deck_roll", [1, 0, 0])):
+        body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=axis, pos=centre,
+                       damping=0.0, armature=0.0)
+
+
+def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
+               motor_limits: bool = True, rolling_deck: bool = False) -> mujoco.MjSpec:
+    """The scene as an MjSpec with the vehicle's parameters written in; motor_limits False
+    (controller.mixer: ideal) takes the thrust actuators' [0, omega_max] range off;
+    rolling_deck: the deck also pitches and rolls (a spectral sea, ship.sea)."""
+    spec = mujoco.MjSpec.from_file(str(models_dir() / "scene.xml"))
+    spec.option.timestep = timestep
+    # a flat vehicle sits on the edge of the triangle inequality (J_z = J_x + J_y); the legs'
+    # 0.4 g taken off the hub would push it just over: let the compiler balance that
+    spec.compiler.balanceinertia = True
+    L, K, Kpsi = vehicle.arm_length, vehicle.thrust_constant, vehicle.torque_constant
+    g = float(-spec.option.gravity[2])   # m/s^2, the scene's
+
+    body = spec.body("quadrotor")
+    legs = [spec.body(f"leg{i}") for i in range(1, 5)]
+    # the hub carries the vehicle's mass and inertia less the legs', so the total is exact
+    leg_mass = 0.0
+    leg_inertia = np.zeros(3)
+    for leg in legs:
+        p = np.asarray(leg.pos) + np.asarray(leg.ipos)
+        leg.mass = LEG_MASS
+        leg_mass += LEG_MASS
+        leg_inertia += LEG_MASS * np.array([p[1] ** 2 + p[2] ** 2, p[0] ** 2 + p[2] ** 2,
+                                            p[0] ** 2 + p[1] ** 2])
+    _check_vehicle(vehicle, leg_mass, leg_inertia, g)
+    body.mass = vehicle.mass - leg_mass
+    body.inertia = np.asarray(vehicle.inertia) - leg_inertia
+    body.explicitinertial = True
+
+    for i, (d, s) in enumerate(zip(ROTOR_DIRECTIONS, SPIN), start=1):
+        for name in (f"rotor{i}", f"rudder{i}"):
+            site = spec.site(name)
+            site.pos = [d[0] * L, d[1] * L, site.pos[2]]
+        act = spec.actuator(f"thrust{i}")
+        act.gear = [0, 0, K, 0, 0, s * K * Kpsi]
+        act.ctrlrange = [0.0, vehicle.omega_max]
+        if not motor_limits:   # the paper's ideal actuator: any speed, negative thrust too
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+        if vehicle.motor_time_constant > 0:
+            # motor lag: thrust follows the commanded speed through 1 / (tau s + 1)
+            act.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
+            act.dynprm[0] = vehicle.motor_time_constant
+        rud = spec.actuator(f"rudder{i}")
+        dmax = math.radians(vehicle.rudder.max_deflection_deg)
+        rud.ctrlrange = [-dmax, dmax]
+        hover_thrust = vehicle.mass * g / NROTOR
+        rud.gainprm[0] = vehicle.rudder.lateral_force_ratio * hover_thrust / dmax
+
+    gear = vehicle.gear
+    for i in range(1, 5):
+        j = spec.joint(f"leg{i}")
+        j.stiffness[0] = gear.stiffness
+        j.damping[0] = gear.damping
+        j.range = [0.0, gear.stroke]
+        spec.geom(f"foot{i}").friction[0] = gear.friction
+
+    key = spec.key("hover")
+    hover = vehicle.mass * g / NROTOR / K
+    key.ctrl = [hover] * NROTOR + [0.0] * NROTOR
+    if vehicle.motor_time_constant > 0:
+        key.act = [hover] * NROTOR   # rotors already spinning at hover speed
+
+    if with_deck and rolling_deck:
+        _rolling_deck(spec)
+    if not with_deck:
+        spec.delete(spec.equality("deck_lock"))
+        spec.delete(spec.body("deck"))
+        # without the deck the feet have nothing to touch (every other geom is visual): collision
+        # detection would find no contact, so it is switched off (same results, cheaper steps)
+        spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    return spec
+
+
+def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
+         motor_limits: bool = True, rolling_deck: bool = False) -> Plant:
+    """Compile the scene for a vehicle; return the model and its indices (motor_limits,
+    rolling_deck: see build_spec)."""
+    spec = build_spec(vehicle, with_deck=with_deck, timestep=timestep,
+                      motor_limits=motor_limits, rolling_deck=rolling_deck)
+    try:
+        model = spec.compile()
+    except ValueError as e:   # a value the config's checks let through and MuJoCo refuses
+        raise ConfigError(f"vehicle: MuJoCo cannot compile the model: "
+                          f"{' '.join(str(e).split())}") from None
+    return plant_of(model, vehicle)
+
+
+def for_scenario(sc) -> Plant:
+    """The plant a scenario flies: its vehicle, the deck if it has a ship (rolling in a spectral
+    sea), its physics step, motor limits unless the mixer is ideal."""
+    return load(sc.vehicle, with_deck=sc.ship is not None, timestep=sc.simulation.timestep,
+                motor_limits=sc.controller.mixer != "ideal",
+                rolling_deck=sc.ship is not None and sc.ship.rolls)
+
+
+def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
+    def aid(name: str) -> int:
+        return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "quadrotor")
+    jnt = model.body_jntadr[body]
+    deck = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "deck")
+    if deck >= 0:
+        djnt = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "deck_x")
+        deck_qpos, deck_qvel = int(model.jnt_qposadr[djnt]), int(model.jnt_dofadr[djnt])
+        deck_geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "deck")
+    else:
+        deck_qpos = deck_qvel = deck_geom = -1
+    ndeck = int(model.body_jntnum[deck]) if deck >= 0 else 0
+    feet = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"foot{i}") for i in range(1, 5)]
+    legs = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"leg{i}")]
+            for i in range(1, 5)]
+    return Plant(
+        model=model,
+        vehicle=vehicle,
+        thrust_ids=np.array([aid(f"thrust{i}") for i in range(1, 5)]),
+        rudder_ids=np.array([aid(f"rudder{i}") for i in range(1, 5)]),
+        body=body,
+        qpos_adr=int(model.jnt_qposadr[jnt]),
+        qvel_adr=int(model.jnt_dofadr[jnt]),
+        deck=deck,
+        deck_qpos_adr=deck_qpos,
+        deck_qvel_adr=deck_qvel,
+        deck_joints=ndeck,
+        foot_geoms=np.array(feet),
+        deck_geom=deck_geom,
+        leg_qpos_adr=np.array(legs, dtype=int),
+        touch_adr=np.array([model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR,
+                                                               f"touch{i}")] for i in range(1, 5)]),
+        lock=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, "deck_lock"),
+        rotor_offsets=_rotor_offsets(model, body),
+        hangar=_hangar(model),
+    )
+
+
+def _rotor_offsets(model: mujoco.MjModel, body: int) -> np.ndarray:
+    """The rotor sites' positions in the vehicle body's frame (sites of the body itself or of
+    bodies fixed to it at its origin)."""
+    out = np.empty((4, 3))
+    for i in range(4):
+        sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"rotor{i + 1}")
+        if int(model.site_bodyid[sid]) != body:
+            raise ValueError(f"rotor{i + 1}: its site must belong to the vehicle's body")
+        out[i] = model.site_pos[sid]
+    return out
+
+
+def _hangar(model: mujoco.MjModel) -> np.ndarray:
+    """(aft face x, height, half width) of the deck's "bridge" box, m; NaN without one."""
+    g = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "bridge")
+    if g < 0:
+        return np.full(3, np.nan)
+    pos, size = model.geom_pos[g], model.geom_size[g]
+    return np.array([pos[0] - size[0], pos[2] + size[2], size[1]])

@@ -1,0 +1,1 @@
+"""What the aircraft flies in."""
