@@ -72,6 +72,45 @@ def test_wheel_carries_models_scenarios_and_gains(installed):
                                                                     "gains").glob("*.yaml")))
 
 
+def test_wheel_carries_every_package_of_the_checkout(installed):
+    """No package can be left out (a hand-kept list once left mjlander.envs out of the wheel)."""
+    wheel, _, _ = installed
+    names = set(zipfile.ZipFile(wheel).namelist())
+    src = ROOT / "src"
+    # the checkout's files, through the links to models/ and scenarios/
+    files = [Path(d, f).relative_to(src) for d, _, fs in os.walk(src, followlinks=True)
+             for f in fs if "__pycache__" not in Path(d).parts]
+    packages = sorted(str(f.parent) for f in files if f.name == "__init__.py")
+    assert "mjlander/models" in packages and "mjlander/scenarios/gains" in packages, packages
+    assert "mjlander/envs" in packages and "mjlander/tasks/landing" in packages, packages
+    for pkg in packages:
+        assert f"{pkg}/__init__.py" in names, pkg
+    # and every module of each: the wheel's Python files are the checkout's
+    modules = {str(f) for f in files if f.suffix == ".py"}
+    assert modules == {n for n in names if n.endswith(".py")}
+
+
+def test_installed_wheel_makes_and_steps_a_gymnasium_environment(installed):
+    """What the README advertises for RL users, from the wheel: ``mjlander[rl]`` declares
+    Gymnasium, and ``import mjlander.envs`` registers environments that make, reset and step."""
+    _, bin_, work = installed
+    env = dict(os.environ, MUJOCO_GL="osmesa", NUMBA_DISABLE_JIT="1")
+    script = (
+        "import importlib.metadata as md, gymnasium, numpy as np\n"
+        "import mjlander.envs\n"
+        "rl = [r for r in md.requires('mjlander') if 'extra == \"rl\"' in r]\n"
+        "assert any(r.startswith('gymnasium') for r in rl), rl\n"
+        "e = gymnasium.make('mjlander/Hover-v0')\n"
+        "obs, info = e.reset(seed=1)\n"
+        "assert e.observation_space.contains(obs)\n"
+        "for _ in range(5):\n"
+        "    obs, r, term, trunc, info = e.step(e.action_space.sample())\n"
+        "assert np.all(np.isfinite(obs)) and np.isfinite(r)\n"
+        "print(mjlander.envs.__file__)\n")
+    where = _run([str(bin_ / "python"), "-c", script], cwd=work, env=env).stdout.strip()
+    assert Path(where).is_relative_to(bin_.parent), where   # the wheel's copy, not the checkout
+
+
 def test_installed_wheel_flies_a_shipped_scenario_by_name(installed):
     _, bin_, work = installed
     # the kernels run as plain Python: this checks the packaging, and a fresh install would
