@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Landing success per sea state (README "Landing in irregular seas"): nine Monte Carlo studies,
 # sea states 4, 5, 6 x the three descents (landing.predictor), N seeds each (default 200), into
-# OUT (default out/sea_states), then the table (python -m mjlander.studies.sea_state_success OUT).
+# OUT (default out/sea_states), then the table (mjlander sea-states OUT).
 # The committed results: bash scripts/sea_states.sh 200 renders/sea_states --force
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,4 +15,4 @@ for ss in 4 5 6; do
       --out "$OUT/${p}_ss$ss" "$@"
   done
 done
-.venv/bin/python -m mjlander.studies.sea_state_success "$OUT"
+.venv/bin/mjlander sea-states "$OUT" --force

@@ -6,11 +6,14 @@ import pytest
 
 pytest.importorskip("scipy")
 
-from mjlander.studies.equivalence import compare, main, table  # noqa: E402
+from mjlander.app.cli import main  # noqa: E402
+from mjlander.studies.equivalence import compare, table  # noqa: E402
+from mjlander.studies.montecarlo import write_csv  # noqa: E402
 
 
 def _rows(errors, success):
-    return [{"seed": i, "success": s, "position_error": e, "relative_vertical_speed": 1.0 + e}
+    return [{"index": i, "seed": i, "success": s, "position_error": e,
+             "relative_vertical_speed": 1.0 + e}
             for i, (e, s) in enumerate(zip(errors, success))]
 
 
@@ -29,6 +32,27 @@ def test_the_same_study_is_equivalent_and_a_shifted_one_is_not():
         compare(_rows(e, ok), _rows(e, ok)[::-1])
 
 
-def test_the_command_says_its_usage_in_one_line(tmp_path, capsys):
-    assert main([str(tmp_path)]) == 2
-    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+def test_mjlander_compare_names_a_folder_without_runs_in_one_line(tmp_path, capsys):
+    write_csv(tmp_path / "ref" / "runs.csv", _rows([0.1, 0.2], [True, True]))
+    (tmp_path / "new").mkdir()
+    assert main(["compare", str(tmp_path / "ref"), str(tmp_path / "new")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "NEW" in err[0] and "no runs.csv" in err[0], err
+
+
+def test_mjlander_compare_tells_studies_of_different_seeds_apart(tmp_path, capsys):
+    write_csv(tmp_path / "ref" / "runs.csv", _rows([0.1, 0.2], [True, True]))
+    other = [dict(r, seed=r["seed"] + 10) for r in _rows([0.1, 0.2], [True, True])]
+    write_csv(tmp_path / "new" / "runs.csv", other)
+    assert main(["compare", str(tmp_path / "ref"), str(tmp_path / "new")]) == 2
+    assert "different seeds" in capsys.readouterr().err
+
+
+def test_mjlander_compare_writes_the_table_it_prints(tmp_path, capsys):
+    rows = _rows(np.linspace(0.05, 0.15, 20), [True] * 20)
+    for name in ("ref", "new"):
+        write_csv(tmp_path / name / "runs.csv", rows)
+    out = tmp_path / "same.md"
+    assert main(["compare", str(tmp_path / "ref"), str(tmp_path / "new"), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert out.read_text() == printed and "the same outcome on 20 of 20 seeds" in printed

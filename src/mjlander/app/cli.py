@@ -16,6 +16,7 @@ import argparse
 import signal
 import sys
 
+from mjlander.app.analysis_commands import add_analysis_commands
 from mjlander.app.commands import (
     EXIT_BAD_INPUT,
     EXIT_INTERNAL,
@@ -146,6 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
     _force(rp)
     rp.set_defaults(func=cmd_reproduce)
     _add_study_commands(sub)
+    add_analysis_commands(sub, _force)
     return p
 
 

@@ -8,7 +8,7 @@ course. Outputs: envelope.csv (one row per run), envelope.json (per cell: succes
 95 % interval, sink rate median and p95, touchdown error, peak leg force, go-arounds) and
 envelope.png, the polar diagram with the 95 % success contour.
 
-  python -m mjlander.studies.envelope DIR     # redraws DIR/envelope.png from DIR/envelope.json
+  mjlander polar DIR     # redraws DIR/envelope.png from DIR/envelope.json
 """
 
 from __future__ import annotations
@@ -156,23 +156,3 @@ def grid_values(spec: str, what: str, hi_exclusive: bool = True) -> np.ndarray:
         raise ConfigError(f"--{what} {spec!r}: expected LO:HI:STEP (HI excluded, STEP > 0) or "
                           "A,B,C, at most 1000 values") from None
     return v
-
-
-def main(argv=None) -> int:
-    import sys
-
-    argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 1 or not (Path(argv[0]) / "envelope.json").is_file():
-        print("usage: python -m mjlander.studies.envelope DIR (a finished envelope's folder)",
-              file=sys.stderr)
-        return 2
-    out = Path(argv[0])
-    e = json.loads((out / "envelope.json").read_text())
-    polar(e["cells"], np.array(e["speeds"]), np.array(e["directions_deg"]),
-          out / "envelope.png", e["scenario"])
-    print(f"wrote {out / 'envelope.png'}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,7 +1,7 @@
 """Are two Monte Carlo studies of the same scenario and seeds the same result? The check of a
 faster setting against the reference (docs/speed.md: simulation.flight_timestep).
 
-  python -m mjlander.studies.equivalence REF_DIR NEW_DIR [--out FILE.md]
+  mjlander compare REF_DIR NEW_DIR [--out FILE.md]
 
 From the two studies' runs.csv (the same seeds): the successes (in total and seed by seed), each
 touchdown figure's median and p95 in both and their difference, and the two-sample
@@ -11,12 +11,9 @@ mjlander[stats]``): p > 0.05 says the test cannot tell them apart.
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import numpy as np
 
-from mjlander.studies.montecarlo import read_csv
 
 FIGURES = (("position_error", "touchdown error, m", 4),
            ("relative_vertical_speed", "sink rate, m/s", 4),
@@ -69,28 +66,3 @@ def table(c: dict) -> str:
         lines.append(f"| {f['label']} | {ma:.{d}f} / {mb:.{d}f} ({mb - ma:+.{d}f}) | "
                      f"{pa:.{d}f} / {pb:.{d}f} | {f['ks_p']:.3f} |")
     return "\n".join(lines)
-
-
-def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    out = None
-    if "--out" in argv:
-        i = argv.index("--out")
-        out, argv = argv[i + 1:i + 2], argv[:i] + argv[i + 2:]
-    if len(argv) != 2 or not all((Path(d) / "runs.csv").is_file() for d in argv) or out == []:
-        print("usage: python -m mjlander.studies.equivalence REF_DIR NEW_DIR [--out FILE.md] (two "
-              "studies' folders with runs.csv)", file=sys.stderr)
-        return 2
-    try:
-        text = table(compare(*(read_csv(Path(d) / "runs.csv") for d in argv)))
-    except (ValueError, ImportError) as e:
-        print(f"mjlander.studies.equivalence: {e}", file=sys.stderr)
-        return 2
-    if out:
-        Path(out[0]).write_text(text + "\n")
-    print(text)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -8,16 +8,14 @@ with the truth then. The sinusoid estimator predicts the spot's height as the pa
 does: the heave's phase and amplitude now from the measured height and vertical speed at the
 told (peak) frequency, run forward as one sinusoid.
 
-  python -m mjlander.studies.prediction_horizon [--out DIR] [--seeds N] [--duration S]
+  mjlander prediction [--out DIR] [--seeds N] [--duration S]
 
 writes prediction.md (the table) and prediction.png (error against horizon) into DIR.
 """
 
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -133,30 +131,3 @@ def plot(results: dict, path: Path, horizons=HORIZONS) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m mjlander.studies.prediction_horizon", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", default="out/prediction", help="output folder")
-    ap.add_argument("--seeds", type=int, default=4, help="ships and seas per sea state")
-    ap.add_argument("--duration", type=float, default=600.0, help="record length, s")
-    a = ap.parse_args(argv)
-    if a.seeds < 1 or not 10.0 <= a.duration <= 7200.0:
-        print("error: --seeds must be >= 1 and --duration in [10, 7200] s", file=sys.stderr)
-        return 2
-    out = Path(a.out)
-    out.mkdir(parents=True, exist_ok=True)
-    results = {}
-    for ss in (4, 5, 6):
-        sc = config.load_scenario(f"ship_landing_ss{ss}")
-        results[f"{ss}"] = forecast_errors(sc, np.arange(a.seeds), a.duration)
-    text = table(results)
-    (out / "prediction.md").write_text(text + "\n")
-    plot(results, out / "prediction.png")
-    print(text)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

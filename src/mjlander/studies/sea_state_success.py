@@ -2,7 +2,7 @@
 (landing.predictor): the table of the README, from nine `mjlander montecarlo` studies.
 
   bash scripts/sea_states.sh [N] [OUT]     # runs the nine studies, then this table
-  python -m mjlander.studies.sea_state_success OUT        # the table from OUT/{predictor}_ss{S}/runs.csv
+  mjlander sea-states OUT     # the table from OUT/{predictor}_ss{S}/runs.csv
 
 Each study lands the Table 5 mission in sea state S (ship_landing_ss4/5/6; each seed its own
 sea, wind and noise) with one predictor. The table gives the success rate with its 95 % Wilson
@@ -16,14 +16,13 @@ from __future__ import annotations
 
 import collections
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
 
 from mjlander.studies.montecarlo import distribution, read_csv, wilson
 
-SEA_STATES = (4, 5, 6)
+STUDIED_SEA_STATES = (4, 5, 6)
 PREDICTORS = (("ar", "predictor (ar)"), ("sinusoid", "sinusoid crest timing"),
               ("none", "land when aligned"))
 
@@ -81,7 +80,7 @@ def table(out: Path) -> str:
              "sink along the normal, m/s | deck roll at contact, deg | peak leg force, N | "
              "time to land, s | go-arounds per run | failures |",
              "|---" * 11 + "|"]
-    for ss in SEA_STATES:
+    for ss in STUDIED_SEA_STATES:
         for key, name in PREDICTORS:
             path = study_dir(out, key, ss) / "runs.csv"
             if not path.exists():
@@ -96,19 +95,3 @@ def table(out: Path) -> str:
                 f"{pair(s['sink'])} | {pair(s['roll'], '.1f')} | {pair(s['leg'], '.0f')} | "
                 f"{pair(s['time'], '.0f')} | {s['go_arounds']:.2f} | {s['failures']} |")
     return "\n".join(lines)
-
-
-def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 1 or not Path(argv[0]).is_dir():
-        print("usage: python -m mjlander.studies.sea_state_success OUT (the folder of the nine studies)",
-              file=sys.stderr)
-        return 2
-    text = table(Path(argv[0]))
-    (Path(argv[0]) / "sea_states.md").write_text(text + "\n")
-    print(text)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

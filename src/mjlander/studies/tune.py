@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import sys
 
 import mujoco
 import numpy as np
@@ -317,6 +316,3 @@ def gains_yaml(g: Gains, header: str) -> str:
     return "".join(f"# {line}\n" for line in header.splitlines()) + yaml.safe_dump(
         body, sort_keys=False)
 
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit("use: mjlander tune SCENARIO --out gains.yaml")

@@ -80,6 +80,3 @@ def seakeeping_markdown(ship: ShipResponse | None = None, speed: float = 15.0) -
                          f"{f('deck_vertical_velocity', r['deck_vertical_velocity'])} |")
     return "\n".join(lines)
 
-
-if __name__ == "__main__":  # pragma: no cover
-    print(seakeeping_markdown())
