@@ -20,9 +20,9 @@ FLOORS = (
     "mjlander.world.air",
     "mjlander.vehicle",
     "mjlander.sim",
-    "mjlander.tasks",
     "mjlander.tasks.path",
     "mjlander.tasks.landing",
+    "mjlander.tasks",         # the package's __init__: task_for picks between its children
     "mjlander.viz",
     "mjlander.envs",
     "mjlander.studies",

@@ -17,6 +17,7 @@ from mjlander.core import interrupt
 from mjlander.core.files import Progress, atomic_write, save_npz
 from mjlander.core.limits import run_count, seed_range
 from mjlander.resources import scenarios_dir, shipped_scenarios
+from mjlander.tasks import is_landing
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
@@ -198,7 +199,7 @@ def print_landing_report(name: str, seed: int, rep: dict) -> None:
 
 def cmd_land(args) -> int:
     sc = _load(args.scenario, args.set, args.mixer)
-    if sc.ship is None or sc.landing is None:
+    if not is_landing(sc):
         raise ConfigError(f"{args.scenario}: a landing scenario needs 'ship' and 'landing' "
                           "sections")
     outs = _outputs(args, "land")

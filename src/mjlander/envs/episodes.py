@@ -16,8 +16,8 @@ from mjlander.config import Scenario
 from mjlander.core.contract import ExitStatus
 from mjlander.envs import spaces
 from mjlander.sim.loop import BatchSim
+from mjlander.tasks import is_landing, task_for
 from mjlander.tasks.landing.phases import TOUCHDOWN
-from mjlander.tasks.path import PathTask
 
 # the statuses of an episode that ended by a time limit (gymnasium's truncated), and those
 # still running
@@ -37,16 +37,13 @@ class Episodes:
     """
 
     def __init__(self, scenario: Scenario, seeds, action: str, plant=None):
-        from mjlander.tasks.landing import ShipLanding
-
         self.scenario, self.action = scenario, action
         self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
         self.n = len(self.seeds)
         self.sim = sim = BatchSim(scenario, self.seeds, nthread=1 if self.n == 1 else None,
                                   plant=plant)
-        self.landing = scenario.ship is not None and scenario.landing is not None
-        self.task = (ShipLanding(scenario, self.seeds, sim.params) if self.landing
-                     else PathTask(scenario, self.n))
+        self.landing = is_landing(scenario)
+        self.task = task_for(scenario, sim)
         self.space = spaces.Spaces(scenario, sim, self.landing, action)
         self._steps = sim.episode(self.task, lean=True)
         self._last = int(round(scenario.simulation.duration / sim.dt))

@@ -7,6 +7,7 @@ import numpy as np
 
 from mjlander.envs import spaces
 from mjlander.envs.episodes import Episodes
+from mjlander.tasks import is_landing
 from mjlander.vehicle.model import for_scenario
 
 
@@ -26,7 +27,7 @@ def load(scenario, sets=None):
 
 def boxes(sc, action: str) -> tuple[gymnasium.spaces.Box, gymnasium.spaces.Box]:
     """The observation and action spaces of one environment (mjlander.envs.spaces)."""
-    landing = sc.ship is not None and sc.landing is not None
+    landing = is_landing(sc)
     if action not in spaces.ACTIONS:
         raise ValueError(f"action: one of {', '.join(spaces.ACTIONS)}, got {action!r}")
     n_obs = spaces.LANDING_OBS if landing else spaces.HOVER_OBS

@@ -11,9 +11,7 @@ mjlander[stats]``): p > 0.05 says the test cannot tell them apart.
 
 from __future__ import annotations
 
-
 import numpy as np
-
 
 FIGURES = (("position_error", "touchdown error, m", 4),
            ("relative_vertical_speed", "sink rate, m/s", 4),

@@ -57,8 +57,7 @@ def run_chunk(payload: dict) -> list[dict]:
         return []
     from mjlander.core.contract import ExitStatus
     from mjlander.studies.metrics import final_error, tracking_metrics
-    from mjlander.tasks.landing import run_landing
-    from mjlander.tasks.path import run_flight
+    from mjlander.tasks import is_landing, run
 
     sc = from_dict(Scenario, payload["scenario"])
     seeds = payload["seeds"]
@@ -66,10 +65,9 @@ def run_chunk(payload: dict) -> list[dict]:
     records = []
     t0 = time.perf_counter()
     # a lean recording: a record needs only the path and its reference over time
-    if sc.ship is not None and sc.landing is not None:
-        res, task = run_landing(sc, seeds, nthread=1, overrides=ov, lean=True)
-    else:
-        res, task = run_flight(sc, seeds, nthread=1, overrides=ov, lean=True), None
+    res, task = run(sc, seeds, nthread=1, overrides=ov, lean=True)
+    if not is_landing(sc):
+        task = None   # a path's record is its tracking metrics
     wall = time.perf_counter() - t0
     rec = res.recording
     for j, seed in enumerate(seeds):

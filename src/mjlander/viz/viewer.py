@@ -75,17 +75,12 @@ def view_live(sc, seed: int, speed: float, seconds: float | None = None) -> dict
     import mujoco
 
     from mjlander.sim.loop import BatchSim
-    from mjlander.tasks.path import PathTask
+    from mjlander.tasks import is_landing, task_for
 
     check_display()
     sim = BatchSim(sc, [seed])
-    landing = sc.ship is not None and sc.landing is not None
-    if landing:
-        from mjlander.tasks.landing.task import ShipLanding
-
-        task = ShipLanding(sc, [seed], sim.params)
-    else:
-        task = PathTask(sc, 1)
+    landing = is_landing(sc)
+    task = task_for(sc, sim)
     m = sim.plant.model
     data = mujoco.MjData(m)
     viewer = _launch(m, data)

@@ -17,7 +17,7 @@ from mjlander.config import Scenario
 from mjlander.core.geometry import lever_velocity1, rotate_zyx1
 from mjlander.core.jit import kernel
 from mjlander.tasks.landing.touchdown import DeckAttitude
-from mjlander.world.ship.ship import Ship, DeckState, SpectralShip
+from mjlander.world.ship.ship import DeckState, Ship, SpectralShip
 
 
 def ship_from_config(sc: Scenario, params: dict, seeds=None) -> Ship:
