@@ -46,7 +46,7 @@ class Parked(landing.ShipLanding):
         sim.qpos[:, a + 3:a + 7] = euler_to_quat(0.0, 0.0, st.yaw)
         sim.qvel[:, p.qvel_adr:p.qvel_adr + 3] = st.vel
         sim.qvel[:, p.qvel_adr + 5] = st.yaw_rate
-        sim.batch.forward()
+        sim.forward()
 
     def setpoint(self, t, obs, ends):
         sp = super().setpoint(t, obs, ends)
@@ -57,8 +57,7 @@ class Parked(landing.ShipLanding):
         cmd.u[:] = 0.0
 
     def after_step(self, t, sim, ends):
-        self.deck.advance(sim.dt)
-        st = self.deck.ship.state()
+        st = self.deck.ship.state()   # the loop has moved the ship on to t
         self.spot_xy.append(deck_frame(sim.pos, st.pos, st.yaw).copy())
         if self.lock_at is not None and abs(t - self.lock_at) < 1e-9:
             self.lock.engage(np.arange(self.n))
@@ -67,12 +66,14 @@ class Parked(landing.ShipLanding):
         pass
 
 
-def parked_run(sc, duration, lock_at=None):
+def parked_run(sc, duration, lock_at=None, *, batch=None):
     sc = sc.replace(simulation=config.Simulation(duration=duration),
                     wind=config.Wind(enabled=False))
     sim = loop.BatchSim(sc, [0])
     task = Parked(sc, [0], lock_at)
     res = sim.run(task)
+    if batch is not None:   # the test reads MuJoCo's data itself
+        batch.append(sim)
     return res, task, np.array(task.spot_xy)[:, 0]
 
 
@@ -91,9 +92,10 @@ def test_parked_vehicle_moves_with_the_turning_heaving_deck_and_the_lock_holds_i
 
 def test_contact_force_on_a_still_deck_equals_weight(table5):
     still = table5.replace(ship=config.Ship(speed=0.0, turn_rate_deg=0.0, wave_amplitude=0.0))
-    res, task, xy = parked_run(still, 3.0)
-    sim = task.sim
-    touch = task.sensordata[0, sim.plant.touch_adr].sum()
+    batch = []
+    res, task, xy = parked_run(still, 3.0, batch=batch)
+    sim = batch[0]
+    touch = task.physics.sensordata[0, sim.plant.touch_adr].sum()
     weight = table5.vehicle.mass * 9.81
     assert touch == pytest.approx(weight, rel=0.01)
     # the same force from mj_contactForce over the gear-deck contacts
@@ -142,7 +144,7 @@ def test_flight_physics_far_above_the_deck_changes_nothing_measurable(near_start
         res, task = landing.run_landing(config.override(sc, "simulation.flight_physics", cull),
                                         [0, 5])
         runs[cull] = (res, task, [task.report(i, res.status[i], res.reason[i]) for i in range(2)])
-    legs = task.sim.plant.leg_qpos_adr
+    legs = task.physics.plant.leg_qpos_adr
     (on, task_on, rep_on), (off, task_off, rep_off) = runs["contact"], runs["off"]
     assert all(s == loop.ExitStatus.LANDED for s in on.status), on.reason
     steps = int((on.end_step + 1).sum())
@@ -348,12 +350,11 @@ class ParkedOnRollingDeck(Parked):
         st = self.deck.state()
         a = sim.plant.qpos_adr
         sim.qpos[:, a + 3:a + 7] = [deck_quat(st.rows[i]) for i in range(self.n)]
-        sim.batch.forward()
+        sim.forward()
 
     def after_step(self, t, sim, ends):
         super().after_step(t, sim, ends)
-        d, m = sim.batch.get_data(0), sim.batch.get_model(0)
-        mujoco.mj_kinematics(m, d)
+        d = sim.poses(0)   # MuJoCo's poses of simulation 0 (mj_kinematics)
         p = sim.plant
         self.rel.append(d.xmat[p.deck].reshape(3, 3).T @ (d.xpos[p.body] - d.xpos[p.deck]))
         st = self.deck.truth
@@ -434,7 +435,7 @@ def test_the_multirate_step_in_flight_lands_as_the_reference(near_start):
         if name == "multirate":
             steps = int((res.end_step + 1).sum())
             assert 0.5 * steps < task.culled < steps      # most of the flight at 10 ms
-            legs = task.sim.plant.leg_qpos_adr
+            legs = task.physics.plant.leg_qpos_adr
             assert np.abs(res.recording.qpos[: int(20.0 / 0.01), :, legs]).max() < 1e-3
     for a, b in zip(reps["multirate"], reps["reference"]):
         assert a["status"] == b["status"] == "landed" and a["success"] and b["success"]
@@ -469,7 +470,7 @@ def test_the_locked_step_changes_nothing_before_the_lock(near_start):
     for key in ("first_contact_time", "position_error", "relative_vertical_speed",
                 "peak_normal_force", "peak_leg_force", "creep_before_lock"):
         assert rep[key] == rep_ref[key], key
-    pa = task.sim.plant
+    pa = task.physics.plant
     rel = q[lock:, pa.qpos_adr:pa.qpos_adr + 3] - q[lock:, pa.deck_qpos_adr:pa.deck_qpos_adr + 3]
     rel_ref = (q_ref[lock:, pa.qpos_adr:pa.qpos_adr + 3]
                - q_ref[lock:, pa.deck_qpos_adr:pa.deck_qpos_adr + 3])

@@ -9,8 +9,8 @@ import pytest
 from mjlander import config
 from mjlander.core.contract import Ends, ExitStatus, Task
 from mjlander.sim import loop
+from mjlander.sim.deck import Deck
 from mjlander.tasks.landing import phases, planner
-from mjlander.tasks.landing.deck import Deck
 from mjlander.tasks.landing.estimator import (
     amplitude_gain,
     heave_phase_amplitude,
@@ -161,7 +161,7 @@ def test_phase_table_names_real_guards_and_covers_every_phase():
 def test_deck_drive_writes_the_ships_state_into_the_active_simulations_only(table5):
     sim = loop.BatchSim(table5, [0, 1])
     deck = Deck(table5, [0, 1], sim.params)
-    deck.bind(sim)
+    deck.bind(sim.plant, sim.qpos, sim.qvel, sim.qfrc_applied, sim.active)
     deck.ship.advance(3.0)
     sim.active[1] = False
     before = sim.qpos[1].copy()

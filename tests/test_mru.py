@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from mjlander import config
+from mjlander.sim.deck import Deck
 from mjlander.sim.variation import parameters
-from mjlander.tasks.landing.deck import Deck
 from mjlander.tasks.landing.mru import MotionReferenceUnit
 
 

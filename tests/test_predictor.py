@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from mjlander import config
+from mjlander.sim.deck import Deck
 from mjlander.sim.variation import parameters
 from mjlander.studies.prediction_horizon import forecast_errors, rms
-from mjlander.tasks.landing.deck import Deck
 from mjlander.tasks.landing.predictor import burg
 
 

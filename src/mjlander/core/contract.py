@@ -1,23 +1,27 @@
 """The contract between the loop and a task (after dm_control's Task): what a scenario asks of
 the vehicle and when its simulations are over.
 
-The loop (mjlander.sim.loop.BatchSim.run) owns time, steps MuJoCo and ends simulations. Every
-control period it calls, in this order:
+The loop (mjlander.sim.loop.BatchSim.run) owns time, steps MuJoCo, drives the world's deck and
+ends simulations. A task sees the batch only through ``physics`` (mjlander.sim.physics.Physics:
+MuJoCo's state as named bindings, the deck, the running mask, the recording, forward and weld),
+never the loop. Every control period the loop calls, in this order:
 
-  allocate(sim, nrec)          once, before the first step
+  allocate(physics, nrec)      once, before the first step (the deck already where the ship is)
   setpoint(t, obs, ends)       the setpoint for the controller (and what ends now)
   shape_command(t, cmd)        a last change of the controller's demands
-  before_step(t, sim)          writes into MuJoCo before the physics (a driven deck)
-  plan_step(t, sim, k)         how to step: None (every active simulation coarsely) or a
+  before_step(t, physics)      writes into MuJoCo before the physics (after the loop's deck drive)
+  plan_step(t, physics, k)     how to step: None (every active simulation coarsely) or a
                                StepPlan (coarse, fine one physics step at a time, flight physics)
   observe_contact(ids, t, dt, k)  after each physics step of the finely stepped simulations
                                (and after the coarse step of those the plan asks to watch)
-  after_step(t, sim, ends)     after the control period's physics (what ends now)
-  finalize(sim, ends)          once, after the last step
+  after_step(t, physics, ends) after the control period's physics, the ship moved on to t (what
+                               ends now)
+  finalize(physics, ends)      once, after the last step
   report(i, status, reason)    simulation i's report, as plain data
 
 A task never steps MuJoCo and never ends a simulation itself: it adds to `ends` what should end,
-with a status and a reason, and the loop ends it.
+with a status and a reason, and the loop ends it. A hook's body may be one fused compiled call:
+that is an implementation of the contract, not a change to it.
 """
 
 from __future__ import annotations
@@ -119,8 +123,9 @@ class Task(abc.ABC):
     """A task for the loop: see the module docstring. Every hook but setpoint has a no-op
     default."""
 
-    def allocate(self, sim, nrec: int) -> None:
-        """Set up for sim (a BatchSim) and recordings of nrec control steps."""
+    def allocate(self, physics, nrec: int) -> None:
+        """Set up for the batch (physics: mjlander.sim.physics.Physics) and recordings of nrec
+        control steps."""
 
     @abc.abstractmethod
     def setpoint(self, t: float, obs: Observation, ends: Ends):
@@ -129,20 +134,20 @@ class Task(abc.ABC):
     def shape_command(self, t: float, cmd) -> None:
         """Change the controller's Command in place before allocation."""
 
-    def before_step(self, t: float, sim) -> None:
+    def before_step(self, t: float, physics) -> None:
         """Write into MuJoCo what must hold over the coming physics steps."""
 
-    def plan_step(self, t: float, sim, k: int) -> StepPlan | None:
+    def plan_step(self, t: float, physics, k: int) -> StepPlan | None:
         """How to step control step k; None: every active simulation coarsely."""
         return None
 
     def observe_contact(self, ids: np.ndarray, t: float, dt: float, k: int) -> None:
         """After a physics step of dt s ending at t s, of simulations ids."""
 
-    def after_step(self, t: float, sim, ends: Ends) -> None:
+    def after_step(self, t: float, physics, ends: Ends) -> None:
         """After the control period's physics, at t s."""
 
-    def finalize(self, sim, ends: Ends) -> None:
+    def finalize(self, physics, ends: Ends) -> None:
         """After the last step."""
 
     def report(self, i: int, status: ExitStatus, reason: str) -> dict:

@@ -26,6 +26,8 @@ from mjlander.core import interrupt as _interrupt
 from mjlander.core.contract import Ends, ExitStatus, Observation, StepPlan, StepView, Task
 from mjlander.core.limits import check_memory
 from mjlander.sim.checks import FAR, NONFINITE, TILT, WARNING, check_state
+from mjlander.sim.deck import Deck
+from mjlander.sim.physics import AttitudeGains, Physics
 from mjlander.sim.recording import BatchResult, Recording
 from mjlander.sim.stepping import FLIGHT_PHYSICS, coarse_groups, flight_flags
 from mjlander.sim.variation import parameters
@@ -78,13 +80,23 @@ class BatchSim:
         self.gain = b.expand("actuator_gainprm")
         self.time = b.bind("time")
         b.reset(keyframe=np.zeros(n, dtype=np.int32))  # hover controls; state at qpos0
+        self.status = np.full(n, ExitStatus.RUNNING, dtype=object)
+        self.reason = np.full(n, "", dtype=object)
+        self.end_step = np.zeros(n, dtype=int)
+        self.active = np.ones(n, dtype=bool)
+        self.nactive = n      # active.sum(), kept by finish()
         # per-simulation values of the keys that may vary within a batch
         self.params = parameters(scenario, self.seeds, overrides)
         prm = self.params
         self.sensors = SensorSuite(scenario.sensors, self.seeds, self.dt,
                                    translation_cutoff=prm["sensors.translation_cutoff"][:, None],
                                    rotation_cutoff=prm["sensors.rotation_cutoff"][:, None])
-        self.wind = wind_field(scenario, self.seeds, prm, self.plant)
+        # the world's deck (with a ship): built before the wind, which reads its pose
+        self.deck = None
+        if scenario.ship is not None:
+            self.deck = Deck(scenario, self.seeds, prm)
+            self.deck.bind(self.plant, self.qpos, self.qvel, self.qfrc_applied, self.active)
+        self.wind = wind_field(scenario, self.seeds, prm, self.plant, self.deck)
         self.air = np.zeros((n, 3))   # m/s, the air at each vehicle over the last period
         self.k_d = drag_coefficient(scenario.vehicle, scenario.wind.air_density)
         self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt,
@@ -92,11 +104,6 @@ class BatchSim:
                                      translation_cutoff=prm["sensors.translation_cutoff"][:, None],
                                      gravity=model_mod.gravity(m))
         self.allocator = Allocator(scenario.vehicle, scenario.controller.mixer)
-        self.status = np.full(n, ExitStatus.RUNNING, dtype=object)
-        self.reason = np.full(n, "", dtype=object)
-        self.end_step = np.zeros(n, dtype=int)
-        self.active = np.ones(n, dtype=bool)
-        self.nactive = n      # active.sum(), kept by finish()
         self._all = np.arange(n)
         self._flags = None    # MuJoCo's disable flags per simulation, for flight physics
         # multi-rate physics (0: off): in flight, and for a vehicle locked to the deck
@@ -115,6 +122,13 @@ class BatchSim:
         self._actuator_ids = np.zeros(1, ACTUATOR_IDS)
         ids = self._actuator_ids[0]
         ids["thrust"], ids["rudder"], ids["body"] = p.thrust_ids, p.rudder_ids, p.body
+        ctrl = self.controller
+        self.physics = Physics(
+            plant=p, nsim=n, dt=self.dt, qpos=self.qpos, qvel=self.qvel,
+            qfrc_applied=self.qfrc_applied, sensordata=b.bind("sensordata"), active=self.active,
+            deck=self.deck, _batch=b,
+            _attitude_gains=lambda: AttitudeGains(*ctrl.attitude_gains(), ctrl.limits.u_rp_max),
+            _wind_over_deck=lambda: self.wind.over_deck())
 
     # --- state views --------------------------------------------------------------------------
     @property
@@ -192,8 +206,12 @@ class BatchSim:
                      f"control_period {self.dt:g} s")
         rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq,
                                  self.plant.model.nv, lean=lean)
-        self.recording = rec
-        task.allocate(self, nsteps + 1)
+        self.recording = self.physics.recording = rec
+        deck, physics = self.deck, self.physics
+        if deck is not None:   # the deck where the ship is at t = 0
+            deck.drive()
+            self.batch.forward()
+        task.allocate(physics, nsteps + 1)
         ends = Ends(self.active)
         pa = self.plant
         div = self.scenario.divergence
@@ -249,9 +267,13 @@ class BatchSim:
             self.end_step[self.active] = k
             if k == nsteps:
                 break
-            task.before_step(t, self)
-            self._advance(task, task.plan_step(t, self, k), t, k)
-            task.after_step(t + self.dt, self, ends)
+            if deck is not None:
+                deck.drive()
+            task.before_step(t, physics)
+            self._advance(task, task.plan_step(t, physics, k), t, k)
+            if deck is not None:
+                deck.advance(self.dt)
+            task.after_step(t + self.dt, physics, ends)
             self.end(ends, k)
             if progress is not None:
                 progress(k + 1, nsteps)
@@ -263,7 +285,7 @@ class BatchSim:
         if not lean:  # the vehicle's pose and velocity, from the recorded MuJoCo state
             rec.vehicle_from_state(qp, self._quat, qv, self._angvel)
         last = int(self.end_step.max())
-        task.finalize(self, ends)
+        task.finalize(physics, ends)
         self.end(ends, last)
         self.finish(self.active.copy(), ExitStatus.COMPLETED, "ran the full duration", last)
         wall = _time.perf_counter() - t0

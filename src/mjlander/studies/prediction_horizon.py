@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from mjlander import config
+from mjlander.sim.deck import Deck
 from mjlander.sim.variation import parameters
-from mjlander.tasks.landing.deck import Deck
 from mjlander.tasks.landing.estimator import heave_phase_amplitude
 from mjlander.tasks.landing.mru import MotionReferenceUnit
 from mjlander.tasks.landing.predictor import (

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 
-import mujoco
 import numpy as np
 
 from mjlander.core.jit import clip1, kernel, max1
@@ -100,30 +99,16 @@ def level_on_gear(t, euler, prev_euler, started, phase, touchdown_at, cut, kp, k
 
 
 class DeckLock:
-    """The deck lock (a harpoon): a weld equality in the model that holds the vehicle (body2) at
-    its pose in the deck's (body1) frame once engaged."""
+    """The deck lock (a harpoon): the model's weld equality ``deck_lock`` that holds the vehicle
+    (body2) at its pose in the deck's (body1) frame once engaged.
 
-    def __init__(self, sim):
-        self._sim = sim
-        self._eq_data = sim.batch.expand("eq_data")
-        self._eq_active = sim.batch.bind("eq_active")
+    Args:
+      physics: the batch as the task sees it (mjlander.sim.physics.Physics).
+    """
+
+    def __init__(self, physics):
+        self._physics = physics
 
     def engage(self, ids: np.ndarray) -> None:
         """Weld the vehicles of simulations ids to the deck where they stand now."""
-        sim = self._sim
-        p = sim.plant
-        for i in ids:
-            d = sim.batch.get_data(i)
-            m = sim.batch.get_model(i)
-            mujoco.mj_kinematics(m, d)
-            x1, q1 = d.xpos[p.deck], d.xquat[p.deck]
-            x2, q2 = d.xpos[p.body], d.xquat[p.body]
-            q1inv = np.array([q1[0], -q1[1], -q1[2], -q1[3]])
-            relpos = np.zeros(3)
-            mujoco.mju_rotVecQuat(relpos, x2 - x1, q1inv)
-            relq = np.zeros(4)
-            mujoco.mju_mulQuat(relq, q1inv, q2)
-            self._eq_data[i, p.lock, 0:3] = 0.0
-            self._eq_data[i, p.lock, 3:6] = relpos
-            self._eq_data[i, p.lock, 6:10] = relq
-        self._eq_active[ids, p.lock] = 1.0
+        self._physics.weld(ids, self._physics.plant.lock)

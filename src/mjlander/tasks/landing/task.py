@@ -14,9 +14,9 @@ from mjlander.core.contract import Ends, ExitStatus, Observation, Setpoint, Step
 from mjlander.core.filters import LowPass
 from mjlander.core.geometry import rownorm
 from mjlander.sim.loop import BatchSim
+from mjlander.sim.physics import Physics
 from mjlander.sim.variation import parameters
 from mjlander.tasks.landing.contact import DeckLock, level_on_gear, step_plan, weight_on_gear
-from mjlander.tasks.landing.deck import Deck
 from mjlander.tasks.landing.estimator import amplitude_gain, sink_rate_gain
 from mjlander.tasks.landing.guidance import (
     GAVE_UP_CANNOT_CLOSE,
@@ -41,6 +41,9 @@ class ShipLanding(Task):
       scenario: a scenario with ship and landing sections.
       seeds: per-simulation seeds, (nsim,).
       params: the per-simulation values of mjlander.sim.variation (default: from the seeds).
+
+    The deck is the world's (Physics.deck: the loop drives it); the landing reads it from
+    allocate on.
     """
 
     def __init__(self, scenario: Scenario, seeds, params: dict | None = None):
@@ -50,8 +53,8 @@ class ShipLanding(Task):
         self.cfg = scenario.landing
         self.seeds = np.atleast_1d(seeds)
         n = self.n = len(self.seeds)
-        params = parameters(scenario, self.seeds) if params is None else params
-        self.deck = Deck(scenario, self.seeds, params)
+        self.params = parameters(scenario, self.seeds) if params is None else params
+        self.deck = None   # the world's deck (Physics.deck), from allocate on
         self.mru = MotionReferenceUnit(scenario, self.seeds)
         self.phase = np.full(n, APPROACH, dtype=int)
         self.phase_log: list[list[tuple[str, float]]] = [[(KEYS[APPROACH], 0.0)]
@@ -62,11 +65,7 @@ class ShipLanding(Task):
         # the landing's constants (the vehicle's feet are filled in by allocate)
         self.prm = landing_params(scenario, self.pred_prm)
         self.predicts = self.prm[0]["predictor"] == PREDICT_AR
-        # the per-simulation state, one row per simulation; the named attributes are views of
-        # its fields (task.plan_crest, task.go_arounds, ...)
-        self.state = initial_state(scenario, params, self.deck.wave_frequency)
-        for name in LANDING_STATE.names:
-            setattr(self, name, self.state[name])
+        self.state = None   # the per-simulation state (LANDING_STATE), made by allocate
         self.touchdown_at = np.full(n, np.nan)   # weight on gear detected, s
         self.wod_at_contact = np.full((n, 2), np.nan)   # wind over deck: m/s, rad off the bow
         self.locked_at = np.full(n, np.nan)
@@ -82,10 +81,16 @@ class ShipLanding(Task):
         self._log_rows = np.zeros(n, PHASE_LOG)   # phase changes in kernels, for phase_log
 
     # --- the loop's hooks ------------------------------------------------------------------------
-    def allocate(self, sim: BatchSim, nrec: int) -> None:
-        p = sim.plant
+    def allocate(self, physics: Physics, nrec: int) -> None:
+        p = physics.plant
         m = p.model
-        self.sim = sim
+        self.physics = physics
+        self.deck = physics.deck
+        # the per-simulation state, one row per simulation; the named attributes are views of
+        # its fields (task.plan_crest, task.go_arounds, ...)
+        self.state = initial_state(self.sc, self.params, self.deck.wave_frequency)
+        for name in LANDING_STATE.names:
+            setattr(self, name, self.state[name])
         fb = m.geom_bodyid[p.foot_geoms]
         # foot centres in the vehicle frame (legs extended) and their radius, m
         self.feet = np.ascontiguousarray(m.body_pos[fb] + m.geom_pos[p.foot_geoms], dtype=float)
@@ -94,7 +99,7 @@ class ShipLanding(Task):
         prm = self.prm[0]
         prm["feet"], prm["foot_radius"], prm["clearance"] = self.feet, self.foot_radius, \
             self.clearance
-        rec = sim.recording
+        rec = physics.recording
         # a lean recording (batch summaries) keeps the contact force, not the deck's track
         rows = 0 if rec.lean else nrec
         rec.extra.update(phase=np.zeros((rows, self.n), np.int8),
@@ -106,18 +111,13 @@ class ShipLanding(Task):
         if self.sc.ship.rolls:   # a rolling deck: its pitch and roll, rad, too
             rec.extra.update(deck_pitch=np.zeros((rows, self.n)),
                              deck_roll=np.zeros((rows, self.n)))
-        self.sensordata = sim.batch.bind("sensordata")
-        self.lock = DeckLock(sim)
+        self.lock = DeckLock(physics)
         # radius of the sphere about the vehicle's origin that holds every foot, any attitude
         self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
         self._leg_adr = np.asarray(p.leg_qpos_adr, dtype=np.int64)
         self._z_adr, self._vz_adr = p.qpos_adr + 2, p.qvel_adr + 2
         self._force = rec.extra["contact_force"]
         self.monitor = TouchdownMonitor.of(p, self.n, self.sc.vehicle.mass, self.cfg)
-        self.deck.bind(sim)
-        sim.wind.follow(self.deck)      # the airwake and ground effect need the deck's pose
-        self.deck.drive()
-        sim.batch.forward()
 
     def setpoint(self, t: float, obs: Observation, ends: Ends) -> Setpoint:
         self._euler = obs.euler
@@ -125,12 +125,12 @@ class ShipLanding(Task):
         if self.predicts:
             predictor_update(t, meas, self.pred_prm, self.pred)
         nabort = guidance_step(t, obs.pos, obs.euler, meas, self._started, self.prm, self.state,
-                               self.phase, self.sim.active, self._log_rows, self._sp.rows,
+                               self.phase, self.physics.active, self._log_rows, self._sp.rows,
                                self.pred)
         self._started = True
         self._log(t)
         # what the vehicle should be at, truly: the deck's spot and the planned height (no lag)
-        k, truth = int(round(t / self.sim.dt)), self.deck.state()
+        k, truth = int(round(t / self.physics.dt)), self.deck.state()
         self._target[k, :, :2] = truth.pos[:, :2]
         self._target[k, :, 2] = self.state["target_z"]
         if nabort:
@@ -145,25 +145,22 @@ class ShipLanding(Task):
         """After touchdown: level the vehicle on its gear while thrust ramps to zero, yaw off."""
         started = self._prev_euler is not None
         if not started:
-            ctrl = self.sim.controller
             self._prev_euler = np.empty((self.n, 3))
-            self._level_kp, self._level_kd = ctrl.attitude_gains()
-            self._level_lim = ctrl.limits.u_rp_max
+            self._level = self.physics.attitude_gains()
+        g = self._level
         level_on_gear(t, np.ascontiguousarray(self._euler), self._prev_euler, started,
-                      self.phase, self.touchdown_at, self.cfg.thrust_cut_time, self._level_kp,
-                      self._level_kd, self._level_lim, self.sim.dt, cmd.u)
+                      self.phase, self.touchdown_at, self.cfg.thrust_cut_time, g.kp, g.kd,
+                      g.limit, self.physics.dt, cmd.u)
 
-    def before_step(self, t: float, sim: BatchSim) -> None:
-        self.deck.drive()
-
-    def plan_step(self, t: float, sim: BatchSim, k: int) -> StepPlan:
+    def plan_step(self, t: float, physics: Physics, k: int) -> StepPlan:
         """Coarse steps in flight and once settled; one physics step at a time from just above
         the deck until settled, so that contact figures are resolved at the physics rate."""
         self._force[k] = 0.0
         plan = self._plan
         ncoarse, nfine, nwatch, nfar = step_plan(
-            sim.qpos, sim.qvel, self._z_adr, self._vz_adr, self.deck.truth.rows, sim.active,
-            self.phase, self.monitor.first_contact, self.clearance, self.reach, sim.dt,
+            physics.qpos, physics.qvel, self._z_adr, self._vz_adr, self.deck.truth.rows,
+            physics.active, self.phase, self.monitor.first_contact, self.clearance, self.reach,
+            physics.dt,
             plan.rows)
         plan.counts = (ncoarse, nfine, nwatch)
         if self.cull:
@@ -172,8 +169,8 @@ class ShipLanding(Task):
 
     def observe_contact(self, ids: np.ndarray, t: float, dt: float, k: int) -> None:
         """Feed the touchdown monitor and the contact force record."""
-        sim, p = self.sim, self.sim.plant
-        f = self.sensordata[ids][:, p.touch_adr]
+        sim, p = self.physics, self.physics.plant
+        f = sim.sensordata[ids][:, p.touch_adr]
         self._force[k, ids] = np.maximum(self._force[k, ids], f.sum(axis=1))
         q, qd = sim.qpos[ids], sim.qvel[ids]
         vehicle = Body(pos=q[:, p.qpos_adr:p.qpos_adr + 3], vel=qd[:, p.qvel_adr:p.qvel_adr + 3],
@@ -181,12 +178,12 @@ class ShipLanding(Task):
         deck = DeckPose(*self.deck.spot_from_joints(q, qd))
         self.monitor.update(ids, t, dt, f, vehicle, deck, self.deck.attitude_from_joints(q, qd))
 
-    def after_step(self, t: float, sim: BatchSim, ends: Ends) -> None:
+    def after_step(self, t: float, sim: Physics, ends: Ends) -> None:
         cfg = self.cfg
-        self.deck.advance(sim.dt)
         k = int(round(t / sim.dt)) - 1    # the control step just taken
         rec = sim.recording.extra
-        st = self.deck.truth      # the deck at the step's start, t - dt
+        st = self.deck.truth      # the deck at the step's start, t - dt (the loop has moved the
+                                  # ship on; its state is computed anew when next asked for)
         if not sim.recording.lean:
             rec["phase"][k] = self.phase
             rec["deck_pos"][k] = st.pos
@@ -204,7 +201,7 @@ class ShipLanding(Task):
             return   # everything below concerns simulations that have touched the deck
         new = mon.touched & np.isnan(self.wod_at_contact[:, 0])
         if new.any():
-            self.wod_at_contact[new] = sim.wind.over_deck()[new]
+            self.wod_at_contact[new] = sim.wind_over_deck()[new]
         self._judge_contact(t, sim, ends, st)
 
     def _judge_contact(self, t, sim, ends, st) -> None:
@@ -244,7 +241,7 @@ class ShipLanding(Task):
             ends.add(np.arange(self.n) == i, ExitStatus.LANDED if ok else ExitStatus.CRASHED,
                      why)
 
-    def finalize(self, sim: BatchSim, ends: Ends) -> None:
+    def finalize(self, sim: Physics, ends: Ends) -> None:
         ends.add(sim.active.copy(), ExitStatus.TIMED_OUT,
                  f"never landed within {self.sc.simulation.duration:g} s")
 
@@ -268,7 +265,7 @@ class ShipLanding(Task):
     def _enter(self, mask: np.ndarray, phase: int, t: float) -> None:
         """The simulations in mask into phase (the kernels' enter), logged."""
         for i in np.flatnonzero(mask):
-            enter(i, phase, self.phase, self.sim.active, self._log_rows)
+            enter(i, phase, self.phase, self.physics.active, self._log_rows)
         self._log(t)
 
 

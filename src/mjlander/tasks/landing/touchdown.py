@@ -15,6 +15,7 @@ import numpy as np
 
 from mjlander.core.geometry import lever_velocity1, rotate_zyx1, tilt1
 from mjlander.core.jit import held_since, kernel, layout, max1
+from mjlander.sim.deck import DeckAttitude, DeckPose
 
 CONTACT_LOST = 0.005                  # s without force that counts as a bounce
 FIRST_IMPACT = 1.0                    # s, longest first impact
@@ -115,26 +116,6 @@ class Body(NamedTuple):
     pos: np.ndarray
     vel: np.ndarray
     quat: np.ndarray
-
-
-class DeckPose(NamedTuple):
-    """Rows of the deck's state, (k, ...): the landing spot's pos m and vel m/s (world), yaw
-    rad and yaw_rate rad/s."""
-
-    pos: np.ndarray
-    vel: np.ndarray
-    yaw: np.ndarray
-    yaw_rate: np.ndarray
-
-
-class DeckAttitude(NamedTuple):
-    """Rows of a rolling deck's attitude, (k,): pitch (bow down) and roll (port up), rad, and
-    their rates, rad/s (zeros on a flat deck)."""
-
-    pitch: np.ndarray
-    roll: np.ndarray
-    pitch_rate: np.ndarray
-    roll_rate: np.ndarray
 
 
 class TouchdownMonitor:

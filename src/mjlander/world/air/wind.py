@@ -34,9 +34,11 @@ class WindField:
       cfg: wind settings.
       seeds: per-simulation seeds, (nsim,).
       low, high: per-simulation steady wind range, m/s, (nsim,); default cfg.min, cfg.max.
+      deck: the ship's deck (mjlander.sim.deck.Deck; None without a ship): the paper's wind
+        does not depend on the ship, its wind over deck does.
     """
 
-    def __init__(self, cfg: Wind, seeds, *, low=None, high=None):
+    def __init__(self, cfg: Wind, seeds, *, low=None, high=None, deck=None):
         seeds = np.atleast_1d(seeds)
         self.cfg = cfg
         n = len(seeds)
@@ -53,9 +55,6 @@ class WindField:
         self._next = 0.0
         self.gust = np.zeros((n, 3))
         self.rotor_factor = np.ones((n, 4))   # every rotor in free air (the paper's)
-
-    def follow(self, deck) -> None:
-        """The paper's wind does not depend on the ship; its wind over deck does."""
         self._deck = deck
 
     def over_deck(self) -> np.ndarray:
@@ -116,10 +115,12 @@ class DrydenWind:
 
     Args:
       sc: the scenario; seeds: per simulation; params: mjlander.sim.variation's values
-        (wind.speed, wind.direction_deg); plant: the compiled model's indices.
+        (wind.speed, wind.direction_deg); plant: the compiled model's indices; deck: the
+        ship's deck (mjlander.sim.deck.Deck; None without a ship), whose state the airwake and
+        the ground effect read every step.
     """
 
-    def __init__(self, sc, seeds, params: dict, plant):
+    def __init__(self, sc, seeds, params: dict, plant, deck=None):
         cfg, n = sc.wind, len(np.atleast_1d(seeds))
         self.cfg = cfg
         self.prm = np.zeros(1, AIR_PARAMS)
@@ -144,14 +145,10 @@ class DrydenWind:
         self.state["x"] = stationary_start(n, self.noise.next())["x"]
         self.state["speed"] = params["wind.speed"]
         self.state["direction"] = np.radians(params["wind.direction_deg"])
-        self._deck = None
+        self._deck = deck
         self._still = np.zeros(n, DECK_STATE)      # no ship: the deck rows are never read
         self.air = np.zeros((n, 3))
         self.rotor_factor = np.ones((n, 4))
-
-    def follow(self, deck) -> None:
-        """The landing's deck (mjlander.tasks.landing.deck.Deck): its state is read every step."""
-        self._deck = deck
 
     def over_deck(self) -> np.ndarray:
         """The mean wind relative to the ship at the reference height as last computed: speed
@@ -292,8 +289,9 @@ def _over_deck(rx, ry, yaw, out):
         out[i, 0], out[i, 1] = over_deck1(rx[i], ry[i], yaw[i])
 
 
-def wind_field(sc, seeds, params: dict, plant):
-    """The scenario's wind: the paper's WindField or a DrydenWind."""
+def wind_field(sc, seeds, params: dict, plant, deck=None):
+    """The scenario's wind: the paper's WindField or a DrydenWind, given the ship's deck (None
+    without a ship) when it is built."""
     if sc.wind.model == "dryden":
-        return DrydenWind(sc, seeds, params, plant)
-    return WindField(sc.wind, seeds, low=params["wind.min"], high=params["wind.max"])
+        return DrydenWind(sc, seeds, params, plant, deck)
+    return WindField(sc.wind, seeds, low=params["wind.min"], high=params["wind.max"], deck=deck)

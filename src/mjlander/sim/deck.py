@@ -1,5 +1,8 @@
-"""The ship's deck: its motion (the ship model of mjlander.world.ship.ship) and its drive in MuJoCo (what
-the landing controller measures of it: landing.mru).
+"""The ship's deck in the loop: its motion (the ship model of mjlander.world.ship.ship), its drive
+into MuJoCo, and its pose read back from MuJoCo's joints. The loop (mjlander.sim.loop) builds it
+when the scenario has a ship, gives it to the wind when the wind is built, drives it before every
+control period's physics and moves it on after; a task reads it (Physics.deck) and never
+drives it. What the landing controller measures of it is mjlander.tasks.landing.mru's.
 
 A mocap body has no velocity for the contact solver, so the deck rides on four driven joints
 (x, y, z, yaw) whose positions and velocities are set to the ship's every control step, with its
@@ -10,14 +13,34 @@ new sea or ship model replaces Deck.ship and nothing else.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from mjlander.config import Scenario
 from mjlander.core.geometry import lever_velocity1, rotate_zyx1
 from mjlander.core.jit import kernel
-from mjlander.tasks.landing.touchdown import DeckAttitude
 from mjlander.world.ship.ship import DeckState, Ship, SpectralShip
+
+
+class DeckPose(NamedTuple):
+    """Rows of the deck's state, (k, ...): the landing spot's pos m and vel m/s (world), yaw
+    rad and yaw_rate rad/s."""
+
+    pos: np.ndarray
+    vel: np.ndarray
+    yaw: np.ndarray
+    yaw_rate: np.ndarray
+
+
+class DeckAttitude(NamedTuple):
+    """Rows of a rolling deck's attitude, (k,): pitch (bow down) and roll (port up), rad, and
+    their rates, rad/s (zeros on a flat deck)."""
+
+    pitch: np.ndarray
+    roll: np.ndarray
+    pitch_rate: np.ndarray
+    roll_rate: np.ndarray
 
 
 def ship_from_config(sc: Scenario, params: dict, seeds=None) -> Ship:
@@ -65,10 +88,13 @@ class Deck:
             self._truth_t = self.ship.t
         return self.truth
 
-    def bind(self, sim) -> None:
-        """The deck's joints and mass in sim's model."""
-        p = sim.plant
-        self._sim = sim
+    def bind(self, plant, qpos: np.ndarray, qvel: np.ndarray, qfrc_applied: np.ndarray,
+             active: np.ndarray) -> None:
+        """The deck's joints and mass in plant's model (mjlander.vehicle.model.Plant), and the
+        batch's arrays it drives: qpos (nsim, nq), qvel and qfrc_applied (nsim, nv), bound to
+        MuJoCo, and the loop's active mask (nsim,) (read)."""
+        p = plant
+        self._qpos, self._qvel, self._qfrc, self._active = qpos, qvel, qfrc_applied, active
         self._mass = float(p.model.body_mass[p.deck])
         self._inertia = np.array(p.model.body_inertia[p.deck], dtype=float)
         self._qpos_adr, self._qvel_adr = p.deck_qpos_adr, p.deck_qvel_adr
@@ -77,14 +103,13 @@ class Deck:
     def drive(self) -> None:
         """Write the ship's state now into the deck joints of the active simulations, and its
         acceleration as a force."""
-        sim = self._sim
         if self._joints == 6:
-            _drive_rolling(sim.qpos, sim.qvel, sim.qfrc_applied, self._qpos_adr, self._qvel_adr,
+            _drive_rolling(self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr,
                            self._mass, self._inertia, self.ship.lever, self.state().rows,
-                           sim.active)
+                           self._active)
             return
-        _drive(sim.qpos, sim.qvel, sim.qfrc_applied, self._qpos_adr, self._qvel_adr, self._mass,
-               self.state().rows, sim.active)
+        _drive(self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr, self._mass,
+               self.state().rows, self._active)
 
     def advance(self, dt: float) -> None:
         """Move the ship on by dt s."""
@@ -168,3 +193,4 @@ def _drive_rolling(qpos, qvel, qfrc, a, v, mass, inertia, lever, deck, active):
         qfrc[i, v + 4] = inertia[1] * d.pitch[2]
         qpos[i, a + 5], qvel[i, v + 5] = d.roll[0], d.roll[1]
         qfrc[i, v + 5] = inertia[0] * d.roll[2]
+
