@@ -2,6 +2,7 @@
 the loop's contract. Fast: no full landing."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -144,15 +145,38 @@ def test_flight_guards(table5):
     assert not phases.abort(**dict(fine, sink=c.abort_speed * 2), prm=prm)
 
 
+def test_the_deck_guards_land_once_grounded_and_lock_after_the_delay():
+    nan, inf = math.nan, math.inf
+    L = phases.LANDED
+    # touchdown -> landed: once the monitor's grounded_at is set, for a live simulation only
+    assert phases.grounded(True, 12.3, phases.TOUCHDOWN)
+    assert not phases.grounded(True, nan, phases.TOUCHDOWN)
+    assert not phases.grounded(False, 12.3, phases.TOUCHDOWN)
+    assert not phases.grounded(True, 12.3, L)            # already landed
+    # landed -> locked: grounded for lock_delay, once
+    assert phases.lock_due(True, L, nan, 0.5, 0.5)
+    assert not phases.lock_due(True, L, nan, 0.49, 0.5)
+    assert not phases.lock_due(True, L, 13.0, 0.7, 0.5)    # engaged already
+    assert not phases.lock_due(True, phases.TOUCHDOWN, nan, inf, 0.5)
+    # the row forms: grounded for t - grounded_at, 0 before
+    out = np.zeros(3, bool)
+    alive = np.array([True, True, False])
+    phase = np.array([L, L, L])
+    n = phases.lock_due_rows(alive, phase, np.full(3, nan), np.array([10.0, nan, 10.0]), 10.5,
+                             0.5, out)
+    assert n == 1 and out.tolist() == [True, False, False]
+    n = phases.grounded_rows(alive, np.array([1.0, nan, 1.0]), np.array([5, 5, 5]), out)
+    assert n == 1 and out.tolist() == [True, False, False]
+
+
 def test_phase_table_names_real_guards_and_covers_every_phase():
     from mjlander.tasks.landing import contact
 
     entered = {tr.target for tr in phases.TRANSITIONS}
     assert entered == set(phases.Phase) - {phases.Phase.APPROACH}
-    for tr in phases.TRANSITIONS:
-        if tr.guard in ("grounded", "lock_due"):
-            continue   # conditions on the touchdown monitor's figures (ShipLanding)
-        assert callable(getattr(phases, tr.guard, None) or getattr(contact, tr.guard)), tr
+    for tr in phases.TRANSITIONS:   # every guard a compiled kernel, none inline in the task
+        guard = getattr(phases, tr.guard, None) or getattr(contact, tr.guard)
+        assert hasattr(guard, "py_func") or os.environ.get("NUMBA_DISABLE_JIT") == "1", tr
     assert [p.key for p in phases.Phase][4] == "go_around"
     assert phases.Phase.GO_AROUND.title == "go-around"
 
@@ -224,6 +248,34 @@ def test_the_loop_calls_the_hooks_in_order_and_ends_what_a_task_asks(table5):
     assert res.status[0] == ExitStatus.CRASHED and res.reason[0] == "probe"
     assert res.end_step[0] == 2     # ended after its third control step (t = 0.03 s)
     assert res.status[1] == ExitStatus.COMPLETED
+
+
+def test_a_task_sees_the_batch_through_the_physics_view_not_the_loop(table5):
+    from mjlander.sim.physics import Physics
+    from mjlander.tasks.landing.task import ShipLanding
+
+    seen = {}
+
+    class Look(ShipLanding):
+        def allocate(self, physics, nrec):
+            super().allocate(physics, nrec)
+            seen["allocate"] = physics
+
+        def plan_step(self, t, physics, k):
+            seen["plan_step"] = physics
+            return super().plan_step(t, physics, k)
+
+    sc = config.override(table5, "simulation.duration", 0.05)
+    sim = loop.BatchSim(sc, [0, 1])
+    sim.run(Look(sc, sim.seeds, sim.params))
+    physics = seen["allocate"]
+    assert seen["plan_step"] is physics and isinstance(physics, Physics)
+    # MuJoCo's state as the batch's own bindings, the loop's mask, the world's deck
+    assert np.shares_memory(physics.qpos, sim.qpos) and physics.active is sim.active
+    assert physics.deck is sim.deck and physics.recording is sim.recording
+    # and nothing of the loop: no stepping, no ending, no controller, wind or batch
+    for name in ("step", "finish", "end", "run", "controller", "wind", "batch", "sensors"):
+        assert not hasattr(physics, name), name
 
 
 def test_ends_keeps_the_first_reason_and_the_alive_mask():

@@ -12,13 +12,15 @@ the one function that moves a simulation into a phase and logs it.
   touchdown -> landed     grounded: on all four feet (the touchdown monitor's grounded_at)
   landed -> locked        lock due: lock_delay after grounded, the deck lock engages
 
-Each guard is a small kernel below (or, for the last three, in mjlander.tasks.landing.contact); the
-table TRANSITIONS names them, and a test checks every logged change of a landing against it.
+Each guard is a small kernel below (weight_on_gear, which also reads the legs, in
+mjlander.tasks.landing.contact); the table TRANSITIONS names them, a test checks that every name
+is a kernel, and another every logged change of a landing against the table.
 """
 
 from __future__ import annotations
 
 import enum
+import math
 from typing import NamedTuple
 
 from mjlander.core.jit import kernel, layout
@@ -139,3 +141,41 @@ def climbed(z_ref, hold_z):
     """go_around -> align: the climb reference back at the holding altitude (m)."""
     return not z_ref < hold_z
 
+
+# --- the guards on the deck (the touchdown monitor's figures) ----------------------------------
+@kernel
+def grounded(alive, grounded_at, phase):
+    """touchdown -> landed: on all four feet inside the grid (the touchdown monitor's
+    grounded_at, s: finite once it holds), not landed yet."""
+    return alive and math.isfinite(grounded_at) and phase < LANDED
+
+
+@kernel
+def lock_due(alive, phase, locked_at, grounded_for, lock_delay):
+    """landed -> locked: landed and grounded for lock_delay s (grounded_for, s), the lock not yet
+    engaged (locked_at, s: NaN). Without the lock (landing.lock: false) it marks once when the
+    lock would have engaged."""
+    return alive and phase == LANDED and not math.isfinite(locked_at) and \
+        grounded_for >= lock_delay
+
+
+@kernel
+def grounded_rows(alive, grounded_at, phase, out):
+    """grounded for every simulation, into out (nsim,) bool; returns how many hold."""
+    count = 0
+    for i in range(out.shape[0]):
+        out[i] = grounded(alive[i], grounded_at[i], phase[i])
+        count += out[i]
+    return count
+
+
+@kernel
+def lock_due_rows(alive, phase, locked_at, grounded_at, t, lock_delay, out):
+    """lock_due for every simulation at t s (grounded for t - grounded_at s; 0 while not
+    grounded), into out (nsim,) bool; returns how many hold."""
+    count = 0
+    for i in range(out.shape[0]):
+        since = t - grounded_at[i] if math.isfinite(grounded_at[i]) else 0.0
+        out[i] = lock_due(alive[i], phase[i], locked_at[i], since, lock_delay)
+        count += out[i]
+    return count

@@ -28,10 +28,19 @@ from mjlander.tasks.landing.guidance import (
 )
 from mjlander.tasks.landing.judge import judge, touchdown_report
 from mjlander.tasks.landing.mru import MotionReferenceUnit
-from mjlander.tasks.landing.phases import APPROACH, KEYS, LANDED, LOCKED, PHASE_LOG, enter
+from mjlander.tasks.landing.phases import (
+    APPROACH,
+    KEYS,
+    LANDED,
+    LOCKED,
+    PHASE_LOG,
+    enter,
+    grounded_rows,
+    lock_due_rows,
+)
 from mjlander.tasks.landing.predictor import initial_state as predictor_state
 from mjlander.tasks.landing.predictor import predictor_params, predictor_update
-from mjlander.tasks.landing.touchdown import Body, DeckPose, TouchdownMonitor, deck_frame, elapsed
+from mjlander.tasks.landing.touchdown import Body, DeckPose, TouchdownMonitor, deck_frame
 
 
 class ShipLanding(Task):
@@ -79,6 +88,7 @@ class ShipLanding(Task):
         self._sp = Setpoint.empty(n)
         self._plan = StepPlan(n, flight=self.cull)
         self._log_rows = np.zeros(n, PHASE_LOG)   # phase changes in kernels, for phase_log
+        self._guard = (np.zeros(n, bool), np.zeros(n, bool))   # grounded, lock_due: (nsim,)
 
     # --- the loop's hooks ------------------------------------------------------------------------
     def allocate(self, physics: Physics, nrec: int) -> None:
@@ -217,14 +227,13 @@ class ShipLanding(Task):
                  f"did not settle within {s.settle_within:g} s of first contact")
         # on all four feet inside the grid -> landed; measure creep, then lock
         alive = ends.alive
-        grounded = alive & np.isfinite(mon.grounded_at) & (self.phase < LANDED)
-        if grounded.any():
+        grounded, lock_now = self._guard
+        if grounded_rows(alive, mon.grounded_at, self.phase, grounded):
             self._enter(grounded, LANDED, t)
             self._settle_xy[grounded] = deck_frame(sim.pos, st.pos, st.yaw)[grounded]
         # (once: without the lock, locked_at is when it would have engaged)
-        lock_now = alive & (self.phase == LANDED) & ~np.isfinite(self.locked_at) & \
-            (elapsed(mon.grounded_at, t) >= cfg.lock_delay)
-        if lock_now.any():
+        if lock_due_rows(alive, self.phase, self.locked_at, mon.grounded_at, t, cfg.lock_delay,
+                         lock_now):
             xy = deck_frame(sim.pos, st.pos, st.yaw)
             self.creep[lock_now] = (rownorm(xy - self._settle_xy)
                                     / max(cfg.lock_delay, 1e-9))[lock_now]
