@@ -58,7 +58,7 @@ def test_on_the_deck_each_rotor_gets_the_cheeseman_bennett_factor_of_its_height(
                  ("ship.wave_amplitude", 0.0), ("wind.airwake.enabled", False)):
         sc = config.override(sc, k, v)
     sim = BatchSim(sc, [0])
-    task = ShipLanding(sc, [0], sim.params)
+    task = ShipLanding(sc, [0], sim.variation)
     res = sim.run(task)
     assert res.status[0].name == "LANDED"
     p = sim.plant
@@ -122,7 +122,7 @@ def _gradient_torque_and_estimate(sc, seed=2):
     from mjlander.tasks.landing.task import ShipLanding
 
     sim = BatchSim(sc, [seed])
-    task = ShipLanding(sc, [seed], sim.params)
+    task = ShipLanding(sc, [seed], sim.variation)
     L, J = sc.vehicle.arm_length, np.array(sc.vehicle.inertia)
     rows, ctrl, p = sim._alloc.rows, sim.controller, sim.plant
     out = []

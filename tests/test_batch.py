@@ -7,7 +7,7 @@ import pytest
 
 from mjlander import config
 from mjlander.sim.recording import Recording
-from mjlander.sim.variation import parameters
+from mjlander.sim.variation import draw
 from mjlander.studies import montecarlo
 from mjlander.studies.executor import (
     DaskExecutor,
@@ -33,13 +33,30 @@ def near_ship():
 
 def test_randomised_parameters_depend_only_on_each_seed(scenario_dir):
     sc = config.load_scenario(scenario_dir / "ship_landing_random.yaml")
-    alone = parameters(sc, [5])
-    batch = parameters(sc, [1, 5, 9])
+    alone = draw(sc, [5])
+    batch = draw(sc, [1, 5, 9])
+    assert alone.keys == batch.keys and "ship.speed" in batch.keys
     for k, v in alone.items():
-        assert v[0] == batch[k][1], k
-    assert 10.0 <= batch["ship.speed"].min() and batch["ship.speed"].max() <= 18.0
-    assert len(set(batch["ship.heading_deg"])) == 3
-    assert np.all(batch["wind.min"] <= batch["wind.max"])
+        assert v[0] == batch.of(k)[1], k
+    assert 10.0 <= batch.ship_speed.min() and batch.ship_speed.max() <= 18.0
+    assert len(set(batch.ship_heading_deg)) == 3
+    assert np.all(batch.wind_min <= batch.wind_max)
+
+
+def test_per_simulation_values_are_typed_records_named_after_their_keys():
+    from mjlander.sim.variation import VARIATION, VECTOR_KEYS
+
+    sc = config.load_scenario("ship_landing")
+    v = draw(sc, [0, 1], {"sensors.translation_cutoff": [7.0, 9.0]})
+    assert v.rows.dtype == VARIATION and len(v) == 2
+    assert v.translation_cutoff.tolist() == [7.0, 9.0]            # the sweep's
+    assert v.ship_speed.tolist() == [sc.ship.speed] * 2           # the scenario's
+    assert {f for _, _, f in VECTOR_KEYS.values()} == set(VARIATION.names)
+    # a path scenario has no ship: its ship fields are NaN and not among its keys
+    hover = draw(config.load_scenario("hover"), [0])
+    assert "ship.speed" not in hover.keys and np.isnan(hover.ship_speed[0])
+    with pytest.raises(config.ConfigError, match="cannot vary per simulation"):
+        draw(sc, [0], {"vehicle.mass": [1.0]})
 
 
 def test_auto_chunk_gives_each_worker_about_four_batches_of_at_most_256():
@@ -162,7 +179,7 @@ def test_grid_parsing_and_errors():
     with pytest.raises(config.ConfigError, match="bad range"):
         montecarlo.parse_grid("x=5:1:1")
     with pytest.raises(config.ConfigError, match="must be > 0"):
-        parameters(config.Scenario(), [0], {"sensors.rotation_cutoff": [0.0]})
+        draw(config.Scenario(), [0], {"sensors.rotation_cutoff": [0.0]})
 
 
 def test_a_sweep_cells_figure12_metric_recomputed_by_hand_from_the_time_series(tmp_path,

@@ -274,7 +274,7 @@ def test_a_simulation_that_ended_mid_descent_keeps_its_landing_state_while_the_b
     sc = near_start
     seeds = [4, 5]
     sim = loop.BatchSim(sc, seeds)
-    task = CutShort(sc, seeds, sim.params)
+    task = CutShort(sc, seeds, sim.variation)
     res = sim.run(task)
     assert res.status[0] == loop.ExitStatus.DIVERGED and res.reason[0] == "cut short"
     assert res.status[1] == loop.ExitStatus.LANDED, res.reason[1]

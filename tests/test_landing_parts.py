@@ -184,7 +184,7 @@ def test_phase_table_names_real_guards_and_covers_every_phase():
 # --- deck ---------------------------------------------------------------------------------------
 def test_deck_drive_writes_the_ships_state_into_the_active_simulations_only(table5):
     sim = loop.BatchSim(table5, [0, 1])
-    deck = Deck(table5, [0, 1], sim.params)
+    deck = Deck(table5, [0, 1], sim.variation)
     deck.bind(sim.plant, sim.qpos, sim.qvel, sim.qfrc_applied, sim.active)
     deck.ship.advance(3.0)
     sim.active[1] = False
@@ -267,7 +267,7 @@ def test_a_task_sees_the_batch_through_the_physics_view_not_the_loop(table5):
 
     sc = config.override(table5, "simulation.duration", 0.05)
     sim = loop.BatchSim(sc, [0, 1])
-    sim.run(Look(sc, sim.seeds, sim.params))
+    sim.run(Look(sc, sim.seeds, sim.variation))
     physics = seen["allocate"]
     assert seen["plan_step"] is physics and isinstance(physics, Physics)
     # MuJoCo's state as the batch's own bindings, the loop's mask, the world's deck

@@ -9,12 +9,12 @@ import pytest
 
 from mjlander import config
 from mjlander.sim.deck import Deck
-from mjlander.sim.variation import parameters
+from mjlander.sim.variation import draw
 from mjlander.tasks.landing.mru import MotionReferenceUnit
 
 
 def _record(sc, seeds, steps=3000, dt=0.01):
-    deck, mru = Deck(sc, seeds, parameters(sc, seeds)), MotionReferenceUnit(sc, seeds)
+    deck, mru = Deck(sc, seeds, draw(sc, seeds)), MotionReferenceUnit(sc, seeds)
     truth, meas = [], []
     for _ in range(steps):
         d = deck.state().rows

@@ -9,7 +9,7 @@ import pytest
 
 from mjlander import config
 from mjlander.sim.deck import Deck
-from mjlander.sim.variation import parameters
+from mjlander.sim.variation import draw
 from mjlander.studies.prediction_horizon import forecast_errors, rms
 from mjlander.tasks.landing.predictor import burg
 
@@ -51,7 +51,7 @@ def test_two_second_heave_forecast_beats_the_best_present_state_predictor_in_sea
     # same two numbers at the peak frequency) must not.
     sc = config.load_scenario("ship_landing_ss5")
     r = forecast_errors(sc, [11, 12], duration=400.0, horizons=(2.0,))
-    deck = Deck(sc, [11, 12], parameters(sc, [11, 12]))
+    deck = Deck(sc, [11, 12], draw(sc, [11, 12]))
     z, vz = [], []
     for _ in range(40000):
         d = deck.state().rows

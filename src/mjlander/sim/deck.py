@@ -43,15 +43,15 @@ class DeckAttitude(NamedTuple):
     roll_rate: np.ndarray
 
 
-def ship_from_config(sc: Scenario, params: dict, seeds=None) -> Ship:
-    """The batch's ship, with the per-simulation values of mjlander.sim.variation; in a spectral
+def ship_from_config(sc: Scenario, var, seeds=None) -> Ship:
+    """The batch's ship, with the per-simulation values var (mjlander.sim.variation.Variation); in a spectral
     sea (ship.sea) a SpectralShip whose sea comes from each simulation's seed."""
     s = sc.ship
-    n = len(params["ship.speed"])
-    kw = dict(start=np.broadcast_to(s.start, (n, 2)), heading_deg=params["ship.heading_deg"],
-              speed=params["ship.speed"], turn_rate_deg=params["ship.turn_rate_deg"],
-              deck_height=s.deck_height, wave_amplitude=params["ship.wave_amplitude"],
-              wave_frequency=params["ship.wave_frequency"], wave_phase=params["ship.wave_phase"],
+    n = len(var)
+    kw = dict(start=np.broadcast_to(s.start, (n, 2)), heading_deg=var.ship_heading_deg,
+              speed=var.ship_speed, turn_rate_deg=var.ship_turn_rate_deg,
+              deck_height=s.deck_height, wave_amplitude=var.wave_amplitude,
+              wave_frequency=var.wave_frequency, wave_phase=var.wave_phase,
               changes=[(c[0], c[1], c[2]) for c in s.changes])
     if not s.rolls:
         return Ship(**kw)
@@ -68,11 +68,11 @@ class Deck:
     Args:
       scenario: a scenario with a ship section.
       seeds: per-simulation seeds, (nsim,).
-      params: the per-simulation values of mjlander.sim.variation.
+      variation: the per-simulation values (mjlander.sim.variation.Variation).
     """
 
-    def __init__(self, scenario: Scenario, seeds, params: dict):
-        self.ship = ship_from_config(scenario, params, seeds)
+    def __init__(self, scenario: Scenario, seeds, variation):
+        self.ship = ship_from_config(scenario, variation, seeds)
         self.truth = DeckState.empty(len(np.atleast_1d(seeds)))
         self._truth_t: float | None = None
 

@@ -30,7 +30,7 @@ from mjlander.sim.deck import Deck
 from mjlander.sim.physics import AttitudeGains, Physics
 from mjlander.sim.recording import BatchResult, Recording
 from mjlander.sim.stepping import FLIGHT_PHYSICS, coarse_groups, flight_flags
-from mjlander.sim.variation import parameters
+from mjlander.sim.variation import draw
 from mjlander.vehicle import model as model_mod
 from mjlander.vehicle.actuation import (
     ACTUATOR_IDS,
@@ -54,7 +54,8 @@ class BatchSim:
       seeds: one seed per simulation, (nsim,).
       nthread: batch threads (default: min(nsim, CPUs)).
       plant: a prebuilt plant (else built from the scenario).
-      overrides: per-simulation values of mjlander.sim.variation.VECTOR_KEYS, {key: (nsim,)}.
+      overrides: per-simulation values by scenario key (mjlander.sim.variation.VECTOR_KEYS),
+        {key: (nsim,)}: a sweep's.
       gains: per-simulation controller gains, {"kp"|"ki"|"kd": (nsim, 6)} (the tuner's search).
     """
 
@@ -86,22 +87,21 @@ class BatchSim:
         self.active = np.ones(n, dtype=bool)
         self.nactive = n      # active.sum(), kept by finish()
         # per-simulation values of the keys that may vary within a batch
-        self.params = parameters(scenario, self.seeds, overrides)
-        prm = self.params
+        self.variation = var = draw(scenario, self.seeds, overrides)
         self.sensors = SensorSuite(scenario.sensors, self.seeds, self.dt,
-                                   translation_cutoff=prm["sensors.translation_cutoff"][:, None],
-                                   rotation_cutoff=prm["sensors.rotation_cutoff"][:, None])
+                                   translation_cutoff=var.translation_cutoff[:, None],
+                                   rotation_cutoff=var.rotation_cutoff[:, None])
         # the world's deck (with a ship): built before the wind, which reads its pose
         self.deck = None
         if scenario.ship is not None:
-            self.deck = Deck(scenario, self.seeds, prm)
+            self.deck = Deck(scenario, self.seeds, var)
             self.deck.bind(self.plant, self.qpos, self.qvel, self.qfrc_applied, self.active)
-        self.wind = wind_field(scenario, self.seeds, prm, self.plant, self.deck)
+        self.wind = wind_field(scenario, self.seeds, var, self.plant, self.deck)
         self.air = np.zeros((n, 3))   # m/s, the air at each vehicle over the last period
         self.k_d = drag_coefficient(scenario.vehicle, scenario.wind.air_density)
         self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt,
                                      gains=gains,
-                                     translation_cutoff=prm["sensors.translation_cutoff"][:, None],
+                                     translation_cutoff=var.translation_cutoff[:, None],
                                      gravity=model_mod.gravity(m))
         self.allocator = Allocator(scenario.vehicle, scenario.controller.mixer)
         self._all = np.arange(n)
@@ -291,7 +291,7 @@ class BatchSim:
         wall = _time.perf_counter() - t0
         return BatchResult(scenario=self.scenario, seeds=self.seeds, status=self.status.copy(),
                            reason=self.reason.copy(), end_step=self.end_step.copy(),
-                           recording=rec, wall_time=wall, task=task, params=self.params)
+                           recording=rec, wall_time=wall, task=task, variation=self.variation)
 
     def _end_failed(self, found: int, code: np.ndarray, step: int) -> None:
         """End the simulations whose state check (code, Check bits) found what found names."""

@@ -102,4 +102,4 @@ class BatchResult:
     recording: Recording
     wall_time: float
     task: object = None
-    params: dict = dataclasses.field(default_factory=dict)  # per-simulation values, (nsim,)
+    variation: object = None   # the per-simulation values (mjlander.sim.variation.Variation)

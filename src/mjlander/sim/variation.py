@@ -1,31 +1,54 @@
-"""Per-simulation parameters: the scenario's value, a Monte Carlo draw, or a sweep value.
+"""Per-simulation values: the scenario's value, a Monte Carlo draw, or a sweep value, drawn into
+one typed record per simulation (VARIATION), the scenario's one other channel.
 
-A batch runs one scenario, but these keys may differ between its simulations, given as arrays
-with a leading nsim axis. Randomised values come from each simulation's own seed (stream
-"scenario"), drawn in a fixed order, so a run gives the same scenario alone or in a batch.
+A batch runs one scenario, but these values may differ between its simulations. Each field is
+named after the scenario key it varies (VECTOR_KEYS: ``ship.speed`` -> ``ship_speed``) and read
+as a column, ``variation.ship_speed`` (nsim,). Randomised values come from each simulation's own
+seed (stream "scenario"), drawn in a fixed order, so a run gives the same scenario alone or in a
+batch. A sweep sets values by their scenario keys (the keys a user writes in ``--grid``).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from mjlander.config import ConfigError, Scenario
+from mjlander.core.jit import layout
 from mjlander.core.rng import generators
 
-# key -> (section, field) in the scenario
+# the values that may vary within a batch, one row per simulation (the unit, and the key each
+# varies: VECTOR_KEYS); NaN where the scenario has no such section
+VARIATION = layout(
+    ("ship_speed", "f8"),            # m/s                   ship.speed
+    ("ship_heading_deg", "f8"),      # deg, nautical         ship.heading_deg
+    ("ship_turn_rate_deg", "f8"),    # deg/s, clockwise      ship.turn_rate_deg
+    ("wave_amplitude", "f8"),        # m                     ship.wave_amplitude
+    ("wave_frequency", "f8"),        # rad/s                 ship.wave_frequency
+    ("wave_phase", "f8"),            # rad                   ship.wave_phase
+    ("wind_min", "f8"),              # m/s                   wind.min
+    ("wind_max", "f8"),              # m/s                   wind.max
+    ("wind_speed", "f8"),            # m/s                   wind.speed
+    ("wind_direction_deg", "f8"),    # deg                   wind.direction_deg
+    ("translation_cutoff", "f8"),    # rad/s                 sensors.translation_cutoff
+    ("rotation_cutoff", "f8"),       # rad/s                 sensors.rotation_cutoff
+)
+
+# scenario key -> (section, its field, the VARIATION field)
 VECTOR_KEYS = {
-    "ship.speed": ("ship", "speed"),
-    "ship.heading_deg": ("ship", "heading_deg"),
-    "ship.turn_rate_deg": ("ship", "turn_rate_deg"),
-    "ship.wave_amplitude": ("ship", "wave_amplitude"),
-    "ship.wave_frequency": ("ship", "wave_frequency"),
-    "ship.wave_phase": ("ship", "wave_phase"),
-    "wind.min": ("wind", "min"),
-    "wind.max": ("wind", "max"),
-    "wind.speed": ("wind", "speed"),
-    "wind.direction_deg": ("wind", "direction_deg"),
-    "sensors.translation_cutoff": ("sensors", "translation_cutoff"),
-    "sensors.rotation_cutoff": ("sensors", "rotation_cutoff"),
+    "ship.speed": ("ship", "speed", "ship_speed"),
+    "ship.heading_deg": ("ship", "heading_deg", "ship_heading_deg"),
+    "ship.turn_rate_deg": ("ship", "turn_rate_deg", "ship_turn_rate_deg"),
+    "ship.wave_amplitude": ("ship", "wave_amplitude", "wave_amplitude"),
+    "ship.wave_frequency": ("ship", "wave_frequency", "wave_frequency"),
+    "ship.wave_phase": ("ship", "wave_phase", "wave_phase"),
+    "wind.min": ("wind", "min", "wind_min"),
+    "wind.max": ("wind", "max", "wind_max"),
+    "wind.speed": ("wind", "speed", "wind_speed"),
+    "wind.direction_deg": ("wind", "direction_deg", "wind_direction_deg"),
+    "sensors.translation_cutoff": ("sensors", "translation_cutoff", "translation_cutoff"),
+    "sensors.rotation_cutoff": ("sensors", "rotation_cutoff", "rotation_cutoff"),
 }
 # randomize field -> key, in draw order
 RANDOMIZE = (("ship_speed", "ship.speed"), ("ship_heading_deg", "ship.heading_deg"),
@@ -35,28 +58,60 @@ RANDOMIZE = (("ship_speed", "ship.speed"), ("ship_heading_deg", "ship.heading_de
 POSITIVE = {"ship.wave_frequency", "sensors.translation_cutoff", "sensors.rotation_cutoff"}
 
 
-def parameters(sc: Scenario, seeds, overrides: dict | None = None) -> dict[str, np.ndarray]:
-    """Every vectorised key's per-simulation value, (nsim,) each.
+class Variation:
+    """The batch's per-simulation values: rows (VARIATION, (nsim,)) and each field as a column
+    view (``ship_speed``, ... (nsim,), in the unit of VARIATION's comments).
+
+    Args:
+      rows: the records, (nsim,).
+      keys: the scenario keys the scenario has (its sections present), in VECTOR_KEYS' order.
+    """
+
+    def __init__(self, rows: np.ndarray, keys: tuple[str, ...]):
+        self.rows = rows
+        self.keys = keys
+        for name in VARIATION.names:
+            setattr(self, name, rows[name])
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def of(self, key: str) -> np.ndarray:
+        """The column that varies scenario key (a VECTOR_KEYS key), (nsim,)."""
+        return self.rows[VECTOR_KEYS[key][2]]
+
+    def items(self):
+        """(scenario key, column) of every key the scenario has: what a study records as
+        ``param.KEY``."""
+        return ((key, self.of(key)) for key in self.keys)
+
+
+def draw(sc: Scenario, seeds, overrides: dict | None = None) -> Variation:
+    """Every simulation's values.
 
     Args:
       sc: the scenario (its values are the defaults).
       seeds: per-simulation seeds, (nsim,).
-      overrides: {key: (nsim,) array} set explicitly (a sweep); must be VECTOR_KEYS.
+      overrides: {scenario key: (nsim,) array} set explicitly (a sweep); must be VECTOR_KEYS.
     """
     seeds = np.atleast_1d(seeds)
     n = len(seeds)
-    out: dict[str, np.ndarray] = {}
-    for key, (sec, name) in VECTOR_KEYS.items():
+    rows = np.zeros(n, VARIATION)
+    for name in VARIATION.names:
+        rows[name] = math.nan
+    keys = []
+    for key, (sec, name, field) in VECTOR_KEYS.items():
         section = getattr(sc, sec)
         if section is not None:
-            out[key] = np.full(n, float(getattr(section, name)))
+            rows[field] = float(getattr(section, name))
+            keys.append(key)
     if sc.randomize is not None:
         draws = np.array([generators(s, "scenario").uniform(0.0, 1.0, len(RANDOMIZE))
                           for s in seeds])
-        for j, (field, key) in enumerate(RANDOMIZE):
-            rng = getattr(sc.randomize, field)
-            if rng is not None and key in out:
-                out[key] = rng[0] + (rng[1] - rng[0]) * draws[:, j]
+        for j, (name, key) in enumerate(RANDOMIZE):
+            rng = getattr(sc.randomize, name)
+            if rng is not None and key in keys:
+                rows[VECTOR_KEYS[key][2]] = rng[0] + (rng[1] - rng[0]) * draws[:, j]
     for key, value in (overrides or {}).items():
         if key not in VECTOR_KEYS:
             raise ConfigError(f"{key}: cannot vary per simulation (supported: "
@@ -64,7 +119,9 @@ def parameters(sc: Scenario, seeds, overrides: dict | None = None) -> dict[str, 
         value = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
         if key in POSITIVE and np.any(value <= 0):
             raise ConfigError(f"{key}: must be > 0, got {value[value <= 0][0]!r}")
-        out[key] = value
-    if "wind.min" in out:
-        out["wind.min"] = np.minimum(out["wind.min"], out["wind.max"])
-    return out
+        rows[VECTOR_KEYS[key][2]] = value
+        if key not in keys:
+            keys.append(key)
+    if "wind.min" in keys:
+        rows["wind_min"] = np.minimum(rows["wind_min"], rows["wind_max"])
+    return Variation(rows, tuple(keys))

@@ -76,7 +76,7 @@ def run_chunk(payload: dict) -> list[dict]:
         end = int(res.end_step[j])
         r = {"index": payload["index"][j], "seed": int(seed), "status": res.status[j].name.lower(),
              "reason": str(res.reason[j]), "sim_time": float(rec.t[end])}
-        r.update({f"param.{k}": float(v[j]) for k, v in res.params.items()})
+        r.update({f"param.{k}": float(v[j]) for k, v in res.variation.items()})
         t, pos = rec.t[:end + 1], rec.pos[:end + 1, j]
         # the controller's own (filtered, lagged) reference: kept for comparison
         r["mean_error_final10_ref"] = final_error(t, pos, rec.pos_ref[:end + 1, j])

@@ -22,7 +22,7 @@ import numpy as np
 
 from mjlander import config
 from mjlander.sim.deck import Deck
-from mjlander.sim.variation import parameters
+from mjlander.sim.variation import draw
 from mjlander.tasks.landing.estimator import heave_phase_amplitude
 from mjlander.tasks.landing.mru import MotionReferenceUnit
 from mjlander.tasks.landing.predictor import (
@@ -48,7 +48,7 @@ def forecast_errors(sc: config.Scenario, seeds, duration: float = 600.0,
     deg."""
     seeds = np.atleast_1d(seeds)
     n, dt = len(seeds), sc.simulation.control_period
-    deck, mru = Deck(sc, seeds, parameters(sc, seeds)), MotionReferenceUnit(sc, seeds)
+    deck, mru = Deck(sc, seeds, draw(sc, seeds)), MotionReferenceUnit(sc, seeds)
     prm = predictor_params(sc.landing.ar, dt)
     ts, nh = float(prm[0]["ts"]), int(prm[0]["nh"])
     st = initial_state(n)

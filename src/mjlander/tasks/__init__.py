@@ -23,7 +23,7 @@ def task_for(scenario, sim):
     if is_landing(scenario):
         from mjlander.tasks.landing.task import ShipLanding
 
-        return ShipLanding(scenario, sim.seeds, sim.params)
+        return ShipLanding(scenario, sim.seeds, sim.variation)
     from mjlander.tasks.path import PathTask
 
     return PathTask(scenario, sim.nsim)

@@ -15,7 +15,7 @@ from mjlander.core.filters import LowPass
 from mjlander.core.geometry import rownorm
 from mjlander.sim.loop import BatchSim
 from mjlander.sim.physics import Physics
-from mjlander.sim.variation import parameters
+from mjlander.sim.variation import draw
 from mjlander.tasks.landing.contact import DeckLock, level_on_gear, step_plan, weight_on_gear
 from mjlander.tasks.landing.estimator import amplitude_gain, sink_rate_gain
 from mjlander.tasks.landing.guidance import (
@@ -49,20 +49,21 @@ class ShipLanding(Task):
     Args:
       scenario: a scenario with ship and landing sections.
       seeds: per-simulation seeds, (nsim,).
-      params: the per-simulation values of mjlander.sim.variation (default: from the seeds).
+      variation: the per-simulation values (mjlander.sim.variation.Variation; default: drawn
+        from the seeds).
 
     The deck is the world's (Physics.deck: the loop drives it); the landing reads it from
     allocate on.
     """
 
-    def __init__(self, scenario: Scenario, seeds, params: dict | None = None):
+    def __init__(self, scenario: Scenario, seeds, variation=None):
         if scenario.ship is None or scenario.landing is None:
             raise ValueError("a landing scenario needs ship and landing sections")
         self.sc = scenario
         self.cfg = scenario.landing
         self.seeds = np.atleast_1d(seeds)
         n = self.n = len(self.seeds)
-        self.params = parameters(scenario, self.seeds) if params is None else params
+        self.variation = draw(scenario, self.seeds) if variation is None else variation
         self.deck = None   # the world's deck (Physics.deck), from allocate on
         self.mru = MotionReferenceUnit(scenario, self.seeds)
         self.phase = np.full(n, APPROACH, dtype=int)
@@ -98,7 +99,7 @@ class ShipLanding(Task):
         self.deck = physics.deck
         # the per-simulation state, one row per simulation; the named attributes are views of
         # its fields (task.plan_crest, task.go_arounds, ...)
-        self.state = initial_state(self.sc, self.params, self.deck.wave_frequency)
+        self.state = initial_state(self.sc, self.variation, self.deck.wave_frequency)
         for name in LANDING_STATE.names:
             setattr(self, name, self.state[name])
         fb = m.geom_bodyid[p.foot_geoms]
@@ -308,7 +309,7 @@ def landing_params(sc: Scenario, pred_prm: np.ndarray) -> np.ndarray:
     return prm
 
 
-def initial_state(sc: Scenario, params: dict, wave_frequency: np.ndarray) -> np.ndarray:
+def initial_state(sc: Scenario, variation, wave_frequency: np.ndarray) -> np.ndarray:
     """The landing's per-simulation state at the start (LANDING_STATE, (nsim,))."""
     n, dt = len(wave_frequency), sc.simulation.control_period
     st = np.zeros(n, LANDING_STATE)
@@ -319,7 +320,7 @@ def initial_state(sc: Scenario, params: dict, wave_frequency: np.ndarray) -> np.
     for name in ("vz_est", "prev_z", "height_bias", "prof_y", "close_since"):
         st[name] = 0.0
     st["close_best"] = np.inf
-    wc = params["sensors.translation_cutoff"]
+    wc = variation.translation_cutoff
     # the spot's filter (LowPass(omega_c), as the vehicle's position); the height profile's
     # filter (filter_reference) has the same gain
     st["a_spot"] = LowPass(wc, dt).a
@@ -339,6 +340,6 @@ def run_landing(scenario: Scenario, seeds, *, nthread=None, progress=None,
     lean: a lean recording (mjlander.sim.recording.Recording.LEAN), for batch summaries."""
     seeds = np.atleast_1d(seeds)
     sim = BatchSim(scenario, seeds, nthread=nthread, overrides=overrides)
-    task = ShipLanding(scenario, seeds, sim.params)
+    task = ShipLanding(scenario, seeds, sim.variation)
     res = sim.run(task, progress=progress, lean=lean)
     return res, task

@@ -114,13 +114,13 @@ class DrydenWind:
     gradient is a torque). A ShipLanding tells it where the deck is (follow).
 
     Args:
-      sc: the scenario; seeds: per simulation; params: mjlander.sim.variation's values
-        (wind.speed, wind.direction_deg); plant: the compiled model's indices; deck: the
+      sc: the scenario; seeds: per simulation; variation: the per-simulation values
+        (mjlander.sim.variation.Variation: wind_speed, wind_direction_deg); plant: the compiled model's indices; deck: the
         ship's deck (mjlander.sim.deck.Deck; None without a ship), whose state the airwake and
         the ground effect read every step.
     """
 
-    def __init__(self, sc, seeds, params: dict, plant, deck=None):
+    def __init__(self, sc, seeds, variation, plant, deck=None):
         cfg, n = sc.wind, len(np.atleast_1d(seeds))
         self.cfg = cfg
         self.prm = np.zeros(1, AIR_PARAMS)
@@ -143,8 +143,8 @@ class DrydenWind:
         self.noise = BlockStream(np.atleast_1d(seeds), "turbulence", 5)
         self.state = np.zeros(n, AIR_STATE)
         self.state["x"] = stationary_start(n, self.noise.next())["x"]
-        self.state["speed"] = params["wind.speed"]
-        self.state["direction"] = np.radians(params["wind.direction_deg"])
+        self.state["speed"] = variation.wind_speed
+        self.state["direction"] = np.radians(variation.wind_direction_deg)
         self._deck = deck
         self._still = np.zeros(n, DECK_STATE)      # no ship: the deck rows are never read
         self.air = np.zeros((n, 3))
@@ -289,9 +289,9 @@ def _over_deck(rx, ry, yaw, out):
         out[i, 0], out[i, 1] = over_deck1(rx[i], ry[i], yaw[i])
 
 
-def wind_field(sc, seeds, params: dict, plant, deck=None):
+def wind_field(sc, seeds, variation, plant, deck=None):
     """The scenario's wind: the paper's WindField or a DrydenWind, given the ship's deck (None
     without a ship) when it is built."""
     if sc.wind.model == "dryden":
-        return DrydenWind(sc, seeds, params, plant, deck)
-    return WindField(sc.wind, seeds, low=params["wind.min"], high=params["wind.max"], deck=deck)
+        return DrydenWind(sc, seeds, variation, plant, deck)
+    return WindField(sc.wind, seeds, low=variation.wind_min, high=variation.wind_max, deck=deck)
