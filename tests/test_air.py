@@ -3,16 +3,20 @@ nowhere else, and the Cheeseman-Bennett ground effect."""
 
 import math
 
+import numpy as np
 import pytest
 
-from mjlander.world.air.airwake import GROUND_EFFECT_CAP, airwake, ground_effect
+from mjlander.world.air.airwake import AIRWAKE, GROUND_EFFECT_CAP, airwake, ground_effect
 
 HANGAR = dict(hangar_x=10.0, height=6.0, half_width=7.0, deficit=0.4, downwash=0.15,
               intensity=0.15, decay=2.0)
+WAKE = np.zeros(1, AIRWAKE)
+for _k, _v in HANGAR.items():
+    WAKE[_k] = _v
 
 
 def _wake(x, y, z, speed, theta_deg):
-    return airwake(x, y, z, speed, math.radians(theta_deg), *HANGAR.values())
+    return airwake(x, y, z, speed, math.radians(theta_deg), WAKE[0])
 
 
 def test_ground_effect_is_cheeseman_bennett_and_capped():

@@ -8,7 +8,7 @@ import pytest
 from mjlander import config
 from mjlander.sim.recording import Recording
 from mjlander.sim.variation import draw
-from mjlander.studies import montecarlo
+from mjlander.studies import montecarlo, records, stats, sweep
 from mjlander.studies.executor import (
     DaskExecutor,
     LocalExecutor,
@@ -65,9 +65,9 @@ def test_auto_chunk_gives_each_worker_about_four_batches_of_at_most_256():
 
 
 def test_wilson_interval():
-    lo, hi = montecarlo.wilson(990, 1000)
+    lo, hi = stats.wilson(990, 1000)
     assert lo == pytest.approx(0.9817, abs=1e-3) and hi == pytest.approx(0.9946, abs=1e-3)
-    assert montecarlo.wilson(0, 0) == (0.0, 1.0)
+    assert stats.wilson(0, 0) == (0.0, 1.0)
 
 
 @pytest.mark.slow
@@ -133,7 +133,7 @@ def test_sweep_over_filter_cutoffs_batched_equals_per_cell(tmp_path, scenario_di
     sc = config.override(sc, "simulation.duration", 5.0)
     grid = [("sensors.translation_cutoff", np.array([5.0, 13.0])),
             ("sensors.rotation_cutoff", np.array([31.0]))]
-    r = montecarlo.sweep(sc, grid, 2, 0, tmp_path / "a", executor=LocalExecutor(1), chunk=8,
+    r = sweep.sweep(sc, grid, 2, 0, tmp_path / "a", executor=LocalExecutor(1), chunk=8,
                          progress=False)
     assert r["cells"] == 2 and r["runs"] == 4
     assert "best_touchdown" not in r     # no landings, no touchdown score
@@ -161,7 +161,7 @@ def test_sweep_summary_scores_cells_and_picks_the_best(tmp_path):
             recs.append({"index": 2 * c + j, "mean_error_final10": err + 0.01 * j,
                          "success": success, "position_error": td if success else 0.9,
                          "time_to_land": 133.0 if success else None})
-    r = montecarlo.summarize_sweep(recs, grids, 2, 600.0, tmp_path, "synthetic")
+    r = sweep.summarize_sweep(recs, grids, 2, 600.0, tmp_path, "synthetic")
     assert r["best"] == {"sensors.translation_cutoff": 5.0, "sensors.rotation_cutoff": 61.0,
                          "mean_error_final10": pytest.approx(0.205), "time_to_land": 133.0}
     assert r["best_touchdown"]["sensors.translation_cutoff"] == 13.0
@@ -174,10 +174,10 @@ def test_sweep_summary_scores_cells_and_picks_the_best(tmp_path):
 
 
 def test_grid_parsing_and_errors():
-    k, v = montecarlo.parse_grid("sensors.translation_cutoff=1:90:2")
+    k, v = sweep.parse_grid("sensors.translation_cutoff=1:90:2")
     assert k == "sensors.translation_cutoff" and len(v) == 45 and v[-1] == 89.0
     with pytest.raises(config.ConfigError, match="bad range"):
-        montecarlo.parse_grid("x=5:1:1")
+        sweep.parse_grid("x=5:1:1")
     with pytest.raises(config.ConfigError, match="must be > 0"):
         draw(config.Scenario(), [0], {"sensors.rotation_cutoff": [0.0]})
 
@@ -188,8 +188,8 @@ def test_a_sweep_cells_figure12_metric_recomputed_by_hand_from_the_time_series(t
 
     grids = [("sensors.translation_cutoff", np.array([13.0, 31.0])),
              ("sensors.rotation_cutoff", np.array([31.0]))]
-    montecarlo.sweep(near_ship, grids, 1, 5, tmp_path, executor=LocalExecutor(1), progress=False)
-    rows = montecarlo.read_csv(tmp_path / "runs.csv")
+    sweep.sweep(near_ship, grids, 1, 5, tmp_path, executor=LocalExecutor(1), progress=False)
+    rows = records.read_csv(tmp_path / "runs.csv")
     row = next(r for r in rows if r["sensors.translation_cutoff"] == 31.0)
     # the same cell and seed flown alone with a full recording; the metric by hand: the true
     # spot from the deck's own track, the planned height, the window up to first contact
@@ -229,7 +229,7 @@ def test_a_failed_monte_carlo_seed_reruns_alone_with_the_studys_options(tmp_path
     video = cmd.index("--video")
     cmd = cmd[1:video] + cmd[video + 2:] + ["--out", str(tmp_path / "alone")]
     assert main(cmd) == 1                                    # it fails again, alone
-    row = montecarlo.read_csv(tmp_path / "mc" / "runs.csv")[0]
+    row = records.read_csv(tmp_path / "mc" / "runs.csv")[0]
     alone = json.loads((tmp_path / "alone" / "touchdown.json").read_text())
     assert alone["position_error"] == row["position_error"]
     assert alone["reason"] == row["reason"]

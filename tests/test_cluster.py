@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from mjlander.app.cli import main
-from mjlander.studies import montecarlo
+from mjlander.studies import records
 
 BIN = Path(sys.executable).parent
 SETS = ["ship.start=[30.0, 10.0]", "simulation.duration=120"]
@@ -67,8 +67,8 @@ def test_montecarlo_on_a_scheduler_and_two_worker_processes_equals_the_local_run
     finally:
         _stop(procs)
         log.close()
-    remote = montecarlo.read_csv(tmp_path / "remote" / "runs.csv")
-    local = montecarlo.read_csv(tmp_path / "local" / "runs.csv")
+    remote = records.read_csv(tmp_path / "remote" / "runs.csv")
+    local = records.read_csv(tmp_path / "local" / "runs.csv")
     assert len(remote) == len(local) == 8
     for a, b in zip(remote, local):
         a.pop("chunk_wall_time"), b.pop("chunk_wall_time")

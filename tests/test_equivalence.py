@@ -8,7 +8,7 @@ pytest.importorskip("scipy")
 
 from mjlander.app.cli import main  # noqa: E402
 from mjlander.studies.equivalence import compare, table  # noqa: E402
-from mjlander.studies.montecarlo import write_csv  # noqa: E402
+from mjlander.studies.records import write_csv
 
 
 def _rows(errors, success):

@@ -14,7 +14,7 @@ import pytest
 
 from mjlander import config
 from mjlander.core import interrupt
-from mjlander.studies import montecarlo
+from mjlander.studies import montecarlo, records
 from mjlander.studies.executor import LocalExecutor, chunk_payloads, run_chunk
 from tests.conftest import ROOT, SCENARIOS
 
@@ -71,12 +71,12 @@ def test_a_resumed_monte_carlo_equals_one_never_interrupted(near, tmp_path, monk
         part = montecarlo.monte_carlo(sc, 6, 10, tmp_path / "part", executor=LocalExecutor(1),
                                       chunk=3, progress=False)
     assert part["interrupted"] and 0 < part["runs"] < 6
-    done = montecarlo.read_csv(tmp_path / "part" / "runs.csv")
+    done = records.read_csv(tmp_path / "part" / "runs.csv")
     assert len(done) == part["runs"]
     resumed = montecarlo.monte_carlo(sc, 6, 10, tmp_path / "part", executor=LocalExecutor(1),
                                      chunk=2, progress=False, done=done)
-    a = montecarlo.read_csv(tmp_path / "whole" / "runs.csv")
-    b = montecarlo.read_csv(tmp_path / "part" / "runs.csv")
+    a = records.read_csv(tmp_path / "whole" / "runs.csv")
+    b = records.read_csv(tmp_path / "part" / "runs.csv")
     assert _rows(a) == _rows(b)
     assert resumed == whole
 
@@ -122,7 +122,7 @@ def _interrupt_monte_carlo(near, out, sig) -> tuple[subprocess.CompletedProcess,
 def _check_consistent(out, res, code):
     assert res.returncode == code, res.stderr
     assert "Traceback" not in res.stdout + res.stderr
-    rows = montecarlo.read_csv(out / "runs.csv")
+    rows = records.read_csv(out / "runs.csv")
     summary = json.loads((out / "summary.json").read_text())
     assert summary["interrupted"] and summary["runs"] == len(rows) < 24
     assert len({r["index"] for r in rows}) == len(rows)
@@ -153,8 +153,8 @@ def test_sigterm_stops_a_monte_carlo_cleanly_and_resume_finishes_it(near, tmp_pa
                                      2, "--out", tmp_path / "whole"), cwd=ROOT,
                            capture_output=True, text=True, timeout=300)
     assert whole.returncode == 0, whole.stderr
-    a = montecarlo.read_csv(out / "runs.csv")
-    b = montecarlo.read_csv(tmp_path / "whole" / "runs.csv")
+    a = records.read_csv(out / "runs.csv")
+    b = records.read_csv(tmp_path / "whole" / "runs.csv")
     assert len(a) == 24 and _rows(a) == _rows(b)
     final = {r["index"]: r for r in _rows(a)}
     assert all(final[r["index"]] == r for r in _rows(rows))   # the kept runs, as they were

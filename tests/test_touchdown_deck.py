@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from mjlander.tasks.landing.touchdown import Body, DeckAttitude, DeckPose, TouchdownMonitor
+from mjlander.sim.deck import DeckAttitude, DeckPose
+from mjlander.tasks.landing.touchdown import Body, TouchdownMonitor
 
 
 def _rz(a):

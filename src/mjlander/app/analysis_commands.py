@@ -23,7 +23,7 @@ def _study_folder(path: str, what: str, needs: str) -> Path:
 
 def cmd_compare(args) -> int:
     from mjlander.studies.equivalence import compare, table
-    from mjlander.studies.montecarlo import read_csv
+    from mjlander.studies.records import read_csv
 
     ref = _study_folder(args.reference, "REFERENCE", "runs.csv")
     new = _study_folder(args.new, "NEW", "runs.csv")

@@ -30,7 +30,7 @@ def _study(args, sc, runs: int, default_out: str, request: dict):
     already done. Returns (out, outputs, executor, done)."""
     from mjlander.sim.recording import Recording
     from mjlander.studies.executor import MAX_CHUNK
-    from mjlander.studies.montecarlo import resumed
+    from mjlander.studies.records import resumed
 
     per_cell = args.command in ("montecarlo", "envelope")
     run_count(runs, {"montecarlo": "--n", "envelope": "cells x --n"}.get(
@@ -98,7 +98,7 @@ def cmd_montecarlo(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from mjlander.studies.montecarlo import check_grids, parse_grid, sweep, sweep_request
+    from mjlander.studies.sweep import check_grids, parse_grid, sweep, sweep_request
 
     sc = _load(args.scenario, args.set, args.mixer)
     grids = [parse_grid(g) for g in args.grid]
@@ -130,7 +130,7 @@ def cmd_envelope(args) -> int:
     """One envelope per sea state asked (several: OUT/ss4, OUT/ss5, ...), every one's outputs
     checked before the first lands."""
     from mjlander.studies.envelope import DIRECTION, SPEED, envelope, envelope_scenario, grid_values
-    from mjlander.studies.montecarlo import sweep_request
+    from mjlander.studies.sweep import sweep_request
 
     base = _load(args.scenario, args.set, args.mixer)
     speeds = grid_values(args.speeds, "speeds")

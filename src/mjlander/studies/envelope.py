@@ -1,7 +1,7 @@
 """The ship-helicopter operating limits (SHOL) of a vehicle: landings over a polar grid of wind
 over deck, speed outward and direction around the bow, each cell marked by its success rate.
 
-An envelope is a two-key sweep (mjlander.studies.montecarlo.sweep: batched, local processes or Dask,
+An envelope is a two-key sweep (mjlander.studies.sweep.sweep: batched, local processes or Dask,
 the same progress, Ctrl-C and atomic outputs) of wind.speed and wind.direction_deg with the wind
 given over the deck (wind.model: dryden, wind.relative_to: ship), on a ship that holds its
 course. Outputs: envelope.csv (one row per run), envelope.json (per cell: success rate with its
@@ -22,7 +22,8 @@ import numpy as np
 
 from mjlander.config import ConfigError, Scenario, override
 from mjlander.core.files import atomic_write
-from mjlander.studies.montecarlo import distribution, sweep, wilson
+from mjlander.studies.stats import distribution, wilson
+from mjlander.studies.sweep import sweep
 
 SPEED, DIRECTION = "wind.speed", "wind.direction_deg"
 
@@ -53,7 +54,7 @@ def envelope(sc: Scenario, speeds, directions, n: int, seed: int, out: Path, **k
     runs = out / "runs.csv"
     if runs.exists():
         shutil.copyfile(runs, out / "envelope.csv")
-    from mjlander.studies.montecarlo import read_csv
+    from mjlander.studies.records import read_csv
 
     records = read_csv(runs) if runs.exists() else []
     cells = summarize(records, speeds, directions)
@@ -68,7 +69,7 @@ def envelope(sc: Scenario, speeds, directions, n: int, seed: int, out: Path, **k
 
 
 def _stat(values, which: str):
-    """The median or p95 (mjlander.studies.montecarlo.distribution) of values; None where there is
+    """The median or p95 (mjlander.studies.stats.distribution) of values; None where there is
     none."""
     d = distribution(values)
     return d[which] if d else None

@@ -20,7 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from mjlander.studies.montecarlo import distribution, read_csv, wilson
+from mjlander.studies.records import read_csv
+from mjlander.studies.stats import distribution, wilson
 
 STUDIED_SEA_STATES = (4, 5, 6)
 PREDICTORS = (("ar", "predictor (ar)"), ("sinusoid", "sinusoid crest timing"),

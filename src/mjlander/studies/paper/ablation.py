@@ -8,7 +8,7 @@ reproduce writes the table).
 from __future__ import annotations
 
 from mjlander.config import Scenario, override
-from mjlander.studies.montecarlo import distribution
+from mjlander.studies.stats import distribution
 from mjlander.tasks.landing import run_landing
 
 # (part, whose, the override that switches it off or None, note)

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mjlander.studies.montecarlo import read_csv
+from mjlander.studies.records import read_csv
 
 KEYS = ("sensors.translation_cutoff", "sensors.rotation_cutoff")
 PAPER_CELL = (13.0, 31.0)   # rad/s, section 4.3

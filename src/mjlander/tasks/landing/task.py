@@ -13,6 +13,7 @@ from mjlander.config.landing import PREDICTORS
 from mjlander.core.contract import Ends, ExitStatus, Observation, Setpoint, StepPlan, Task
 from mjlander.core.filters import LowPass
 from mjlander.core.geometry import rownorm
+from mjlander.sim.deck import DeckPose
 from mjlander.sim.loop import BatchSim
 from mjlander.sim.physics import Physics
 from mjlander.sim.variation import draw
@@ -40,7 +41,7 @@ from mjlander.tasks.landing.phases import (
 )
 from mjlander.tasks.landing.predictor import initial_state as predictor_state
 from mjlander.tasks.landing.predictor import predictor_params, predictor_update
-from mjlander.tasks.landing.touchdown import Body, DeckPose, TouchdownMonitor, deck_frame
+from mjlander.tasks.landing.touchdown import Body, TouchdownMonitor, deck_frame
 
 
 class ShipLanding(Task):

@@ -37,10 +37,35 @@ from __future__ import annotations
 
 import math
 
-from mjlander.core.jit import kernel
+import numpy as np
+
+from mjlander.core.jit import kernel, layout
 
 GROUND_EFFECT_CAP = 0.5    # z / R below which the Cheeseman-Bennett factor is held
 REATTACH = 2.0             # hangar heights aft where the roof's shear layer meets the deck
+
+# the airwake's shape, one record for a batch (AIRWAKE, (1,)): the hangar from the compiled model,
+# the magnitudes from the scenario (config.Airwake; our choices, see above)
+AIRWAKE = layout(
+    ("hangar_x", "f8"),      # m, the hangar's aft face forward of the spot, ship axes
+    ("height", "f8"),        # m, the hangar's height above the deck
+    ("half_width", "f8"),    # m, the hangar's half width
+    ("deficit", "f8"),       # the along-wind deficit's peak, fraction of the wind over deck
+    ("downwash", "f8"),      # the downwash's peak, fraction of the wind over deck
+    ("intensity", "f8"),     # the added turbulence intensity's peak
+    ("decay", "f8"),         # hangar heights, the deficit's and intensity's decay length
+)
+
+
+def airwake_params(hangar, cfg) -> np.ndarray:
+    """The AIRWAKE record (1,) of a hangar (its aft face x, height and half width, m: the
+    plant's ``hangar``) and the magnitudes of cfg (config.Airwake)."""
+    wake = np.zeros(1, AIRWAKE)
+    w = wake[0]
+    w["hangar_x"], w["height"], w["half_width"] = (float(v) for v in hangar)
+    w["deficit"], w["downwash"] = cfg.deficit, cfg.downwash
+    w["intensity"], w["decay"] = cfg.intensity, cfg.decay
+    return wake
 
 
 @kernel
@@ -55,13 +80,13 @@ def ground_effect(z, radius):
 
 
 @kernel
-def airwake(x, y, z, speed, theta, hangar_x, height, half_width, deficit, downwash, intensity,
-            decay):
+def airwake(x, y, z, speed, theta, wake):
     """The airwake at the ship-axes point (x forward, y to port, z up from the deck) m for wind
     over deck of speed m/s from theta rad off the bow (positive from starboard): (deficit m/s
-    along the wind, vertical m/s (up), added turbulence intensity, fraction). hangar_x: the
-    hangar face's x m; height, half_width: the hangar's above the deck, m; deficit, downwash,
-    intensity: the peak fractions; decay: the deficit's decay length in hangar heights."""
+    along the wind, vertical m/s (up), added turbulence intensity, fraction). wake: the hangar
+    and the magnitudes, one AIRWAKE record."""
+    hangar_x, height, half_width = wake.hangar_x, wake.height, wake.half_width
+    deficit, downwash, intensity, decay = wake.deficit, wake.downwash, wake.intensity, wake.decay
     s = math.cos(theta)
     if s <= 0.0 or speed <= 0.0:
         return 0.0, 0.0, 0.0

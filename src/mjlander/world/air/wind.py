@@ -16,7 +16,7 @@ from mjlander.config import Wind
 from mjlander.core.geometry import rotate1, rotate_zyx1
 from mjlander.core.jit import kernel, layout
 from mjlander.core.rng import BlockStream, generators
-from mjlander.world.air.airwake import airwake, ground_effect
+from mjlander.world.air.airwake import airwake, airwake_params, ground_effect
 from mjlander.world.air.turbulence import (
     W20_HEIGHT,
     dryden_scales,
@@ -86,8 +86,6 @@ AIR_PARAMS = layout(
     ("airwake", "?"),
     ("per_rotor", "?"),          # the wake's downwash at each rotor (else the centre's on all)
     ("ground_effect", "?"),
-    ("hangar", "f8", (3,)),      # m: aft face x from the spot, height, half width
-    ("wake", "f8", (4,)),        # deficit, downwash, intensity, decay (config.Airwake)
     ("rotors", "f8", (4, 3)),    # m, rotor hubs in the vehicle frame
     ("radius", "f8"),            # m, rotor radius
     ("inflow", "f8"),            # s/m, thrust change per m/s of vertical air at a rotor
@@ -131,9 +129,7 @@ class DrydenWind:
         p["airwake"] = cfg.airwake.enabled and sc.ship is not None
         p["per_rotor"] = cfg.airwake.per_rotor
         p["ground_effect"] = cfg.ground_effect
-        p["hangar"] = plant.hangar
-        a = cfg.airwake
-        p["wake"] = (a.deficit, a.downwash, a.intensity, a.decay)
+        self.wake = airwake_params(plant.hangar, cfg.airwake)
         p["rotors"], p["radius"] = plant.rotor_offsets, sc.vehicle.rotor_radius
         p["inflow"] = sc.vehicle.inflow_sensitivity
         if plant.deck_geom >= 0:
@@ -161,7 +157,7 @@ class DrydenWind:
         thrust factors into rotor_factor (nsim, 4)."""
         deck = self._deck.state().rows if self._deck is not None else self._still
         noise = self.noise.next() if self.cfg.turbulence else np.zeros((len(pos), 5))
-        _air_step(self.prm, self.state, noise, pos, vel, quat, deck, dt, self.air,
+        _air_step(self.prm, self.wake, self.state, noise, pos, vel, quat, deck, dt, self.air,
                   self.rotor_factor)
         return self.air
 
@@ -201,9 +197,10 @@ def _mean_wind(c, r, d):
 
 
 @kernel
-def _air_step(prm, st, noise, pos, vel, quat, deck, dt, air, factor):
-    """DrydenWind.velocity for every simulation (see its docstring and mjlander.world.air.airwake)."""
-    c = prm[0]
+def _air_step(prm, wake, st, noise, pos, vel, quat, deck, dt, air, factor):
+    """DrydenWind.velocity for every simulation (see its docstring and mjlander.world.air.airwake;
+    wake: its AIRWAKE record, (1,))."""
+    c, wk = prm[0], wake[0]
     for i in range(pos.shape[0]):
         r, d = st[i], deck[i]
         ax, ay, wod, theta = _mean_wind(c, r, d)
@@ -220,8 +217,7 @@ def _air_step(prm, st, noise, pos, vel, quat, deck, dt, air, factor):
             sx, sy, sz = _ship_axes(pos[i, 0] - d.pos[0], pos[i, 1] - d.pos[1],
                                     pos[i, 2] - d.pos[2], d)
             if c.airwake:
-                du, w, di = airwake(sx, sy, sz, wod, theta, c.hangar[0], c.hangar[1],
-                                    c.hangar[2], c.wake[0], c.wake[1], c.wake[2], c.wake[3])
+                du, w, di = airwake(sx, sy, sz, wod, theta, wk)
         tu = tv = tw = 0.0
         if c.turbulence:
             airspeed = math.hypot(mx - vel[i, 0], my - vel[i, 1])
@@ -237,11 +233,11 @@ def _air_step(prm, st, noise, pos, vel, quat, deck, dt, air, factor):
         air[i, 0] = mx + tu * ex - tv * ey - du * qx
         air[i, 1] = my + tu * ey + tv * ex - du * qy
         air[i, 2] = tw + w
-        _rotor_factors(c, i, pos, quat, d, wod, theta, tw, w, factor)
+        _rotor_factors(c, wk, i, pos, quat, d, wod, theta, tw, w, factor)
 
 
 @kernel
-def _rotor_factors(c, i, pos, quat, d, wod, theta, tw, w_wake, factor):
+def _rotor_factors(c, wk, i, pos, quat, d, wod, theta, tw, w_wake, factor):
     """Simulation i's rotor thrust factors: ground effect over the deck times 1 + inflow x the
     air's vertical speed at the rotor (tw m/s the turbulence's, w_wake the wake's at the centre;
     with per_rotor the wake's at each hub instead)."""
@@ -265,8 +261,7 @@ def _rotor_factors(c, i, pos, quat, d, wod, theta, tw, w_wake, factor):
                 g = ground_effect(fz, c.radius)
             if c.airwake and c.per_rotor:
                 sx, sy, sz = _ship_axes(dx, dy, dz, d)
-                w = tw + airwake(sx, sy, sz, wod, theta, c.hangar[0], c.hangar[1], c.hangar[2],
-                                 c.wake[0], c.wake[1], c.wake[2], c.wake[3])[1]
+                w = tw + airwake(sx, sy, sz, wod, theta, wk)[1]
         factor[i, j] = g * min(max(1.0 + c.inflow * w, 0.5), 1.5)
 
 
