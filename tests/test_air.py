@@ -1,5 +1,5 @@
-"""The air near the ship (mjlander.world.air.airwake): the airwake's values where they are configured and
-nowhere else, and the Cheeseman-Bennett ground effect."""
+"""The air near the ship (mjlander.world.air.airwake): the airwake's values where they are
+configured and nowhere else, and the Cheeseman-Bennett ground effect."""
 
 import math
 

@@ -1,5 +1,5 @@
-"""mjlander.studies.equivalence: two studies' outcomes and distributions compared (the faster physics
-setting against the reference)."""
+"""mjlander.studies.equivalence: two studies' outcomes and distributions compared (the faster
+physics setting against the reference)."""
 
 import numpy as np
 import pytest

@@ -134,15 +134,15 @@ def test_flight_guards(table5):
     c = table5.landing
     prm = _params(table5)
     fine = dict(herr=0.0, z=10.0, zr=10.0, t=1.0, crest=2.0, deck_vz=0.0, height=5.0, sink=0.5)
-    assert not phases.abort(**fine, prm=prm)
+    assert not phases.abort(**fine, params=prm)
     for change in (dict(herr=c.abort_error * 1.01), dict(zr=10.0 + c.abort_error * 1.01),
                    dict(t=3.0, deck_vz=-1.01 * c.touchdown_speed),
                    dict(height=c.abort_height * 0.9, sink=c.abort_speed * 1.01),
                    dict(height=c.abort_height * 0.9, herr=c.decision_error * 1.01)):
-        assert phases.abort(**dict(fine, **change), prm=prm), change
+        assert phases.abort(**dict(fine, **change), params=prm), change
     # past the crest with the deck still rising, or sinking fast but above the decision height
-    assert not phases.abort(**dict(fine, t=3.0, deck_vz=0.5), prm=prm)
-    assert not phases.abort(**dict(fine, sink=c.abort_speed * 2), prm=prm)
+    assert not phases.abort(**dict(fine, t=3.0, deck_vz=0.5), params=prm)
+    assert not phases.abort(**dict(fine, sink=c.abort_speed * 2), params=prm)
 
 
 def test_the_deck_guards_land_once_grounded_and_lock_after_the_delay():

@@ -1,5 +1,5 @@
-"""The deck measurement (mjlander.tasks.landing.mru): the ship's MRU reports the spot, heading, roll,
-pitch and their rates with the configured noise about the truth, nothing on a flat deck's
+"""The deck measurement (mjlander.tasks.landing.mru): the ship's MRU reports the spot, heading,
+roll, pitch and their rates with the configured noise about the truth, nothing on a flat deck's
 attitude, and the same draws for the same seed, alone or in a batch."""
 
 import math

@@ -1,5 +1,5 @@
-"""The deck-motion predictor (mjlander.tasks.landing.predictor): Burg's fit against a reference and a
-known process, and its forecast error on the sea-state-5 deck against a bound derived here and
+"""The deck-motion predictor (mjlander.tasks.landing.predictor): Burg's fit against a reference and
+a known process, and its forecast error on the sea-state-5 deck against a bound derived here and
 against the paper's sinusoid estimator."""
 
 import math

@@ -1,5 +1,5 @@
-"""The irregular sea (mjlander.world.sea.waves) against first principles: the spectra's moments, a 30-min
-synthesized record's significant height and Welch spectrum, no repeat inside an hour, the
+"""The irregular sea (mjlander.world.sea.waves) against first principles: the spectra's moments, a
+30-min synthesized record's significant height and Welch spectrum, no repeat inside an hour, the
 spreading function's normalisation, the encounter frequency, seeds."""
 
 import math

@@ -1,6 +1,7 @@
-"""The ship's motion in the time domain (mjlander.world.ship.wave_motion): it rides a long swell with the
-spot following the sea surface (phase and sign conventions), its statistics equal the spectral
-ones, its rates are the derivatives of its values, and each simulation's depends on its seed."""
+"""The ship's motion in the time domain (mjlander.world.ship.wave_motion): it rides a long swell
+with the spot following the sea surface (phase and sign conventions), its statistics equal the
+spectral ones, its rates are the derivatives of its values, and each simulation's depends on its
+seed."""
 
 import math
 

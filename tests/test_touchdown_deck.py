@@ -1,5 +1,5 @@
-"""The touchdown monitor's figures in the deck's frame (mjlander.tasks.landing.touchdown) on a tilted,
-still and on a rolling deck, against values computed here by hand with rotation matrices."""
+"""The touchdown monitor's figures in the deck's frame (mjlander.tasks.landing.touchdown) on a
+tilted, still and on a rolling deck, against values computed here by hand with rotation matrices."""
 
 import math
 

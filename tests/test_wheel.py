@@ -116,7 +116,8 @@ def test_installed_wheel_flies_a_shipped_scenario_by_name(installed):
     # the kernels run as plain Python: this checks the packaging, and a fresh install would
     # otherwise compile every kernel anew (~15 s)
     env = dict(os.environ, MUJOCO_GL="osmesa", NUMBA_DISABLE_JIT="1")
-    where = _run([str(bin_ / "python"), "-c", "import mjlander.vehicle.model as m; print(m.__file__)"],
+    where = _run([str(bin_ / "python"), "-c",
+                  "import mjlander.vehicle.model as m; print(m.__file__)"],
                  cwd=work, env=env).stdout.strip()
     assert Path(where).is_relative_to(bin_.parent), where   # the wheel's copy, not the checkout
     listed = _run([str(bin_ / "mjlander"), "scenarios"], cwd=work, env=env).stdout

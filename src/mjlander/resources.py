@@ -3,8 +3,9 @@
 They ship inside the package (``mjlander.models``, ``mjlander.scenarios``,
 ``mjlander.scenarios.gains``: in the checkout, ``src/mjlander/models`` and
 ``src/mjlander/scenarios`` are links to the top-level ``models/`` and ``scenarios/``, one copy of
-each file, which the wheel carries as plain files), so a checkout, an editable install and an installed wheel find them
-the same way, with :mod:`importlib.resources`, as Menagerie-style packages do.
+each file, which the wheel carries as plain files), so a checkout, an editable install and an
+installed wheel find them the same way, with :mod:`importlib.resources`, as Menagerie-style
+packages do.
 """
 
 from __future__ import annotations

@@ -192,8 +192,8 @@ class Controller:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Airwake:
-    """The hangar's airwake (mjlander.world.air.airwake; wind.model: dryden): peak fractions of the wind over
-    deck, our choices of the order reported for the SFS2 frigate shape in head winds. The
+    """The hangar's airwake (mjlander.world.air.airwake; wind.model: dryden): peak fractions of the
+    wind over deck, our choices of the order reported for the SFS2 frigate shape in head winds. The
     hangar's place and size come from the deck model's 'bridge' block."""
 
     enabled: bool = param(True, "-")
@@ -210,7 +210,8 @@ class Airwake:
 class Wind:
     """Wind of eqs. (14)-(18) (model: paper): steady per axis in [min, max] with random sign,
     plus gusts; or (model: dryden) a mean wind over the sea with Dryden turbulence, the hangar's
-    airwake and the deck's ground effect (mjlander.world.air.turbulence, mjlander.world.air.airwake)."""
+    airwake and the deck's ground effect (mjlander.world.air.turbulence,
+    mjlander.world.air.airwake)."""
 
     enabled: bool = param(False, "-")
     model: str = param("paper", "-", one_of("paper", "dryden"))
@@ -294,7 +295,8 @@ SEA_STATES = {3: (0.88, 7.5), 4: (1.88, 8.8), 5: (3.25, 9.7), 6: (5.0, 12.4), 7:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Sea:
-    """An irregular, directional sea (mjlander.world.sea.waves): a spectrum, its direction and spreading.
+    """An irregular, directional sea (mjlander.world.sea.waves): a spectrum, its direction and
+    spreading.
 
     Either hs and tp, or sea_state (3-7, SEA_STATES), which then sets both.
     """

@@ -44,8 +44,8 @@ class DeckAttitude(NamedTuple):
 
 
 def ship_from_config(sc: Scenario, var, seeds=None) -> Ship:
-    """The batch's ship, with the per-simulation values var (mjlander.sim.variation.Variation); in a spectral
-    sea (ship.sea) a SpectralShip whose sea comes from each simulation's seed."""
+    """The batch's ship, with the per-simulation values var (mjlander.sim.variation.Variation); in
+    a spectral sea (ship.sea) a SpectralShip whose sea comes from each simulation's seed."""
     s = sc.ship
     n = len(var)
     kw = dict(start=np.broadcast_to(s.start, (n, 2)), heading_deg=var.ship_heading_deg,

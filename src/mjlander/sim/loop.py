@@ -2,9 +2,9 @@
 
 The loop owns time, steps MuJoCo and ends simulations. Every control period (default 10 ms, the
 paper's sensor sample time) it checks and reads MuJoCo's state, runs sensing, asks the task for
-its setpoint (mjlander.core.contract: the hooks and their order), runs the controller and the allocator
-for all simulations at once (compiled kernels, mjlander.core.jit), writes controls, actuator
-parameters and the wind force, and advances the active simulations by ``control_period /
+its setpoint (mjlander.core.contract: the hooks and their order), runs the controller and the
+allocator for all simulations at once (compiled kernels, mjlander.core.jit), writes controls,
+actuator parameters and the wind force, and advances the active simulations by ``control_period /
 timestep`` physics steps with ``Batch.step(nstep=)``, or as the task's StepPlan says. Wind force
 and actuator commands are held over the substeps.
 
@@ -196,8 +196,8 @@ class BatchSim:
                 lean: bool = False):
         """run() as a generator, for an outside driver (mjlander.envs): every control step it
         yields a StepView between the position loops and the attitude loops, and takes back
-        (``send``) None (the cascade flies) or an Override (mjlander.core.contract); its return value
-        (StopIteration.value) is run()'s BatchResult."""
+        (``send``) None (the cascade flies) or an Override (mjlander.core.contract); its return
+        value (StopIteration.value) is run()'s BatchResult."""
         duration = self.scenario.simulation.duration if duration is None else duration
         nsteps = int(round(duration / self.dt))
         check_memory(Recording.nbytes(nsteps + 1, self.nsim, self.plant.model.nq,

@@ -52,7 +52,8 @@ VECTOR_KEYS = {
 }
 # randomize field -> key, in draw order
 RANDOMIZE = (("ship_speed", "ship.speed"), ("ship_heading_deg", "ship.heading_deg"),
-             ("ship_turn_rate_deg", "ship.turn_rate_deg"), ("wave_amplitude", "ship.wave_amplitude"),
+             ("ship_turn_rate_deg", "ship.turn_rate_deg"),
+             ("wave_amplitude", "ship.wave_amplitude"),
              ("wave_frequency", "ship.wave_frequency"), ("wave_phase", "ship.wave_phase"),
              ("wind_min", "wind.min"), ("wind_max", "wind.max"))
 POSITIVE = {"ship.wave_frequency", "sensors.translation_cutoff", "sensors.rotation_cutoff"}

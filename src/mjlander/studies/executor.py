@@ -50,8 +50,8 @@ def chunk_payloads(sc: Scenario, seeds, overrides: dict | None, size: int,
 def run_chunk(payload: dict) -> list[dict]:
     """Run one chunk in this process (one thread); one record per simulation that ended.
 
-    After a graceful interrupt (mjlander.core.interrupt) the batch stops at the next control step and
-    only the simulations that had already ended have records (each the same as in a full run).
+    After a graceful interrupt (mjlander.core.interrupt) the batch stops at the next control step
+    and only the simulations that had already ended have records (each the same as in a full run).
     """
     if interrupt.requested():
         return []

@@ -199,11 +199,13 @@ def _loss(loss, frac, exponent):
 
 
 @kernel
-def allocate_rows(u, prm, out):
-    """Allocator.allocate for every row of u into out (ALLOCATION rows); prm: ALLOCATOR_PARAMS."""
-    c = prm[0]
-    K, wmax, k_r, side, loss, arm = c.K, c.omega_max, c.k_r, c.side, c.loss, c.arm
-    Bi, mode = c.Binv, c.mode
+def allocate_rows(u, params, out):
+    """Allocator.allocate for every row of u into out (ALLOCATION rows); params:
+    ALLOCATOR_PARAMS."""
+    const = params[0]
+    K, wmax, k_r = const.K, const.omega_max, const.k_r
+    side, loss, arm = const.side, const.loss, const.arm
+    Bi, mode = const.Binv, const.mode
     demand = np.empty(4)
     for i in range(u.shape[0]):
         o = out[i]
@@ -214,7 +216,7 @@ def allocate_rows(u, prm, out):
             frac = clip1((k_r - 1.0) * u_psi / (side * arm * max1(u[i, 0], 1e-9)), -1.0, 1.0)
         else:
             frac = 0.0
-        keep = 1.0 - _loss(loss, frac, c.loss_exponent)   # net / gross thrust
+        keep = 1.0 - _loss(loss, frac, const.loss_exponent)   # net / gross thrust
         gross = u[i, 0] / keep
         tau_rudder = frac * side * arm * gross
         demand[0], demand[1], demand[2] = gross, u[i, 1] / keep, u[i, 2] / keep
@@ -224,34 +226,35 @@ def allocate_rows(u, prm, out):
         # planned torque with the thrust the rotors really give
         actual = K * (o.motor[0] + o.motor[1] + o.motor[2] + o.motor[3])
         refit = tau_rudder / (side * arm * actual) if actual > 0 else 0.0
-        _rudders(o, clip1(0.0 if math.isnan(refit) else refit, -1.0, 1.0), c)
+        _rudders(o, clip1(0.0 if math.isnan(refit) else refit, -1.0, 1.0), const)
 
 
 @kernel
-def _rudders(o, frac, c):
+def _rudders(o, frac, const):
     """The rudders at deflection fraction frac of delta_max into allocation row o (ALLOCATION),
     with the thrust they cost (the thrust actuators' gear) and their side force per rad at the
     row's rotor speeds; c: an ALLOCATOR_PARAMS row."""
-    keep = 1.0 - _loss(c.loss, frac, c.loss_exponent)
-    o.thrust_gear = c.K * keep
+    keep = 1.0 - _loss(const.loss, frac, const.loss_exponent)
+    o.thrust_gear = const.K * keep
     for k in range(4):
-        o.rudder[k] = frac * c.delta_max
-        o.rudder_gain[k] = (c.side * c.K / c.delta_max) * o.motor[k] if c.delta_max > 0 else 0.0
+        o.rudder[k] = frac * const.delta_max
+        o.rudder_gain[k] = (const.side * const.K / const.delta_max) * o.motor[k] \
+            if const.delta_max > 0 else 0.0
 
 
 @kernel
-def set_motors(motors, rows, prm, out):
+def set_motors(motors, rows, params, out):
     """Rotor speeds and rudder deflection given directly (mjlander.envs' ``action: motors``)
     into out (ALLOCATION rows) for the simulations where rows (nsim,) is True: motors (nsim, 5)
     holds the four speeds rad/s (clipped to [0, omega_max]) and the rudders' deflection as a
-    fraction of delta_max (clipped to [-1, 1]); prm: ALLOCATOR_PARAMS."""
-    c = prm[0]
+    fraction of delta_max (clipped to [-1, 1]); params: ALLOCATOR_PARAMS."""
+    const = params[0]
     for i in range(motors.shape[0]):
         if rows[i]:
             o = out[i]
             for k in range(4):
-                o.motor[k] = clip1(motors[i, k], 0.0, c.omega_max)
-            _rudders(o, clip1(motors[i, 4], -1.0, 1.0), c)
+                o.motor[k] = clip1(motors[i, k], 0.0, const.omega_max)
+            _rudders(o, clip1(motors[i, 4], -1.0, 1.0), const)
 
 
 # where the allocation goes in MuJoCo: the thrust and rudder actuator ids and the vehicle's body

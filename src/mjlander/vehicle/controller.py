@@ -263,12 +263,12 @@ _PUBLIC_STATE = ("integral", "prev", "prev_y", "dfilt", "prev_att_d", "demand")
 
 
 @kernel
-def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, prm, started):
-    """CascadePID.outer for every simulation: st (CONTROLLER_STATE, (nsim,)) is updated in
-    place (its demand and raw fields), prm (CONTROLLER_PARAMS, (1,)) holds the constants."""
-    c = prm[0]
-    ff, dt, mass, g = c.feedforward, c.dt, c.mass, c.gravity
-    max_tilt, uz_max = c.max_tilt, c.uz_max
+def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, state, params, started):
+    """CascadePID.outer for every simulation: state (CONTROLLER_STATE, (nsim,)) is updated in
+    place (its demand and raw fields), params (CONTROLLER_PARAMS, (1,)) holds the constants."""
+    const = params[0]
+    ff, dt, mass, g = const.feedforward, const.dt, const.mass, const.gravity
+    max_tilt, uz_max = const.max_tilt, const.uz_max
     e = np.empty(6)
     yv = np.empty(6)
     vref = np.zeros(6)
@@ -276,11 +276,11 @@ def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, prm, st
     pd = np.empty(3)
     vd = np.empty(3)
     for i in range(pos.shape[0]):
-        r = st[i]
+        row = state[i]
         for j in range(3):
             pd[j], vd[j] = pos_d[i, j], vel_d[i, j]
-        if c.filter_reference:
-            filter_reference(r, pd, vd, started)
+        if const.filter_reference:
+            filter_reference(row, pd, vd, started)
         theta, phi, psi = euler[i, 0], euler[i, 1], euler[i, 2]
         # position loops, eqs. (24), (26), (27): columns z, x, y of world axes 2, 0, 1
         for k in range(3):
@@ -288,53 +288,55 @@ def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, st, prm, st
             yv[k] = pos[i, ax]
             e[k] = pd[ax] - yv[k]
             vref[k] = vd[ax] if (ff and has_vel) else 0.0
-        pid3(r, 0, e, yv, vref, ff and has_vel, started, c, out)
+        pid3(row, 0, e, yv, vref, ff and has_vel, started, const, out)
         u_zb, u_x, u_y = out[0], out[1], out[2]
-        if c.gravity_feedforward:
+        if const.gravity_feedforward:
             u_zb = u_zb + mass * g
         if ff and has_acc:
             u_zb = u_zb + mass * acc_d[i, 2]
             u_x = u_x + acc_d[i, 0] / g
             u_y = u_y + acc_d[i, 1] / g
-        if c.observer:
-            observer_update(r.observer, pos[i], started, dt, c.l1, c.l2, c.l3, c.d_max)
-            u_zb = u_zb - mass * r.observer[2, 2]
-            u_x = u_x - r.observer[2, 0] / g
-            u_y = u_y - r.observer[2, 1] / g
+        if const.observer:
+            observer_update(row.observer, pos[i], started, dt, const.l1, const.l2, const.l3,
+                            const.d_max)
+            u_zb = u_zb - mass * row.observer[2, 2]
+            u_x = u_x - row.observer[2, 0] / g
+            u_y = u_y - row.observer[2, 1] / g
         # tilt compensation, eq. (25)
         u_z_raw = u_zb / max1(math.cos(theta) * math.cos(phi), TILT_COMPENSATION_FLOOR)
         # desired angles, eqs. (28)-(29), saturated at +-pi/4 (Table 2)
         cs, sn = math.cos(psi), math.sin(psi)
         theta_raw, phi_raw = u_x * cs + u_y * sn, u_x * sn - u_y * cs
-        r.raw[0], r.raw[1], r.raw[2] = u_z_raw, theta_raw, phi_raw
-        r.demand[0] = clip1(u_z_raw, 0.0, uz_max)
-        r.demand[1] = clip1(theta_raw, -max_tilt, max_tilt)
-        r.demand[2] = clip1(phi_raw, -max_tilt, max_tilt)
-        r.demand[3] = psi_d[i]
+        row.raw[0], row.raw[1], row.raw[2] = u_z_raw, theta_raw, phi_raw
+        row.demand[0] = clip1(u_z_raw, 0.0, uz_max)
+        row.demand[1] = clip1(theta_raw, -max_tilt, max_tilt)
+        row.demand[2] = clip1(phi_raw, -max_tilt, max_tilt)
+        row.demand[3] = psi_d[i]
 
 
 @kernel
-def _inner(euler, demand, st, prm, started, cmd):
-    """CascadePID.inner for every simulation on demand (nsim, 4): st (CONTROLLER_STATE rows)
+def _inner(euler, demand, state, params, started, cmd):
+    """CascadePID.inner for every simulation on demand (nsim, 4): state (CONTROLLER_STATE rows)
     updated in place, the outputs into cmd (COMMAND rows)."""
-    c = prm[0]
-    ff, dom, dt, mass, g = c.feedforward, c.derivative_on_measurement, c.dt, c.mass, c.gravity
-    max_tilt, uz_max = c.max_tilt, c.uz_max
-    u_rp_max, u_psi_max = c.u_rp_max, c.u_psi_max
+    const = params[0]
+    ff, dom = const.feedforward, const.derivative_on_measurement
+    dt, mass, g = const.dt, const.mass, const.gravity
+    max_tilt, uz_max = const.max_tilt, const.uz_max
+    u_rp_max, u_psi_max = const.u_rp_max, const.u_psi_max
     e = np.empty(6)
     yv = np.empty(6)
     vref = np.zeros(6)
     out = np.empty(6)
     att = np.zeros(3)
     for i in range(euler.shape[0]):
-        r = st[i]
+        row = state[i]
         theta, phi, psi = euler[i, 0], euler[i, 1], euler[i, 2]
         u_z = clip1(demand[i, 0], 0.0, uz_max)
         theta_d = clip1(demand[i, 1], -max_tilt, max_tilt)
         phi_d = clip1(demand[i, 2], -max_tilt, max_tilt)
         psi_d = demand[i, 3]
         for k in range(3):
-            e[k] = r.prev[k]   # the position loops' errors of this step (pid3 keeps them)
+            e[k] = row.prev[k]   # the position loops' errors of this step (pid3 keeps them)
         # attitude loops, eqs. (30)-(34)
         # the yaw error the shorter way round, eqs. (33)-(34)
         e[3], e[4], e[5] = theta_d - theta, phi_d - phi, wrap1(psi_d - psi)
@@ -343,33 +345,33 @@ def _inner(euler, demand, st, prm, started, cmd):
         if ff and dom:
             # the desired attitude's rate into the derivative term (finite difference)
             if started:
-                vref[3] = (theta_d - r.prev_att_d[0]) / dt
-                vref[4] = (phi_d - r.prev_att_d[1]) / dt
-                vref[5] = wrap1(psi_d - r.prev_att_d[2]) / dt
-                if c.rate_limit > 0.0:   # attitude_rate_limit: a demand's jump is no rate
+                vref[3] = (theta_d - row.prev_att_d[0]) / dt
+                vref[4] = (phi_d - row.prev_att_d[1]) / dt
+                vref[5] = wrap1(psi_d - row.prev_att_d[2]) / dt
+                if const.rate_limit > 0.0:   # attitude_rate_limit: a demand's jump is no rate
                     for k in range(3, 6):
-                        vref[k] = clip1(vref[k], -c.rate_limit, c.rate_limit)
-            r.prev_att_d[0], r.prev_att_d[1], r.prev_att_d[2] = theta_d, phi_d, psi_d
-        pid3(r, 3, e, yv, vref, has_aref, started, c, out)
-        if c.torque_observer:
+                        vref[k] = clip1(vref[k], -const.rate_limit, const.rate_limit)
+            row.prev_att_d[0], row.prev_att_d[1], row.prev_att_d[2] = theta_d, phi_d, psi_d
+        pid3(row, 3, e, yv, vref, has_aref, started, const, out)
+        if const.torque_observer:
             # the external angular acceleration cancelled (TorqueObserver)
-            t = r.torque_observer
+            t = row.torque_observer
             att[0], att[1] = theta, phi
-            observer_update(t, att, started, dt, c.t1, c.t2, c.t3, c.t_max)
-            out[3] = out[3] - c.j_theta * t[2, 0]
-            out[4] = out[4] - c.j_phi * t[2, 1]
+            observer_update(t, att, started, dt, const.t1, const.t2, const.t3, const.t_max)
+            out[3] = out[3] - const.j_theta * t[2, 0]
+            out[4] = out[4] - const.j_phi * t[2, 1]
         o = cmd[i]
         o.u[0] = u_z
         o.u[1] = clip1(out[3], -u_rp_max, u_rp_max)
         o.u[2] = clip1(out[4], -u_rp_max, u_rp_max)
         o.u[3] = clip1(out[5], -u_psi_max, u_psi_max)
-        if c.anti_windup:
-            anti_windup(r, c, e, out, r.raw[0], r.raw[1], r.raw[2])
-        if c.observer:
-            observer_thrust(r.observer, u_z, theta, phi, psi, mass, g)
-        if c.torque_observer:
-            torque_observer_input(r.torque_observer, o.u[1], o.u[2], c.j_theta, c.j_phi,
-                                  c.t_lag)
+        if const.anti_windup:
+            anti_windup(row, const, e, out, row.raw[0], row.raw[1], row.raw[2])
+        if const.observer:
+            observer_thrust(row.observer, u_z, theta, phi, psi, mass, g)
+        if const.torque_observer:
+            torque_observer_input(row.torque_observer, o.u[1], o.u[2], const.j_theta, const.j_phi,
+                                  const.t_lag)
         o.angle_d[0], o.angle_d[1] = theta_d, phi_d
         for k in range(6):
             o.error[k] = e[k]

@@ -93,8 +93,8 @@ def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g
 
 def _rolling_deck(spec: mujoco.MjSpec) -> None:
     """The deck for a spectral sea: pitch and roll hinges after the yaw, every rotation about
-    the ship's centre of motion (mjlander.world.ship.wave_motion.SPOT_LEVER from the spot), and the deck's
-    mass centred there, so that rotations and slides do not couple. MuJoCo applies a body's
+    the ship's centre of motion (mjlander.world.ship.wave_motion.SPOT_LEVER from the spot), and the
+    deck's mass centred there, so that rotations and slides do not couple. MuJoCo applies a body's
     joints in order, each about the frame the previous left: the angles are the ship's yaw,
     pitch (bow down) and roll (port up)."""
     from mjlander.world.ship.wave_motion import SPOT_LEVER

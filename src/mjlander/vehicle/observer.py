@@ -82,11 +82,11 @@ def observer_update(o, pos, started, dt, l1, l2, l3, d_max):
 @kernel
 def observer_thrust(o, u_z, theta, phi, psi, mass, gravity):
     """DisturbanceObserver.thrust of one simulation's state o (4, 3)."""
-    cphi, sphi, st, sp, cp = (math.cos(phi), math.sin(phi), math.sin(theta), math.sin(psi),
+    cphi, sphi, state, sp, cp = (math.cos(phi), math.sin(phi), math.sin(theta), math.sin(psi),
                               math.cos(psi))
     f = u_z / mass
-    o[3, 0] = f * (cphi * st * cp + sphi * sp)
-    o[3, 1] = f * (cphi * st * sp - sphi * cp)
+    o[3, 0] = f * (cphi * state * cp + sphi * sp)
+    o[3, 1] = f * (cphi * state * sp - sphi * cp)
     o[3, 2] = f * (cphi * math.cos(theta)) - gravity
 
 

@@ -102,7 +102,8 @@ class SensorSuite:
           quat: true attitude, w x y z, (nsim, 4).
 
         Returns:
-          pos_f: filtered position, m, (nsim, 3); euler_f: filtered (theta, phi, psi), rad, (nsim, 3).
+          pos_f: filtered position, m, (nsim, 3); euler_f: filtered (theta, phi, psi), rad, (nsim,
+          3).
         """
         noise = self.cfg.noise
         pn = self.pos_noise(t) if noise else self._zero

@@ -1,6 +1,6 @@
 """The sea surface in the video: a patch of tiles about the ship whose heights and slopes follow
-the sea that moves the deck, the paper's sinusoid or the irregular sea of mjlander.world.sea.waves drawn from
-the run's seed (the same components, through the one elevation formula, sea._elevation).
+the sea that moves the deck, the paper's sinusoid or the irregular sea of mjlander.world.sea.waves
+drawn from the run's seed (the same components, through the one elevation formula, sea._elevation).
 
 Render-only: user geoms added to MuJoCo's scene each frame; the physics model is untouched.
 """

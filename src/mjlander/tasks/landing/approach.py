@@ -12,37 +12,37 @@ RABBIT_ACCEL = 1.0  # m/s^2, the approach setpoint's acceleration limit
 
 
 @kernel
-def rabbit_step(r, rx, ry, dvel, speed, dt):
+def rabbit_step(row, rx, ry, dvel, speed, dt):
     """Advance the approach setpoint r (a LandingState row: rabbit, rabbit_vel, rabbit_acc) by
     dt s toward the spot (rx, ry) m moving at dvel (3,) m/s, closing at up to speed m/s.
     Returns (its distance to the spot before the step m, its speed relative to the deck after
     it m/s)."""
-    relx, rely = rx - r.rabbit[0], ry - r.rabbit[1]
+    relx, rely = rx - row.rabbit[0], ry - row.rabbit[1]
     dist = math.sqrt(relx * relx + rely * rely)
     closing = min1(speed, math.sqrt(2.0 * RABBIT_ACCEL * dist))
     dd = max1(dist, 1e-9)
-    dvx = dvel[0] + relx / dd * closing - r.rabbit_vel[0]
-    dvy = dvel[1] + rely / dd * closing - r.rabbit_vel[1]
+    dvx = dvel[0] + relx / dd * closing - row.rabbit_vel[0]
+    dvy = dvel[1] + rely / dd * closing - row.rabbit_vel[1]
     f = min1(1.0, RABBIT_ACCEL * dt / max1(math.sqrt(dvx * dvx + dvy * dvy), 1e-12))
     dvx, dvy = dvx * f, dvy * f
-    r.rabbit_acc[0], r.rabbit_acc[1] = dvx / dt, dvy / dt
-    r.rabbit_vel[0] += dvx
-    r.rabbit_vel[1] += dvy
-    r.rabbit[0] += r.rabbit_vel[0] * dt
-    r.rabbit[1] += r.rabbit_vel[1] * dt
-    ex, ey = r.rabbit_vel[0] - dvel[0], r.rabbit_vel[1] - dvel[1]
+    row.rabbit_acc[0], row.rabbit_acc[1] = dvx / dt, dvy / dt
+    row.rabbit_vel[0] += dvx
+    row.rabbit_vel[1] += dvy
+    row.rabbit[0] += row.rabbit_vel[0] * dt
+    row.rabbit[1] += row.rabbit_vel[1] * dt
+    ex, ey = row.rabbit_vel[0] - dvel[0], row.rabbit_vel[1] - dvel[1]
     return dist, math.sqrt(ex * ex + ey * ey)
 
 
 @kernel
-def rabbit_ride(r, rx, ry, dvel):
+def rabbit_ride(row, rx, ry, dvel):
     """Past the approach the setpoint is the spot (rx, ry) m, moving with the deck."""
-    r.rabbit[0], r.rabbit[1] = rx, ry
-    r.rabbit_vel[0], r.rabbit_vel[1] = dvel[0], dvel[1]
+    row.rabbit[0], row.rabbit[1] = rx, ry
+    row.rabbit_vel[0], row.rabbit_vel[1] = dvel[0], dvel[1]
 
 
 @kernel
-def rabbit_start(r, x, y):
+def rabbit_start(row, x, y):
     """The setpoint at rest on the vehicle at (x, y) m."""
-    r.rabbit[0], r.rabbit[1] = x, y
-    r.rabbit_vel[0], r.rabbit_vel[1] = 0.0, 0.0
+    row.rabbit[0], row.rabbit[1] = x, y
+    row.rabbit_vel[0], row.rabbit_vel[1] = 0.0, 0.0

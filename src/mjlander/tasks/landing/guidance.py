@@ -138,55 +138,56 @@ STILL_DECK_FRACTION = 0.1
 
 
 @kernel
-def lowest_foot(prm, theta, phi, psi):
+def lowest_foot(params, theta, phi, psi):
     """The height of the lowest foot centre below the vehicle's origin at attitude (theta, phi,
     psi) rad, m (negative)."""
     qw, qx, qy, qz = quat1(theta, phi, psi)
     low = np.inf
-    for k in range(prm.feet.shape[0]):
-        low = min1(low, rotate1(qw, qx, qy, qz, prm.feet[k, 0], prm.feet[k, 1],
-                                prm.feet[k, 2])[2])
+    for k in range(params.feet.shape[0]):
+        low = min1(low, rotate1(qw, qx, qy, qz, params.feet[k, 0], params.feet[k, 1],
+                                params.feet[k, 2])[2])
     return low
 
 
 @kernel
-def plan(r, prm, t, spot_z, deck_vz):
+def plan(row, params, t, spot_z, deck_vz):
     """Plan row r's descent onto the next reachable crest from the measured spot height m and
     vertical speed m/s (the heave's phase and amplitude now)."""
-    w = r.wave_frequency
-    theta, amp = heave_phase_amplitude(spot_z - prm.deck_height, deck_vz, w)
-    r.plan_still = amp * w <= STILL_DECK_FRACTION * prm.touchdown_speed or \
-        prm.predictor == PREDICT_NONE
-    r.plan_crest_height = r.spot_y[2] if r.plan_still else prm.deck_height + amp
-    r.plan_T1, r.plan_crest, r.plan_start, r.plan_z = plan_descent(
-        t, r.plan_crest_height, theta, w, prm.hold_z, prm.clearance, prm.touchdown_speed,
-        prm.final_segment, prm.max_descent_speed, r.plan_still)
+    w = row.wave_frequency
+    theta, amp = heave_phase_amplitude(spot_z - params.deck_height, deck_vz, w)
+    row.plan_still = amp * w <= STILL_DECK_FRACTION * params.touchdown_speed or \
+        params.predictor == PREDICT_NONE
+    row.plan_crest_height = row.spot_y[2] if row.plan_still else params.deck_height + amp
+    row.plan_T1, row.plan_crest, row.plan_start, row.plan_z = plan_descent(
+        t, row.plan_crest_height, theta, w, params.hold_z, params.clearance, params.touchdown_speed,
+        params.final_segment, params.max_descent_speed, row.plan_still)
 
 
 @kernel
-def guidance_step(t, pos, euler, meas, started, prm, st, phase, active, log, sp, pred):
+def guidance_step(t, pos, euler, meas, started, params, state, phase, active, log, sp, pred):
     """The landing controller's step for every simulation (see the module docstring).
 
     pos, euler: the filtered vehicle position m and (theta, phi, psi) rad, (nsim, 3); meas: the
-    deck measurement (landing.mru.MEASUREMENT rows); started: not the first step; prm:
-    LANDING_PARAMS (1,); st: LANDING_STATE (nsim,); phase, active (nsim,) and log (PHASE_LOG):
+    deck measurement (landing.mru.MEASUREMENT rows); started: not the first step; params:
+    LANDING_PARAMS (1,); state: LANDING_STATE (nsim,); phase, active (nsim,) and log (PHASE_LOG):
     the phases, for enter; sp: the setpoint written (SETPOINT rows); pred: the
     deck-motion predictor's rows (landing.predictor.PREDICTOR_STATE; read with predictor: ar).
-    Returns how many simulations gave up (st.gave_up)."""
-    c = prm[0]
+    Returns how many simulations gave up (state.gave_up)."""
+    const = params[0]
     nabort = 0
     for i in range(pos.shape[0]):
-        r, m = st[i], meas[i]
-        r.gave_up = 0
-        _horizontal(i, r, c, pos, m, started, phase, active, log)
-        _closing(i, r, c, t, pos, active, phase, m.vel)
-        zr, vr, ar = _vertical(i, r, c, t, pos, euler, started, phase, active, log, m, pred[i])
-        nabort += r.gave_up != 0
+        row, m = state[i], meas[i]
+        row.gave_up = 0
+        _horizontal(i, row, const, pos, m, started, phase, active, log)
+        _closing(i, row, const, t, pos, active, phase, m.vel)
+        zr, vr, ar = _vertical(i, row, const, t, pos, euler, started, phase, active, log, m,
+                               pred[i])
+        nabort += row.gave_up != 0
         o = sp[i]
-        o.pos[0], o.pos[1], o.pos[2] = r.rabbit[0], r.rabbit[1], zr
+        o.pos[0], o.pos[1], o.pos[2] = row.rabbit[0], row.rabbit[1], zr
         o.vel[0], o.vel[1], o.vel[2] = m.vel[0], m.vel[1], vr
         if phase[i] == APPROACH:
-            o.acc[0], o.acc[1] = r.rabbit_acc[0], r.rabbit_acc[1]
+            o.acc[0], o.acc[1] = row.rabbit_acc[0], row.rabbit_acc[1]
         else:
             o.acc[0], o.acc[1] = m.acc[0], m.acc[1]
         o.acc[2] = ar
@@ -195,131 +196,132 @@ def guidance_step(t, pos, euler, meas, started, prm, st, phase, active, log, sp,
 
 
 @kernel
-def _horizontal(i, r, c, pos, m, started, phase, active, log):
+def _horizontal(i, row, const, pos, m, started, phase, active, log):
     """Simulation i's spot filter, vertical speed estimate, approach setpoint and heave
     amplitude from its deck measurement m (a MEASUREMENT row)."""
     spot, dvel = m.spot, m.vel
     # the same filter as the vehicle's own position: the relative position carries no lag
     for j in range(3):
-        r.spot_y[j] = lowpass1(r.spot_y[j], spot[j], r.a_spot, False) if started else spot[j]
-    own = c.own_compensation and c.compensate
-    rx, ry = (r.spot_y[0], r.spot_y[1]) if own else (spot[0], spot[1])
+        row.spot_y[j] = lowpass1(row.spot_y[j], spot[j], row.a_spot, False) if started else spot[j]
+    own = const.own_compensation and const.compensate
+    rx, ry = (row.spot_y[0], row.spot_y[1]) if own else (spot[0], spot[1])
     z = pos[i, 2]
-    r.vz_est = update_sink_rate(r.vz_est, r.prev_z, z, c.dt, c.sink_rate_gain, started)
-    r.prev_z = z
+    row.vz_est = update_sink_rate(row.vz_est, row.prev_z, z, const.dt, const.sink_rate_gain,
+                                  started)
+    row.prev_z = z
     # horizontal: the approach setpoint, then the spot
     if not started:
-        rabbit_start(r, pos[i, 0], pos[i, 1])
+        rabbit_start(row, pos[i, 0], pos[i, 1])
     app = phase[i] == APPROACH
-    dist, speed_error = rabbit_step(r, rx, ry, dvel, c.approach_speed, c.dt)
+    dist, speed_error = rabbit_step(row, rx, ry, dvel, const.approach_speed, const.dt)
     if app and arrived(dist, speed_error):
         enter(i, ALIGN, phase, active, log)
     if phase[i] != APPROACH:
-        rabbit_ride(r, rx, ry, dvel)
+        rabbit_ride(row, rx, ry, dvel)
     # heave amplitude, averaged from the deck measurements since alignment began
     if phase[i] >= ALIGN:
-        r.amp_est = update_amplitude(r.amp_est, spot[2] - c.deck_height, dvel[2],
-                                     r.wave_frequency, c.amplitude_gain)
+        row.amp_est = update_amplitude(row.amp_est, spot[2] - const.deck_height, dvel[2],
+                                     row.wave_frequency, const.amplitude_gain)
 
 
 @kernel
-def _closing(i, r, c, t, pos, active, phase, dvel):
+def _closing(i, row, const, t, pos, active, phase, dvel):
     """Simulation i's progress toward the spot while far from it (approach, align): gives up
     (GAVE_UP_CANNOT_CLOSE) when it has come no closer for too long (CLOSE_*)."""
-    hx, hy = pos[i, 0] - r.spot_y[0], pos[i, 1] - r.spot_y[1]
+    hx, hy = pos[i, 0] - row.spot_y[0], pos[i, 1] - row.spot_y[1]
     d = math.sqrt(hx * hx + hy * hy)
     if not (phase[i] <= ALIGN and d > CLOSE_FAR):   # close, or past the approach: no test
-        r.close_best, r.close_since = math.inf, t
+        row.close_best, row.close_since = math.inf, t
         return
-    if d < r.close_best - CLOSE_PROGRESS:
-        r.close_best, r.close_since = d, t
+    if d < row.close_best - CLOSE_PROGRESS:
+        row.close_best, row.close_since = d, t
         return
     ship = math.sqrt(dvel[0] * dvel[0] + dvel[1] * dvel[1])
-    patience = CLOSE_PATIENCE + 2.0 * (ship + c.approach_speed) / RABBIT_ACCEL
-    if t - r.close_since > patience and active[i]:
-        r.gave_up = GAVE_UP_CANNOT_CLOSE
+    patience = CLOSE_PATIENCE + 2.0 * (ship + const.approach_speed) / RABBIT_ACCEL
+    if t - row.close_since > patience and active[i]:
+        row.gave_up = GAVE_UP_CANNOT_CLOSE
 
 
 @kernel
-def _go_around(i, r, c, zr, phase, active, log):
+def _go_around(i, row, const, zr, phase, active, log):
     """Simulation i leaves its descent at the height reference zr m and climbs back; it gives up
     (GAVE_UP_GO_AROUNDS) after more than max_go_arounds."""
     if active[i]:
-        r.go_arounds += 1
-    r.z_ref = zr
+        row.go_arounds += 1
+    row.z_ref = zr
     enter(i, GO_AROUND, phase, active, log)
-    if active[i] and r.go_arounds > c.max_go_arounds:
-        r.gave_up = GAVE_UP_GO_AROUNDS
+    if active[i] and row.go_arounds > const.max_go_arounds:
+        row.gave_up = GAVE_UP_GO_AROUNDS
 
 
 @kernel
-def _vertical(i, r, c, t, pos, euler, started, phase, active, log, m, pr):
+def _vertical(i, row, const, t, pos, euler, started, phase, active, log, m, pr):
     """Simulation i's align -> hold -> descend guards, the descent plan, the height reference
     (hold, descent profile with its abort test, go-around climb): (z m, vz m/s, az m/s^2). m:
     its deck measurement (MEASUREMENT row), pr: its predictor (PREDICTOR_STATE row)."""
-    dt, hold_z, z = c.dt, c.hold_z, pos[i, 2]
+    dt, hold_z, z = const.dt, const.hold_z, pos[i, 2]
     spot, dvel = m.spot, m.vel
     # the filtered vehicle against the filtered spot (lag-free), or, with no compensation, the
     # measured spot as it is
-    sx, sy = (r.spot_y[0], r.spot_y[1]) if c.compensate else (spot[0], spot[1])
+    sx, sy = (row.spot_y[0], row.spot_y[1]) if const.compensate else (spot[0], spot[1])
     hx, hy = pos[i, 0] - sx, pos[i, 1] - sy
     herr = math.sqrt(hx * hx + hy * hy)
-    within = herr <= c.position_tolerance
-    held, r.within_since = held_since(phase[i] == ALIGN and within, r.within_since, t)
-    if steady(held, c.hold_time, active[i]):
-        if c.predictor == PREDICT_AR:
-            plan_tracking(r, c, t)
+    within = herr <= const.position_tolerance
+    held, row.within_since = held_since(phase[i] == ALIGN and within, row.within_since, t)
+    if steady(held, const.hold_time, active[i]):
+        if const.predictor == PREDICT_AR:
+            plan_tracking(row, const, t)
         else:
-            plan(r, c, t, spot[2], dvel[2])
+            plan(row, const, t, spot[2], dvel[2])
         enter(i, HOLD, phase, active, log)
     if phase[i] == HOLD and drifted(within):
         enter(i, ALIGN, phase, active, log)
-    if phase[i] == HOLD and due(t, r.plan_start):
+    if phase[i] == HOLD and due(t, row.plan_start):
         enter(i, DESCEND, phase, active, log)
     zr, vr, ar = hold_z, 0.0, 0.0
-    r.target_z = hold_z
-    if phase[i] == DESCEND and c.predictor == PREDICT_AR:
-        low = lowest_foot(c, euler[i, 0], euler[i, 1], euler[i, 2])
-        zr, vr, ar, event = tracking_descent(r, c, t, z, herr, low, dvel[2], pr, active[i])
-        r.target_z = zr
-        lost = herr > c.abort_error or abs(z - zr) > c.abort_error
+    row.target_z = hold_z
+    if phase[i] == DESCEND and const.predictor == PREDICT_AR:
+        low = lowest_foot(const, euler[i, 0], euler[i, 1], euler[i, 2])
+        zr, vr, ar, event = tracking_descent(row, const, t, z, herr, low, dvel[2], pr, active[i])
+        row.target_z = zr
+        lost = herr > const.abort_error or abs(z - zr) > const.abort_error
         if event == REFUSED or lost:
             if active[i]:
-                r.refusals += event == REFUSED
-            r.committed = False
-            _go_around(i, r, c, zr, phase, active, log)
+                row.refusals += event == REFUSED
+            row.committed = False
+            _go_around(i, row, const, zr, phase, active, log)
     elif phase[i] == DESCEND:
         # a tilted vehicle meets the deck with its lowest foot: aim that foot at the crest
-        low = lowest_foot(c, euler[i, 0], euler[i, 1], euler[i, 2])
-        r.plan_crest_height = r.spot_y[2] if r.plan_still else c.deck_height + r.amp_est
-        r.plan_z = r.plan_crest_height + c.foot_radius - low
-        tau = t - r.plan_start - r.filter_lag
-        T1 = 1.0 if math.isnan(r.plan_T1) else r.plan_T1
-        zr, vr, ar = descent_profile(tau, T1, hold_z, r.plan_z, c.touchdown_speed,
-                                     c.final_segment)
-        r.target_z = descent_profile(t - r.plan_start, T1, hold_z, r.plan_z,
-                                     c.touchdown_speed, c.final_segment)[0]
-        height = z - spot[2] - c.clearance
-        if abort(herr, z, zr, t, r.plan_crest, dvel[2], height, -r.vz_est, c):
-            _go_around(i, r, c, zr, phase, active, log)
-    if c.compensate and not c.own_compensation:
+        low = lowest_foot(const, euler[i, 0], euler[i, 1], euler[i, 2])
+        row.plan_crest_height = row.spot_y[2] if row.plan_still else const.deck_height + row.amp_est
+        row.plan_z = row.plan_crest_height + const.foot_radius - low
+        tau = t - row.plan_start - row.filter_lag
+        T1 = 1.0 if math.isnan(row.plan_T1) else row.plan_T1
+        zr, vr, ar = descent_profile(tau, T1, hold_z, row.plan_z, const.touchdown_speed,
+                                     const.final_segment)
+        row.target_z = descent_profile(t - row.plan_start, T1, hold_z, row.plan_z,
+                                     const.touchdown_speed, const.final_segment)[0]
+        height = z - spot[2] - const.clearance
+        if abort(herr, z, zr, t, row.plan_crest, dvel[2], height, -row.vz_est, const):
+            _go_around(i, row, const, zr, phase, active, log)
+    if const.compensate and not const.own_compensation:
         # with a filtered reference, the height loop's steady error (vertical drag changes as
         # the sink rate builds up: a few cm, i.e. tens of ms at the crest) is integrated out
-        r.prof_y = lowpass1(r.prof_y, zr, r.a_spot, False) if started else zr
+        row.prof_y = lowpass1(row.prof_y, zr, row.a_spot, False) if started else zr
         if phase[i] == DESCEND:
-            r.height_bias = r.height_bias + HEIGHT_TRIM * (z - r.prof_y) * dt
+            row.height_bias = row.height_bias + HEIGHT_TRIM * (z - row.prof_y) * dt
         else:
-            r.height_bias = 0.0
-        zr = zr - r.height_bias
+            row.height_bias = 0.0
+        zr = zr - row.height_bias
     if phase[i] == GO_AROUND:
-        r.z_ref = min1(r.z_ref + c.climb_rate * dt, hold_z)
-        zr = r.z_ref
-        r.target_z = zr
-        if climbed(r.z_ref, hold_z):
+        row.z_ref = min1(row.z_ref + const.climb_rate * dt, hold_z)
+        zr = row.z_ref
+        row.target_z = zr
+        if climbed(row.z_ref, hold_z):
             enter(i, ALIGN, phase, active, log)
         else:
-            vr = c.climb_rate
+            vr = const.climb_rate
     if phase[i] >= TOUCHDOWN:  # on the gear: no more pull toward the deck
         zr = z
-        r.target_z = spot[2] + c.clearance
+        row.target_z = spot[2] + const.clearance
     return zr, vr, ar

@@ -92,10 +92,10 @@ def enter(i, new, phase, active, log):
     """Simulation i into phase new (if active and not there yet), logged in log (PHASE_LOG)."""
     if active[i] and phase[i] != new:
         phase[i] = new
-        r = log[i]
-        if r.n < r.events.shape[0]:
-            r.events[r.n] = new
-            r.n += 1
+        row = log[i]
+        if row.n < row.events.shape[0]:
+            row.events[row.n] = new
+            row.n += 1
 
 
 # --- the guards of the flight phases -----------------------------------------------------------
@@ -125,15 +125,15 @@ def due(t, start):
 
 
 @kernel
-def abort(herr, z, zr, t, crest, deck_vz, height, sink, prm):
+def abort(herr, z, zr, t, crest, deck_vz, height, sink, params):
     """descend -> go_around: alignment lost (herr m), the profile not followed (z against zr,
     m), the crest missed (past the planned contact, s, with the deck falling away faster than
     touchdown_speed), or below abort_height a touchdown predicted too hard (sink m/s against the
     deck's vertical speed at the crest: still) or off the spot by more than decision_error."""
-    missed = (t > crest) and (deck_vz < -prm.touchdown_speed)
-    return (herr > prm.abort_error or abs(z - zr) > prm.abort_error or missed
-            or (height < prm.abort_height and (sink > prm.abort_speed
-                                               or herr > prm.decision_error)))
+    missed = (t > crest) and (deck_vz < -params.touchdown_speed)
+    return (herr > params.abort_error or abs(z - zr) > params.abort_error or missed
+            or (height < params.abort_height and (sink > params.abort_speed
+                                               or herr > params.decision_error)))
 
 
 @kernel

@@ -103,75 +103,75 @@ def burg(x, n, p, a, f, b):
 
 
 @kernel
-def _fit_and_forecast(r, c, x, a, f, b):
+def _fit_and_forecast(row, const, x, a, f, b):
     """Row r's AR fits (one per channel) to the last c.window samples and their forecasts."""
-    n = min(r.count, c.window)
-    p = c.order
+    n = min(row.count, const.window)
+    p = const.order
     for ch in range(NCHANNELS):
         mean = 0.0
         for k in range(n):
-            mean += r.hist[ch, r.count - n + k]
+            mean += row.hist[ch, row.count - n + k]
         mean /= n
         for k in range(n):
-            x[k] = r.hist[ch, r.count - n + k] - mean
+            x[k] = row.hist[ch, row.count - n + k] - mean
         burg(x, n, p, a, f, b)
         # run the model on: x[n + j] = -sum a[i] x[n + j - i]
-        r.fc[ch, 0] = x[n - 1] + mean
-        for j in range(1, c.nh):
+        row.fc[ch, 0] = x[n - 1] + mean
+        for j in range(1, const.nh):
             v = 0.0
             for i in range(1, p + 1):
                 v -= a[i] * x[n - 1 + j - i]
             x[n - 1 + j] = v
-            r.fc[ch, j] = v + mean
-    r.ready = True
+            row.fc[ch, j] = v + mean
+    row.ready = True
 
 
 @kernel
-def predictor_update(t, meas, prm, st):
+def predictor_update(t, meas, params, state):
     """One control step's measurements (MEASUREMENT rows; at time t s) into every simulation's
-    predictor (PREDICTOR_STATE rows st, PREDICTOR_PARAMS prm): the block sums, and at each
+    predictor (PREDICTOR_STATE rows state, PREDICTOR_PARAMS params): the block sums, and at each
     block's end a new sample, the models refitted and the forecasts run."""
-    c = prm[0]
+    const = params[0]
     x = np.empty(WINDOW_MAX + HORIZON_MAX)
     a = np.empty(ORDER_MAX + 1)
     f, b = np.empty(WINDOW_MAX), np.empty(WINDOW_MAX)
-    for i in range(st.shape[0]):
-        r, m = st[i], meas[i]
-        r.acc[HEIGHT] += m.spot[2]
-        r.acc[ROLL] += m.roll
-        r.acc[PITCH] += m.pitch
-        r.nacc += 1
-        if r.nacc < c.steps:
+    for i in range(state.shape[0]):
+        row, m = state[i], meas[i]
+        row.acc[HEIGHT] += m.spot[2]
+        row.acc[ROLL] += m.roll
+        row.acc[PITCH] += m.pitch
+        row.nacc += 1
+        if row.nacc < const.steps:
             continue
-        if r.count == WINDOW_MAX:   # full: drop the oldest
+        if row.count == WINDOW_MAX:   # full: drop the oldest
             for ch in range(NCHANNELS):
                 for k in range(WINDOW_MAX - 1):
-                    r.hist[ch, k] = r.hist[ch, k + 1]
-            r.count -= 1
+                    row.hist[ch, k] = row.hist[ch, k + 1]
+            row.count -= 1
         for ch in range(NCHANNELS):
-            r.hist[ch, r.count] = r.acc[ch] / r.nacc
-            r.acc[ch] = 0.0
-        r.count += 1
-        r.t_last = t - 0.5 * (r.nacc - 1) * c.dt
-        r.nacc = 0
-        if r.count >= c.window:
-            _fit_and_forecast(r, c, x, a, f, b)
+            row.hist[ch, row.count] = row.acc[ch] / row.nacc
+            row.acc[ch] = 0.0
+        row.count += 1
+        row.t_last = t - 0.5 * (row.nacc - 1) * const.dt
+        row.nacc = 0
+        if row.count >= const.window:
+            _fit_and_forecast(row, const, x, a, f, b)
 
 
 @kernel
-def at(r, ch, t, ts, nh):
+def at(row, ch, t, ts, nh):
     """Row r's forecast of channel ch at time t s (NaN before a model is ready or beyond the
     horizon); ts: the sample period, nh: forecast samples."""
-    if not r.ready:
+    if not row.ready:
         return np.nan
-    u = (t - r.t_last) / ts
+    u = (t - row.t_last) / ts
     if u <= 0.0:
-        return r.fc[ch, 0]
+        return row.fc[ch, 0]
     k = int(u)
     if k >= nh - 1:
         return np.nan
     w = u - k
-    return (1.0 - w) * r.fc[ch, k] + w * r.fc[ch, k + 1]
+    return (1.0 - w) * row.fc[ch, k] + w * row.fc[ch, k + 1]
 
 
 @kernel
@@ -197,10 +197,10 @@ def window_peaks(r, t0, t1, ts, nh):
 
 
 @kernel
-def forecast_at(st, times, ts, nh, out):
-    """Every simulation's forecast (PREDICTOR_STATE rows st) of each channel at times (m,) s
+def forecast_at(state, times, ts, nh, out):
+    """Every simulation's forecast (PREDICTOR_STATE rows state) of each channel at times (m,) s
     into out (nsim, NCHANNELS, m); NaN before a model is ready or beyond the horizon."""
-    for i in range(st.shape[0]):
+    for i in range(state.shape[0]):
         for ch in range(NCHANNELS):
             for j in range(times.shape[0]):
-                out[i, ch, j] = at(st[i], ch, times[j], ts, nh)
+                out[i, ch, j] = at(state[i], ch, times[j], ts, nh)

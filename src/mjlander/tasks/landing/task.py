@@ -1,5 +1,5 @@
-"""ShipLanding: the landing as a task of the loop (mjlander.core.contract), tying the deck, the landing
-controller (guidance), the step plan near the deck, the touchdown monitor, the lock and the
+"""ShipLanding: the landing as a task of the loop (mjlander.core.contract), tying the deck, the
+landing controller (guidance), the step plan near the deck, the touchdown monitor, the lock and the
 judging together. Each of those lives in its own module of this package."""
 
 from __future__ import annotations

@@ -170,12 +170,12 @@ class TouchdownMonitor:
 
 
 @kernel
-def _update(ids, t, dt, forces, vehicle, deck, att, prm, st):
+def _update(ids, t, dt, forces, vehicle, deck, att, params, state):
     """TouchdownMonitor.update for rows r of the inputs, simulations ids[r]."""
-    c = prm[0]
-    weight = c.weight
+    const = params[0]
+    weight = const.weight
     for r in range(ids.shape[0]):
-        m = st[ids[r]]
+        m = state[ids[r]]
         total = 0.0
         nfeet = 0
         for j in range(forces.shape[1]):
@@ -236,8 +236,8 @@ def _update(ids, t, dt, forces, vehicle, deck, att, prm, st):
             m.lost_since = np.nan
         # off the deck: outside the box, or fallen below its surface
         x, y = deck_frame1(px, py, deck.pos[r, 0], deck.pos[r, 1], deck.yaw[r])
-        if abs(x - c.deck_center[0]) > c.deck_half[0] or \
-                abs(y - c.deck_center[1]) > c.deck_half[1] or height < -OFF_DECK_DEPTH:
+        if abs(x - const.deck_center[0]) > const.deck_half[0] or \
+                abs(y - const.deck_center[1]) > const.deck_half[1] or height < -OFF_DECK_DEPTH:
             m.off_deck = True
         # grounded: all four feet loaded for GROUNDED_TIME (the deck lock may engage)
         four = nfeet == 4
@@ -245,21 +245,21 @@ def _update(ids, t, dt, forces, vehicle, deck, att, prm, st):
         if held >= GROUNDED_TIME and not math.isfinite(m.grounded_at):
             m.grounded_at = t
         # settled: all four feet loaded and slow relative to the deck for settle_time
-        calm = four and math.sqrt(relx * relx + rely * rely + relz * relz) < c.settle_speed
+        calm = four and math.sqrt(relx * relx + rely * rely + relz * relz) < const.settle_speed
         held, m.calm_since = held_since(calm, m.calm_since, t)
-        if held >= c.settle_time and not math.isfinite(m.settled_at):
+        if held >= const.settle_time and not math.isfinite(m.settled_at):
             m.settled_at = t
 
 
 @kernel
-def _update_deck_frame(ids, forces, vehicle, deck, att, st):
+def _update_deck_frame(ids, forces, vehicle, deck, att, state):
     """The deck-frame figures of MONITOR_STATE for rows r of the inputs, simulations ids[r]
     (after _update has marked the first contact): the deck's normal and angular velocity from
     its yaw, pitch and roll joints, the vehicle's velocity relative to the deck's point under
     it, each foot's first contact, the largest leg force, the tilt from the normal and the
     slide in the deck's plane."""
     for r in range(ids.shape[0]):
-        m = st[ids[r]]
+        m = state[ids[r]]
         if not math.isfinite(m.first_contact):
             continue
         yaw, pitch, roll = deck.yaw[r], att.pitch[r], att.roll[r]

@@ -39,17 +39,17 @@ CARRY_ON, COMMITTED, REFUSED = 0, 1, 2
 
 
 @kernel
-def plan_tracking(r, c, t):
+def plan_tracking(row, const, t):
     """Row r's descent (LANDING_STATE; c: LANDING_PARAMS) as it enters hold at t s: it starts
     now, from the feet's height above the filtered spot."""
-    r.h0 = c.hold_z - (r.spot_y[2] + c.clearance)
-    drop = max(r.h0 - c.decision_height, PLAN_MIN_DROP)
-    r.plan_T1 = entry_duration(drop, 0.0, c.max_descent_speed)
-    r.plan_start = t
-    r.plan_crest = math.nan
-    r.plan_still = False
-    r.committed = False
-    r.commit_T = COMMIT_SHAPE * c.decision_height / c.touchdown_speed
+    row.h0 = const.hold_z - (row.spot_y[2] + const.clearance)
+    drop = max(row.h0 - const.decision_height, PLAN_MIN_DROP)
+    row.plan_T1 = entry_duration(drop, 0.0, const.max_descent_speed)
+    row.plan_start = t
+    row.plan_crest = math.nan
+    row.plan_still = False
+    row.committed = False
+    row.commit_T = COMMIT_SHAPE * const.decision_height / const.touchdown_speed
 
 
 @kernel
@@ -69,43 +69,44 @@ def _commit_profile(tau, T, h1, v):
 
 
 @kernel
-def tracking_descent(r, c, t, z, herr, low, deck_vz, pr, active):
+def tracking_descent(row, const, t, z, herr, low, deck_vz, pred, active):
     """Row r's height reference while it descends (LANDING_STATE r, LANDING_PARAMS c; z: the
     filtered vehicle height m, herr: its horizontal error m, low: its lowest foot m below its
     origin, deck_vz: the measured deck vertical speed m/s, pr: its PREDICTOR_STATE row):
     (z m, vz m/s, az m/s^2, event: CARRY_ON, COMMITTED or REFUSED)."""
-    base = r.spot_y[2] + c.foot_radius - low    # the origin's height with a foot on the deck
+    base = row.spot_y[2] + const.foot_radius - low    # the origin's height with a foot on the deck
     lead, vel = 0.0, deck_vz
-    if pr.ready:
-        z0 = at(pr, HEIGHT, t, c.ts, c.nh)
-        z1 = at(pr, HEIGHT, t + c.lead, c.ts, c.nh)
-        v1 = rate_at(pr, HEIGHT, t + c.lead, c.ts, c.nh)
+    if pred.ready:
+        z0 = at(pred, HEIGHT, t, const.ts, const.nh)
+        z1 = at(pred, HEIGHT, t + const.lead, const.ts, const.nh)
+        v1 = rate_at(pred, HEIGHT, t + const.lead, const.ts, const.nh)
         if math.isfinite(z0) and math.isfinite(z1) and math.isfinite(v1):
             lead, vel = z1 - z0, v1
     event = CARRY_ON
-    if not r.committed:
-        tau = t - r.plan_start
-        h, dh, ddh = _rest_to_rest(tau, r.plan_T1, r.h0, c.decision_height)
+    if not row.committed:
+        tau = t - row.plan_start
+        h, dh, ddh = _rest_to_rest(tau, row.plan_T1, row.h0, const.decision_height)
         zr = base + lead + h
-        waiting = tau >= r.plan_T1 and herr <= c.position_tolerance and abs(z - zr) < SETTLED
-        if waiting and pr.ready and active:
-            contact = t + r.commit_T
-            roll, pitch, rate = window_peaks(pr, t, contact + c.quiet_after, c.ts, c.nh)
-            if roll <= c.quiet_roll and pitch <= c.quiet_pitch and rate <= c.quiet_rate:
-                r.committed, r.commit_start, r.plan_crest = True, t, contact
-                r.commits += 1
-                r.commit_peaks[0], r.commit_peaks[1], r.commit_peaks[2] = roll, pitch, rate
+        waiting = tau >= row.plan_T1 and herr <= const.position_tolerance and abs(z - zr) < SETTLED
+        if waiting and pred.ready and active:
+            contact = t + row.commit_T
+            roll, pitch, rate = window_peaks(pred, t, contact + const.quiet_after, const.ts,
+                                             const.nh)
+            if roll <= const.quiet_roll and pitch <= const.quiet_pitch and rate <= const.quiet_rate:
+                row.committed, row.commit_start, row.plan_crest = True, t, contact
+                row.commits += 1
+                row.commit_peaks[0], row.commit_peaks[1], row.commit_peaks[2] = roll, pitch, rate
                 event = COMMITTED
-    if r.committed:
-        h, dh, ddh = _commit_profile(t - r.commit_start, r.commit_T, c.decision_height,
-                                     c.touchdown_speed)
+    if row.committed:
+        h, dh, ddh = _commit_profile(t - row.commit_start, row.commit_T, const.decision_height,
+                                     const.touchdown_speed)
         zr = base + lead + h
         if h > REFUSE_FLOOR and event == CARRY_ON:
-            contact = max(r.plan_crest, t)
-            roll = abs(at(pr, ROLL, contact, c.ts, c.nh))
-            pitch = abs(at(pr, PITCH, contact, c.ts, c.nh))
-            if not (roll <= c.max_deck_roll and pitch <= c.max_deck_pitch) or \
-                    herr > c.decision_error:
+            contact = max(row.plan_crest, t)
+            roll = abs(at(pred, ROLL, contact, const.ts, const.nh))
+            pitch = abs(at(pred, PITCH, contact, const.ts, const.nh))
+            if not (roll <= const.max_deck_roll and pitch <= const.max_deck_pitch) or \
+                    herr > const.decision_error:
                 event = REFUSED
-    r.plan_z = base + lead
+    row.plan_z = base + lead
     return zr, vel + dh, ddh, event

@@ -23,9 +23,9 @@ with low = 1 below the roof and a Gaussian above it (1/e at 0.5 H); layer a Gaus
 0.4 H) about the shear layer, which leaves the roof's edge (zeta = 1 at xi = 0) and descends to
 reattach on the deck REATTACH hangar heights aft (zeta_c = max(1 - xi / REATTACH, 0)); across a
 Gaussian of the hangar's half width about y0; zero forward of the hangar face. The downwash peaks
-one hangar height aft (2 xi / (1 + xi^2) = 1 there). The deficit is taken off the along-wind component of the air at the
-rotor, the downwash added to its vertical component, the intensity added to the Dryden ones (as
-sigma += dI V).
+one hangar height aft (2 xi / (1 + xi^2) = 1 there). The deficit is taken off the along-wind
+component of the air at the rotor, the downwash added to its vertical component, the intensity
+added to the Dryden ones (as sigma += dI V).
 
 Ground effect: Cheeseman and Bennett (1955), T / T_inf = 1 / (1 - (R / 4 z)^2) for a rotor of
 radius R at a height z above the ground, capped at z = R / 2 (the formula diverges at z = R / 4

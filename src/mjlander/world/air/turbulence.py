@@ -103,11 +103,11 @@ def dryden_step1(x, noise, h, v_air, w20, dt):
 
 
 @kernel
-def dryden_step(st, noise, h, v_air, w20, dt, out):
-    """dryden_step1 for every simulation (st: TURBULENCE rows; noise (nsim, 5); h, v_air,
+def dryden_step(state, noise, h, v_air, w20, dt, out):
+    """dryden_step1 for every simulation (state: TURBULENCE rows; noise (nsim, 5); h, v_air,
     w20 (nsim,)): (u, v, w) m/s into out (nsim, 3)."""
-    for i in range(st.shape[0]):
-        out[i, 0], out[i, 1], out[i, 2] = dryden_step1(st[i].x, noise[i], h[i], v_air[i],
+    for i in range(state.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = dryden_step1(state[i].x, noise[i], h[i], v_air[i],
                                                        w20[i], dt)
 
 

@@ -113,9 +113,9 @@ class DrydenWind:
 
     Args:
       sc: the scenario; seeds: per simulation; variation: the per-simulation values
-        (mjlander.sim.variation.Variation: wind_speed, wind_direction_deg); plant: the compiled model's indices; deck: the
-        ship's deck (mjlander.sim.deck.Deck; None without a ship), whose state the airwake and
-        the ground effect read every step.
+        (mjlander.sim.variation.Variation: wind_speed, wind_direction_deg); plant: the compiled
+        model's indices; deck: the ship's deck (mjlander.sim.deck.Deck; None without a ship), whose
+        state the airwake and the ground effect read every step.
     """
 
     def __init__(self, sc, seeds, variation, plant, deck=None):
@@ -182,47 +182,47 @@ def over_deck1(rx, ry, yaw):
 
 
 @kernel
-def _mean_wind(c, r, d):
+def _mean_wind(const, row, d):
     """Row r's mean air velocity at the reference height (world, m/s; and the wind over deck's
     speed m/s and angle off the bow rad) for the deck d."""
-    if c.relative:   # the wind over deck is given: the true wind is it plus the ship's velocity
-        b = -d.yaw + r.direction     # nautical bearing the relative wind comes from
-        ax, ay = -r.speed * math.cos(b), r.speed * math.sin(b)
+    if const.relative:   # the wind over deck is given: the true wind is it plus the ship's velocity
+        b = -d.yaw + row.direction     # nautical bearing the relative wind comes from
+        ax, ay = -row.speed * math.cos(b), row.speed * math.sin(b)
         ax, ay = ax + d.vel[0], ay + d.vel[1]
     else:
-        ax, ay = -r.speed * math.cos(r.direction), r.speed * math.sin(r.direction)
+        ax, ay = -row.speed * math.cos(row.direction), row.speed * math.sin(row.direction)
     # over deck: the air relative to the ship, from which side of the bow (positive starboard)
     wod, theta = over_deck1(ax - d.vel[0], ay - d.vel[1], d.yaw)
-    return ax, ay, wod, theta if c.ship else 0.0
+    return ax, ay, wod, theta if const.ship else 0.0
 
 
 @kernel
-def _air_step(prm, wake, st, noise, pos, vel, quat, deck, dt, air, factor):
+def _air_step(params, wake, state, noise, pos, vel, quat, deck, dt, air, factor):
     """DrydenWind.velocity for every simulation (see its docstring and mjlander.world.air.airwake;
     wake: its AIRWAKE record, (1,))."""
-    c, wk = prm[0], wake[0]
+    const, wk = params[0], wake[0]
     for i in range(pos.shape[0]):
-        r, d = st[i], deck[i]
-        ax, ay, wod, theta = _mean_wind(c, r, d)
-        h = pos[i, 2] - c.sea_level
-        f = log_profile(h, 1.0, c.h_ref, c.z0)
+        row, d = state[i], deck[i]
+        ax, ay, wod, theta = _mean_wind(const, row, d)
+        h = pos[i, 2] - const.sea_level
+        f = log_profile(h, 1.0, const.h_ref, const.z0)
         mx, my = ax * f, ay * f
-        r.mean[0], r.mean[1], r.mean[2] = mx, my, 0.0
-        r.wod[0], r.wod[1] = wod, theta
+        row.mean[0], row.mean[1], row.mean[2] = mx, my, 0.0
+        row.wod[0], row.wod[1] = wod, theta
         u = math.hypot(mx, my)
         ex, ey = (mx / u, my / u) if u > 0.0 else (1.0, 0.0)
         # the wake at the centre, in the deck's axes
         du = w = di = 0.0
-        if c.ship:
+        if const.ship:
             sx, sy, sz = _ship_axes(pos[i, 0] - d.pos[0], pos[i, 1] - d.pos[1],
                                     pos[i, 2] - d.pos[2], d)
-            if c.airwake:
+            if const.airwake:
                 du, w, di = airwake(sx, sy, sz, wod, theta, wk)
         tu = tv = tw = 0.0
-        if c.turbulence:
+        if const.turbulence:
             airspeed = math.hypot(mx - vel[i, 0], my - vel[i, 1])
-            w20 = log_profile(W20_HEIGHT, math.hypot(ax, ay), c.h_ref, c.z0)
-            tu, tv, tw = dryden_step1(r.x, noise[i], h, airspeed, w20, dt)
+            w20 = log_profile(W20_HEIGHT, math.hypot(ax, ay), const.h_ref, const.z0)
+            tu, tv, tw = dryden_step1(row.x, noise[i], h, airspeed, w20, dt)
             if di > 0.0:   # the wake's own turbulence on top: sigma += dI V
                 su, sv, sw, _, _, _ = dryden_scales(h, w20)
                 tu += di * wod * tu / su if su > 0.0 else 0.0
@@ -233,11 +233,11 @@ def _air_step(prm, wake, st, noise, pos, vel, quat, deck, dt, air, factor):
         air[i, 0] = mx + tu * ex - tv * ey - du * qx
         air[i, 1] = my + tu * ey + tv * ex - du * qy
         air[i, 2] = tw + w
-        _rotor_factors(c, wk, i, pos, quat, d, wod, theta, tw, w, factor)
+        _rotor_factors(const, wk, i, pos, quat, d, wod, theta, tw, w, factor)
 
 
 @kernel
-def _rotor_factors(c, wk, i, pos, quat, d, wod, theta, tw, w_wake, factor):
+def _rotor_factors(const, wk, i, pos, quat, d, wod, theta, tw, w_wake, factor):
     """Simulation i's rotor thrust factors: ground effect over the deck times 1 + inflow x the
     air's vertical speed at the rotor (tw m/s the turbulence's, w_wake the wake's at the centre;
     with per_rotor the wake's at each hub instead)."""
@@ -247,22 +247,23 @@ def _rotor_factors(c, wk, i, pos, quat, d, wod, theta, tw, w_wake, factor):
     e1 = rotate_zyx1(d.yaw, d.pitch[0], d.roll[0], _EY)
     e2 = rotate_zyx1(d.yaw, d.pitch[0], d.roll[0], _EZ)
     for j in range(4):
-        hx, hy, hz = rotate1(qw, qx, qy, qz, c.rotors[j, 0], c.rotors[j, 1], c.rotors[j, 2])
+        rotor = const.rotors[j]
+        hx, hy, hz = rotate1(qw, qx, qy, qz, rotor[0], rotor[1], rotor[2])
         px, py, pz = pos[i, 0] + hx, pos[i, 1] + hy, pos[i, 2] + hz
         g, w = 1.0, tw + w_wake
-        if c.ship:
+        if const.ship:
             # the hub in the deck's tilted frame
             dx, dy, dz = px - d.pos[0], py - d.pos[1], pz - d.pos[2]
             fx = dx * e0[0] + dy * e0[1] + dz * e0[2]
             fy = dx * e1[0] + dy * e1[1] + dz * e1[2]
             fz = dx * e2[0] + dy * e2[1] + dz * e2[2]
-            if c.ground_effect and abs(fx - c.deck_center[0]) <= c.deck_half[0] and \
-                    abs(fy - c.deck_center[1]) <= c.deck_half[1] and fz > 0.0:
-                g = ground_effect(fz, c.radius)
-            if c.airwake and c.per_rotor:
+            if const.ground_effect and abs(fx - const.deck_center[0]) <= const.deck_half[0] and \
+                    abs(fy - const.deck_center[1]) <= const.deck_half[1] and fz > 0.0:
+                g = ground_effect(fz, const.radius)
+            if const.airwake and const.per_rotor:
                 sx, sy, sz = _ship_axes(dx, dy, dz, d)
                 w = tw + airwake(sx, sy, sz, wod, theta, wk)[1]
-        factor[i, j] = g * min(max(1.0 + c.inflow * w, 0.5), 1.5)
+        factor[i, j] = g * min(max(1.0 + const.inflow * w, 0.5), 1.5)
 
 
 _EX, _EY, _EZ = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])

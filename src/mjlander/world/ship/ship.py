@@ -129,39 +129,39 @@ def _state(ship, t, out):
     """Ship.state of every row of ship (SHIP_STATE) at t s into out (DECK_STATE rows): the spot
     on its track, heaving (Ship.heave)."""
     for i in range(ship.shape[0]):
-        r, o = ship[i], out[i]
-        o.yaw, o.yaw_rate = r.yaw, r.turn
-        c, s = math.cos(r.yaw), math.sin(r.yaw)
-        arg = r.freq * t + r.phase
+        row, o = ship[i], out[i]
+        o.yaw, o.yaw_rate = row.yaw, row.turn
+        c, s = math.cos(row.yaw), math.sin(row.yaw)
+        arg = row.freq * t + row.phase
         sa = math.sin(arg)
-        o.pos[0], o.pos[1], o.pos[2] = r.xy[0], r.xy[1], r.deck_height + r.amp * sa
-        o.vel[0], o.vel[1] = r.speed * c, r.speed * s
-        o.vel[2] = r.amp * r.freq * math.cos(arg)
-        vt = r.speed * r.turn
-        o.acc[0], o.acc[1], o.acc[2] = -vt * s, vt * c, -r.amp * r.freq ** 2 * sa
+        o.pos[0], o.pos[1], o.pos[2] = row.xy[0], row.xy[1], row.deck_height + row.amp * sa
+        o.vel[0], o.vel[1] = row.speed * c, row.speed * s
+        o.vel[2] = row.amp * row.freq * math.cos(arg)
+        vt = row.speed * row.turn
+        o.acc[0], o.acc[1], o.acc[2] = -vt * s, vt * c, -row.amp * row.freq ** 2 * sa
 
 
 @kernel
 def _advance(ship, dt):
     """Ship.advance's arc, in place on every row of ship (SHIP_STATE)."""
     for i in range(ship.shape[0]):
-        r = ship[i]
-        w = r.turn
-        yaw1 = r.yaw + w * dt
+        row = ship[i]
+        w = row.turn
+        yaw1 = row.yaw + w * dt
         if abs(w) < 1e-9:
-            dx = r.speed * math.cos(r.yaw) * dt
-            dy = r.speed * math.sin(r.yaw) * dt
+            dx = row.speed * math.cos(row.yaw) * dt
+            dy = row.speed * math.sin(row.yaw) * dt
         else:
-            dx = r.speed / w * (math.sin(yaw1) - math.sin(r.yaw))
-            dy = r.speed / w * (math.cos(r.yaw) - math.cos(yaw1))
-        r.xy[0] += dx
-        r.xy[1] += dy
-        r.yaw = yaw1
+            dx = row.speed / w * (math.sin(yaw1) - math.sin(row.yaw))
+            dy = row.speed / w * (math.cos(row.yaw) - math.cos(yaw1))
+        row.xy[0] += dx
+        row.xy[1] += dy
+        row.yaw = yaw1
 
 
 class SpectralShip(Ship):
-    """A ship in a spectral sea (mjlander.world.ship.wave_motion): the track of Ship is its centre of
-    motion's; heave, roll and pitch come from the sea through its response; the landing spot
+    """A ship in a spectral sea (mjlander.world.ship.wave_motion): the track of Ship is its centre
+    of motion's; heave, roll and pitch come from the sea through its response; the landing spot
     sits at SPOT_LEVER from the centre, so pitch lifts it and roll moves it sideways.
 
     Args:

@@ -1,8 +1,8 @@
 """The ship's heave, roll and pitch in a spectral sea, in the time domain, for a ship moving on
 any track (turning included): the motion a deck will be driven by.
 
-Each component k of the sea (mjlander.world.sea.waves) reaches the ship's centre of motion with the phase
-theta_k(t) = omega_k t - k_k . x(t) + phi_k (so its rate is the encounter frequency for the
+Each component k of the sea (mjlander.world.sea.waves) reaches the ship's centre of motion with the
+phase theta_k(t) = omega_k t - k_k . x(t) + phi_k (so its rate is the encounter frequency for the
 ship's velocity), at the heading beta_k = h - psi_k relative to the bow (h the ship's nautical
 heading, psi_k the component's direction of travel, both clockwise; beta: Capytaine's, 0
 following, pi/2 travelling to port). The motion of each degree of freedom is
