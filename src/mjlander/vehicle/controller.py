@@ -52,6 +52,11 @@ CONTROLLER_STATE = layout(
     ("torque_observer", "f8", (4, 3)),   # TorqueObserver's (p, v, d, a): theta, phi, unused
 )
 
+# the attitude loops' demand vector (CONTROLLER_STATE.demand, CascadePID.demand, the
+# environments' thrust_attitude action): its components by name. A vector rather than four
+# fields: an outside driver sends the attitude loops a whole (nsim, 4) array (Override.attitude)
+DEMAND_U_Z, DEMAND_THETA, DEMAND_PHI, DEMAND_PSI = 0, 1, 2, 3   # N, rad, rad, rad
+
 # the cascade's constants and options (CascadePID.prm)
 CONTROLLER_PARAMS = layout(
     ("dt", "f8"),                      # s, control period
@@ -308,10 +313,10 @@ def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, state, para
         cs, sn = math.cos(psi), math.sin(psi)
         theta_raw, phi_raw = u_x * cs + u_y * sn, u_x * sn - u_y * cs
         row.raw[0], row.raw[1], row.raw[2] = u_z_raw, theta_raw, phi_raw
-        row.demand[0] = clip1(u_z_raw, 0.0, uz_max)
-        row.demand[1] = clip1(theta_raw, -max_tilt, max_tilt)
-        row.demand[2] = clip1(phi_raw, -max_tilt, max_tilt)
-        row.demand[3] = psi_d[i]
+        row.demand[DEMAND_U_Z] = clip1(u_z_raw, 0.0, uz_max)
+        row.demand[DEMAND_THETA] = clip1(theta_raw, -max_tilt, max_tilt)
+        row.demand[DEMAND_PHI] = clip1(phi_raw, -max_tilt, max_tilt)
+        row.demand[DEMAND_PSI] = psi_d[i]
 
 
 @kernel
@@ -331,10 +336,10 @@ def _inner(euler, demand, state, params, started, cmd):
     for i in range(euler.shape[0]):
         row = state[i]
         theta, phi, psi = euler[i, 0], euler[i, 1], euler[i, 2]
-        u_z = clip1(demand[i, 0], 0.0, uz_max)
-        theta_d = clip1(demand[i, 1], -max_tilt, max_tilt)
-        phi_d = clip1(demand[i, 2], -max_tilt, max_tilt)
-        psi_d = demand[i, 3]
+        u_z = clip1(demand[i, DEMAND_U_Z], 0.0, uz_max)
+        theta_d = clip1(demand[i, DEMAND_THETA], -max_tilt, max_tilt)
+        phi_d = clip1(demand[i, DEMAND_PHI], -max_tilt, max_tilt)
+        psi_d = demand[i, DEMAND_PSI]
         for k in range(3):
             e[k] = row.prev[k]   # the position loops' errors of this step (pid3 keeps them)
         # attitude loops, eqs. (30)-(34)
