@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from mjlander.core.jit import clip1, kernel, max1
+from mjlander.core.jit import clip1, kernel, layout, max1
 from mjlander.tasks.landing.phases import LANDED, LOCKED, TOUCHDOWN, enter
 from mjlander.tasks.landing.touchdown import elapsed1
 
@@ -29,16 +29,28 @@ NEAR_DECK = 1.0
 # period, above which no foot can reach the deck before the next control step
 CULL_MARGIN = 0.1
 
+# the batch's constants near and on the deck, one record (ShipLanding.allocate fills it)
+NEAR_DECK_PARAMS = layout(
+    ("z_adr", "i8"),          # the vehicle's height in qpos
+    ("vz_adr", "i8"),         # its vertical speed in qvel
+    ("clearance", "f8"),      # m, from the vehicle's origin down to its soles
+    ("reach", "f8"),          # m, the radius about its origin that holds every foot
+    ("dt", "f8"),             # s, the control period
+    ("thrust_cut", "f8"),     # s, over which thrust ramps to zero after touchdown
+    ("level_limit", "f8"),    # N m, the bound on the levelling torques (the controller's)
+)
+
 
 @kernel
-def step_plan(qpos, qvel, z_adr, vz_adr, deck, active, phase, first_contact, clearance, reach,
-              dt, plan):
+def step_plan(qpos, qvel, deck, active, phase, first_contact, params, plan):
     """The step plan of every simulation into plan (STEP_PLAN rows; see the module docstring;
     watch: the landed ones, stepped coarsely and observed after; locked: the welded ones of
-    those). deck: the true deck
-    (DECK_STATE rows); clearance: m from the vehicle's origin down to its soles; reach: m, the
-    radius about its origin that holds every foot. Returns how many are (coarse, fine, watched,
-    marked for flight physics)."""
+    those). deck: the true deck (DECK_STATE rows); first_contact: s, NaN before (nsim,);
+    params: NEAR_DECK_PARAMS (1,). Returns how many are (coarse, fine, watched, marked for
+    flight physics)."""
+    const = params[0]
+    z_adr, vz_adr, clearance, reach, dt = const.z_adr, const.vz_adr, const.clearance, \
+        const.reach, const.dt
     ncoarse, nfine, nwatch, nfar = 0, 0, 0, 0
     for i in range(qpos.shape[0]):
         p, d = plan[i], deck[i]
@@ -80,10 +92,13 @@ def weight_on_gear(qpos, leg_adr, phase, active, log, compression, touchdown_at,
 
 
 @kernel
-def level_on_gear(t, euler, prev_euler, started, phase, touchdown_at, cut, kp, kd, lim, dt, u):
-    """After touchdown the thrust ramps to zero over cut s while a PD on the measured attitude
-    (the controller's own theta and phi gains kp, kd, (nsim, 2)) levels the vehicle on its gear,
-    within +-lim N m; yaw off. u: the controller's demands, (nsim, 4), changed in place."""
+def level_on_gear(t, euler, prev_euler, started, phase, touchdown_at, kp, kd, params, u):
+    """After touchdown the thrust ramps to zero over thrust_cut s while a PD on the measured
+    attitude (euler (nsim, 3), rad; the controller's own theta and phi gains kp, kd, (nsim, 2))
+    levels the vehicle on its gear, within +-level_limit N m; yaw off (params: NEAR_DECK_PARAMS
+    (1,)). u: the controller's demands, (nsim, 4), changed in place."""
+    const = params[0]
+    cut, lim, dt = const.thrust_cut, const.level_limit, const.dt
     for i in range(euler.shape[0]):
         r0 = (euler[i, 0] - prev_euler[i, 0]) / dt if started else 0.0
         r1 = (euler[i, 1] - prev_euler[i, 1]) / dt if started else 0.0

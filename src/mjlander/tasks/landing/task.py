@@ -17,7 +17,13 @@ from mjlander.sim.deck import DeckPose
 from mjlander.sim.loop import BatchSim
 from mjlander.sim.physics import Physics
 from mjlander.sim.variation import draw
-from mjlander.tasks.landing.contact import DeckLock, level_on_gear, step_plan, weight_on_gear
+from mjlander.tasks.landing.contact import (
+    NEAR_DECK_PARAMS,
+    DeckLock,
+    level_on_gear,
+    step_plan,
+    weight_on_gear,
+)
 from mjlander.tasks.landing.estimator import amplitude_gain, sink_rate_gain
 from mjlander.tasks.landing.guidance import (
     GAVE_UP_CANNOT_CLOSE,
@@ -127,7 +133,10 @@ class ShipLanding(Task):
         # radius of the sphere about the vehicle's origin that holds every foot, any attitude
         self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
         self._leg_adr = np.asarray(p.leg_qpos_adr, dtype=np.int64)
-        self._z_adr, self._vz_adr = p.qpos_adr + 2, p.qvel_adr + 2
+        near = self.near = np.zeros(1, NEAR_DECK_PARAMS)
+        near["z_adr"], near["vz_adr"] = p.qpos_adr + 2, p.qvel_adr + 2
+        near["clearance"], near["reach"], near["dt"] = self.clearance, self.reach, physics.dt
+        near["thrust_cut"] = self.cfg.thrust_cut_time
         self._force = rec.extra["contact_force"]
         self.monitor = TouchdownMonitor.of(p, self.n, self.sc.vehicle.mass, self.cfg)
 
@@ -158,11 +167,12 @@ class ShipLanding(Task):
         started = self._prev_euler is not None
         if not started:
             self._prev_euler = np.empty((self.n, 3))
-            self._level = self.physics.attitude_gains()
+            g = self.physics.attitude_gains()
+            self._level = g
+            self.near["level_limit"] = g.limit
         g = self._level
         level_on_gear(t, np.ascontiguousarray(self._euler), self._prev_euler, started,
-                      self.phase, self.touchdown_at, self.cfg.thrust_cut_time, g.kp, g.kd,
-                      g.limit, self.physics.dt, cmd.u)
+                      self.phase, self.touchdown_at, g.kp, g.kd, self.near, cmd.u)
 
     def plan_step(self, t: float, physics: Physics, k: int) -> StepPlan:
         """Coarse steps in flight and once settled; one physics step at a time from just above
@@ -170,10 +180,8 @@ class ShipLanding(Task):
         self._force[k] = 0.0
         plan = self._plan
         ncoarse, nfine, nwatch, nfar = step_plan(
-            physics.qpos, physics.qvel, self._z_adr, self._vz_adr, self.deck.truth.rows,
-            physics.active, self.phase, self.monitor.first_contact, self.clearance, self.reach,
-            physics.dt,
-            plan.rows)
+            physics.qpos, physics.qvel, self.deck.truth.rows, physics.active, self.phase,
+            self.monitor.first_contact, self.near, plan.rows)
         plan.counts = (ncoarse, nfine, nwatch)
         if self.cull:
             self.culled += nfar
