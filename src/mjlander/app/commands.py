@@ -9,14 +9,13 @@ import math
 import time
 from pathlib import Path
 
-import numpy as np
-
 from mjlander.app.outputs import VIDEO_SUFFIXES, Outputs
 from mjlander.config import ConfigError, dump_yaml, load_scenario, override, yaml_load
 from mjlander.core import interrupt
 from mjlander.core.files import Progress, atomic_write, save_npz
 from mjlander.core.limits import run_count, seed_range
 from mjlander.resources import scenarios_dir, shipped_scenarios
+from mjlander.sim.recording import load_series
 from mjlander.tasks import is_landing
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
@@ -230,37 +229,6 @@ def _land(args, sc) -> int:
     if args.video:
         _write_video(args, sc, series, args.seed)
     return EXIT_OK if rep["success"] else EXIT_FAILED
-
-
-# what a video needs of a recording, (rows, ...) each; a landing's also LANDING_SERIES
-SERIES = ("t", "qpos", "pos", "vel", "pos_ref", "wind")
-LANDING_SERIES = ("deck_pos", "deck_vel", "deck_yaw", "phase")
-
-
-def load_series(path: Path, nq: int, landing: bool) -> dict:
-    """A run's timeseries.npz, checked to be one that `run` or `land` wrote for this model."""
-    import zipfile
-
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            series = {k: z[k] for k in z.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
-        raise ConfigError(f"{path}: not a readable .npz recording ({e})") from None
-    need = SERIES + (LANDING_SERIES if landing else ())
-    missing = [k for k in need if k not in series]
-    if missing:
-        raise ConfigError(f"{path}: not a mjlander recording (no {', '.join(missing)})")
-    t = series["t"]
-    if t.ndim != 1 or len(t) < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-        raise ConfigError(f"{path}: t [s] must be increasing finite times, at least 2")
-    for k in need[1:]:
-        if len(series[k]) != len(t) or not np.all(np.isfinite(series[k])):
-            raise ConfigError(f"{path}: {k} must have finite values, one row per time "
-                              f"({len(t)}), got shape {series[k].shape}")
-    if series["qpos"].shape != (len(t), nq):
-        raise ConfigError(f"{path}: qpos has shape {series['qpos'].shape}; the run's model "
-                          f"(its config.yaml) needs ({len(t)}, {nq})")
-    return series
 
 
 def cmd_render(args) -> int:

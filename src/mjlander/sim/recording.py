@@ -1,13 +1,16 @@
-"""What a run records: time-major arrays at the control rate, and a batch's result."""
+"""What a run records: time-major arrays at the control rate, a batch's result, and the
+reader of a run's timeseries.npz (load_series: what `mjlander run` and `land` write, checked
+before a replay or a video uses it)."""
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 
-from mjlander.config import Scenario
+from mjlander.config import ConfigError, Scenario
 
 
 @dataclasses.dataclass
@@ -103,3 +106,37 @@ class BatchResult:
     wall_time: float
     task: object = None
     variation: object = None   # the per-simulation values (mjlander.sim.variation.Variation)
+
+
+# what a video needs of a recording, (rows, ...) each; a landing's also LANDING_SERIES
+# what a recording file must hold (timeseries.npz; Recording.select's keys), a landing's besides
+SERIES = ("t", "qpos", "pos", "vel", "pos_ref", "wind")
+
+
+LANDING_SERIES = ("deck_pos", "deck_vel", "deck_yaw", "phase")
+
+
+def load_series(path: Path, nq: int, landing: bool) -> dict:
+    """A run's timeseries.npz, checked to be one that `run` or `land` wrote for this model."""
+    import zipfile
+
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            series = {k: z[k] for k in z.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as e:
+        raise ConfigError(f"{path}: not a readable .npz recording ({e})") from None
+    need = SERIES + (LANDING_SERIES if landing else ())
+    missing = [k for k in need if k not in series]
+    if missing:
+        raise ConfigError(f"{path}: not a mjlander recording (no {', '.join(missing)})")
+    t = series["t"]
+    if t.ndim != 1 or len(t) < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise ConfigError(f"{path}: t [s] must be increasing finite times, at least 2")
+    for k in need[1:]:
+        if len(series[k]) != len(t) or not np.all(np.isfinite(series[k])):
+            raise ConfigError(f"{path}: {k} must have finite values, one row per time "
+                              f"({len(t)}), got shape {series[k].shape}")
+    if series["qpos"].shape != (len(t), nq):
+        raise ConfigError(f"{path}: qpos has shape {series['qpos'].shape}; the run's model "
+                          f"(its config.yaml) needs ({len(t)}, {nq})")
+    return series

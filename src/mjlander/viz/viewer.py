@@ -118,8 +118,8 @@ def view_live(sc, seed: int, speed: float, seconds: float | None = None) -> dict
 
 
 def view_replay(plant, series: dict, speed: float, seconds: float | None = None) -> int:
-    """Replay a recording (mjlander.sim.recording.load_series) in the viewer; returns the frames
-    shown."""
+    """Replay a recording (a timeseries.npz read by mjlander.sim.recording.load_series) in the
+    viewer; returns the frames shown."""
     import mujoco
 
     check_display()
