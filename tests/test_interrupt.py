@@ -163,6 +163,45 @@ def test_sigterm_stops_a_monte_carlo_cleanly_and_resume_finishes_it(near, tmp_pa
 
 
 @pytest.mark.slow
+def test_workers_end_within_two_seconds_of_a_parent_killed_without_a_signal(near, tmp_path):
+    # kill -9 (as the OOM killer): no handler runs in the parent, nothing is forwarded; the
+    # workers find their parent gone (interrupt.watch_parent) and exit, and with them the
+    # resource tracker
+    out = tmp_path / "mc"
+    p = subprocess.Popen(_mjlander("montecarlo", near, "--n", 24, "--chunk", 6, "--workers", 2,
+                                   "--out", out), cwd=ROOT, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not (out / "runs.csv").exists():   # the workers are flying their chunks
+        assert p.poll() is None and time.monotonic() < deadline, p.stderr.read()
+        time.sleep(0.05)
+    kids = _children(p.pid)
+    assert len(kids) >= 2 and all(_alive(k) for k in kids)
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait(timeout=10)
+    t0 = time.monotonic()
+    while any(_alive(k) for k in kids) and time.monotonic() - t0 < 10:
+        time.sleep(0.02)
+    took = time.monotonic() - t0
+    assert not [k for k in kids if _alive(k)], f"orphans after {took:.1f} s"
+    print(f"workers gone {took:.2f} s after the kill")
+    assert took < 2.0, took
+    # what the finished chunks wrote is kept, and --resume finishes the study as if never killed
+    kept = records.read_csv(out / "runs.csv")
+    assert len(kept) >= 6 and len({r["index"] for r in kept}) == len(kept)
+    again = subprocess.run(_mjlander("montecarlo", near, "--n", 24, "--chunk", 6, "--workers",
+                                     2, "--out", out, "--resume"), cwd=ROOT,
+                           capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    whole = subprocess.run(_mjlander("montecarlo", near, "--n", 24, "--chunk", 8, "--workers",
+                                     2, "--out", tmp_path / "whole"), cwd=ROOT,
+                           capture_output=True, text=True, timeout=300)
+    assert whole.returncode == 0, whole.stderr
+    assert _rows(records.read_csv(out / "runs.csv")) == \
+        _rows(records.read_csv(tmp_path / "whole" / "runs.csv"))
+
+
+@pytest.mark.slow
 def test_ctrl_c_stops_a_monte_carlo_cleanly(near, tmp_path):
     out = tmp_path / "mc"
     res, kids = _interrupt_monte_carlo(near, out, signal.SIGINT)

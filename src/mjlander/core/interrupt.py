@@ -10,6 +10,10 @@ Inside ``graceful()`` (the parent of a Monte Carlo or sweep) and in every worker
 ended; the parent forwards the signal to its workers (``children``), collects what they return,
 writes it and exits with the same code. A second signal in the parent stops the workers at once
 (SIGKILL) and raises.
+
+A worker also watches its parent (``worker_init``): when the parent dies without a signal to
+forward (the OOM killer, ``kill -9``, a power cut of its session), the worker exits within
+PARENT_POLL seconds instead of running on as an orphan.
 """
 
 from __future__ import annotations
@@ -17,9 +21,13 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
+import threading
+import time
 from collections.abc import Iterator
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
+PARENT_POLL = 0.25   # s between a worker's checks that its parent is alive
+ORPHANED = 70        # a worker's exit status when its parent died (EX_SOFTWARE)
 
 _signum = 0                  # the first signal received, 0: none
 _graceful = False
@@ -99,6 +107,23 @@ def _worker_handler(signum: int, frame) -> None:
 
 
 def worker_init() -> None:
-    """Initializer of a worker process: a signal only sets the flag (no traceback)."""
+    """Initializer of a worker process: a signal only sets the flag (no traceback), and the
+    worker exits (status ORPHANED) within PARENT_POLL s of its parent's death."""
     for s in SIGNALS:
         signal.signal(s, _worker_handler)
+    watch_parent(os.getppid())
+
+
+def watch_parent(parent: int) -> threading.Thread:
+    """A daemon thread that ends this process at once (os._exit: no cleanup is owed to a parent
+    that is gone, and the records it would have taken died with it) when its parent process
+    parent is no longer its parent: it died and the process was handed to another."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_POLL)
+        os._exit(ORPHANED)
+
+    t = threading.Thread(target=watch, name="mjlander-parent-watch", daemon=True)
+    t.start()
+    return t

@@ -1,11 +1,18 @@
-"""A study's records on disk: runs.csv (one row per run, in run order, written atomically) and
-the check that a resumed study asks for the same runs as the one it continues (its manifest's
-request)."""
+"""A study's records on disk: runs.csv and the check that a resumed study asks for the same runs
+as the one it continues (its manifest's request).
+
+While a study runs, runs.csv grows as its chunks finish (RunsLog: each chunk's rows appended,
+flushed and fsynced), so a parent killed at any instant (SIGKILL, the OOM killer, a power cut)
+loses only the chunks still running; a row torn by the kill (no line end) is dropped when the
+file is read. When the study ends, the file is rewritten once, in run order (write_csv): the
+same bytes as a study never interrupted.
+"""
 
 from __future__ import annotations
 
 import csv
 import json
+import os
 from pathlib import Path
 
 from mjlander.config import ConfigError
@@ -13,6 +20,8 @@ from mjlander.core.files import MANIFEST, atomic
 
 
 def write_csv(path: Path, records: list[dict]) -> None:
+    """records as runs.csv, atomically, in run order (their "index"); the columns every key of
+    them in the order first met."""
     keys: list[str] = []
     for r in records:
         keys += [k for k in r if k not in keys]
@@ -23,13 +32,46 @@ def write_csv(path: Path, records: list[dict]) -> None:
             w.writerow(r)
 
 
+class RunsLog:
+    """runs.csv while a study runs: the records so far (records, the ones it started with: a
+    resumed study's), each chunk's rows appended as it arrives.
+
+    A chunk whose rows bring a column the file lacks (a path's mean_error comes only with a
+    success) rewrites the file once with the wider header; every other chunk is one append,
+    flushed and fsynced before the next chunk is taken, so the file's cost grows with the study,
+    not with its square."""
+
+    def __init__(self, path: Path, records: list[dict]):
+        self.path = Path(path)
+        self.records = list(records)
+        self.keys: list[str] = []
+        for r in self.records:
+            self.keys += [k for k in r if k not in self.keys]
+        if self.records:   # a resumed study: its rows again, a torn last one gone
+            write_csv(self.path, self.records)
+
+    def append(self, rows: list[dict]) -> None:
+        new = [k for r in rows for k in r if k not in self.keys]
+        self.records += rows
+        if new or not self.path.exists():
+            self.keys += list(dict.fromkeys(new))
+            write_csv(self.path, self.records)
+            return
+        with open(self.path, "a", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=self.keys)
+            w.writerows(rows)
+            f.flush()
+            os.fsync(f.fileno())
+
+
 TEXT_COLUMNS = ("status", "reason")
 
 
 def read_csv(path: Path) -> list[dict]:
-    """The records of a runs.csv that write_csv wrote, with their types back: True/False,
-    integers, floats (written as repr, so exact), empty cells as None, status and reason as
-    text."""
+    """The records of a runs.csv that write_csv or RunsLog wrote, with their types back:
+    True/False, integers, floats (written as repr, so exact), empty cells as None, status and
+    reason as text. A last row without its line end (torn by a kill while it was written) is
+    dropped."""
 
     def value(key: str, text: str):
         if key in TEXT_COLUMNS:
@@ -45,7 +87,11 @@ def read_csv(path: Path) -> list[dict]:
 
     try:
         with open(path, newline="") as f:
-            return [{k: value(k, v) for k, v in row.items()} for row in csv.DictReader(f)]
+            text = f.read()
+        if text and not text.endswith("\n"):   # torn: keep the complete rows only
+            text = text[:text.rfind("\n") + 1]
+        rows = csv.DictReader(text.splitlines(keepends=True))
+        return [{k: value(k, v) for k, v in row.items()} for row in rows]
     except (OSError, ValueError, csv.Error) as e:
         raise ConfigError(f"--resume: cannot read {path} ({e})") from None
 
