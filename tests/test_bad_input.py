@@ -108,6 +108,13 @@ CASES = [
      "vehicle.inertia [kg m^2]"),
     (["run", "hover", "--set", "vehicle.inertia=[0.1,0.1,0.5]"], "vehicle.inertia [kg m^2]"),
     (["run", "hover", "--set", "vehicle.mass=1.0e9"], "vehicle.omega_max"),
+    # implausible: a radius of gyration far beyond the airframe's span
+    (["run", "hover", "--set", "vehicle.inertia=[1.0e9,1.0e9,1.0e9]"],
+     "a radius of gyration of 3.16e+03 m"),
+    # an override the scenario's task never reads: a ship for a reference path
+    (["run", "hover", "--set", "ship.speed=5"], "--set ship.speed: hover has no ship section"),
+    (["montecarlo", "hover", "--set", "landing.approach_speed=2"],
+     "--set landing.approach_speed: hover has no landing section"),
     # files
     (["run", "bad.yaml"], "bad.yaml: not a UTF-8 text file"),
     (["run", "missing.yaml"], "missing.yaml"),

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from mjlander import config
+from mjlander.sim import loop
 from mjlander.sim.recording import Recording
 from mjlander.sim.variation import draw
 from mjlander.studies import montecarlo, records, stats, sweep
@@ -57,6 +58,40 @@ def test_per_simulation_values_are_typed_records_named_after_their_keys():
     assert "ship.speed" not in hover.keys and np.isnan(hover.ship_speed[0])
     with pytest.raises(config.ConfigError, match="cannot vary per simulation"):
         draw(sc, [0], {"vehicle.mass": [1.0]})
+
+
+def test_a_chunk_is_at_most_about_a_minute_of_work_by_the_scenarios_duration():
+    from mjlander.studies.executor import CHUNK_WORK, SIM_COST
+
+    # 600 s landings (the Table 5 scenario's duration, an upper bound of a landing's): 100
+    assert auto_chunk(100_000, 2, 600.0) == int(CHUNK_WORK / (600.0 * SIM_COST)) == 100
+    assert auto_chunk(1000, 2, 60.0) == 125          # short runs: four chunks per worker
+    assert auto_chunk(10, 1, 1e6) == 1
+
+
+def test_the_memory_check_counts_the_tasks_records(tmp_path, monkeypatch, capsys):
+    from mjlander.app.cli import main
+    from mjlander.sim.recording import Recording
+    from mjlander.tasks import record_nbytes
+
+    sc = config.load_scenario("ship_landing")
+    rows = int(round(sc.simulation.duration / sc.simulation.control_period)) + 1
+    rec = Recording.nbytes(rows, 64, 0, 0, lean=True)
+    task = record_nbytes(sc, rows, 64, lean=True)
+    assert task > 0.5 * rec      # the landing's contact force and target: not a rounding error
+    # a limit the recording alone would pass, the recording and the task's records do not
+    monkeypatch.setenv("MJLANDER_MAX_MEMORY", str(2 * rec + task))
+    assert main(["montecarlo", "ship_landing", "--n", "64", "--chunk", "64",
+                 "--out", str(tmp_path / "mc")]) == 2
+    assert "need" in capsys.readouterr().err and not (tmp_path / "mc").exists()
+    # the loop's own check, before it allocates
+    from mjlander.tasks.landing.task import ShipLanding
+
+    sim = loop.BatchSim(sc, range(4))
+    need = Recording.nbytes(rows, 4, sim.plant.model.nq, sim.plant.model.nv, lean=True)
+    monkeypatch.setenv("MJLANDER_MAX_MEMORY", str(need + 1))
+    with pytest.raises(config.ConfigError, match="need"):
+        sim.run(ShipLanding(sc, sim.seeds, sim.variation), lean=True)
 
 
 def test_auto_chunk_gives_each_worker_about_four_batches_of_at_most_256():

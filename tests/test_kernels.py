@@ -8,6 +8,7 @@ descent plan, controller, allocator, deck drive, touchdown monitor, deck lock.
 """
 
 import os
+import pickle
 import subprocess
 import sys
 import textwrap
@@ -67,3 +68,31 @@ def test_compiled_kernels_match_their_python_source(scenario_dir, tmp_path):
                                           [30.0, 10.0]), "simulation.duration", duration)
     res, _ = run_landing(sc, [4])
     np.testing.assert_array_equal(res.recording.qpos, nb["qpos"])
+
+
+def test_a_cache_index_left_by_another_version_is_a_miss_not_an_error(tmp_path):
+    """numba unpickles a kernel's cached types before it checks the source's stamp: an index
+    naming a module that no longer exists (a kernel moved since it was cached) raised on import.
+    A kernel reads it as empty, compiles again and writes a good index."""
+    import subprocess
+    import sys
+
+    (tmp_path / "cached_mod.py").write_text(
+        "from mjlander.core.jit import kernel\n\n\n@kernel\ndef plus_one(x):\n    return x + 1\n")
+    run = [sys.executable, "-c", "import cached_mod; print(cached_mod.plus_one(41))"]
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_DISABLE_JIT"}
+    env["PYTHONPATH"] = os.pathsep.join([str(tmp_path)] + sys.path)
+    first = subprocess.run(run, cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert first.stdout.strip() == "42", first.stderr
+    (index,) = (tmp_path / "__pycache__").glob("cached_mod.plus_one-*.nbi")
+    with open(index, "rb") as f:
+        version = pickle.load(f)       # numba's version header, kept
+    with open(index, "wb") as f:       # types pickled by a package whose module has gone
+        pickle.dump(version, f, protocol=-1)
+        f.write(b"cmjlander_gone_module\nRecord\n.")
+    again = subprocess.run(run, cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert again.returncode == 0 and again.stdout.strip() == "42", again.stderr
+    with open(index, "rb") as f:       # written anew, readable
+        pickle.load(f)
+        stamp, overloads = pickle.loads(f.read())
+    assert overloads

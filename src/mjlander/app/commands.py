@@ -31,13 +31,33 @@ def _parse_set(items: list[str]) -> list[tuple[str, object]]:
     return out
 
 
+# sections an override may start in a scenario that lacks them; only a landing uses them
+LANDING_SECTIONS = ("ship", "landing")
+
+
 def _load(path: str, sets: list[str], mixer: str | None = None):
-    sc = load_scenario(path)
-    for k, v in _parse_set(sets):
+    base = sc = load_scenario(path)
+    pairs = _parse_set(sets)
+    for k, v in pairs:
         sc = override(sc, k, v)
     if mixer:
         sc = override(sc, "controller.mixer", mixer)
+    _check_used(base, sc, [k for k, _ in pairs])
     return sc
+
+
+def _check_used(base, sc, keys: list[str]) -> None:
+    """An override that starts a ship or landing section the scenario lacks, when the result
+    still flies a reference path (it needs both to land): the task would never read it."""
+    if is_landing(sc):
+        return
+    for key in keys:
+        section = key.split(".")[0]
+        if section in LANDING_SECTIONS and getattr(base, section) is None:
+            raise ConfigError(f"--set {key}: {base.name} has no {section} section and flies its "
+                              f"reference path, which uses no {section}; a landing needs both "
+                              f"ship and landing sections (start from a landing scenario, e.g. "
+                              f"ship_landing)")
 
 
 MAX_PIXELS = 3840    # a video side, px

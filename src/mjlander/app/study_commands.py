@@ -31,6 +31,7 @@ def _study(args, sc, runs: int, default_out: str, request: dict):
     from mjlander.sim.recording import Recording
     from mjlander.studies.executor import MAX_CHUNK
     from mjlander.studies.records import resumed
+    from mjlander.tasks import record_nbytes
 
     per_cell = args.command in ("montecarlo", "envelope")
     run_count(runs, {"montecarlo": "--n", "envelope": "cells x --n"}.get(
@@ -40,7 +41,8 @@ def _study(args, sc, runs: int, default_out: str, request: dict):
         raise ConfigError(f"--chunk: must be 1 to {MAX_RUNS:,} simulations, got {args.chunk}")
     chunk = min(args.chunk or MAX_CHUNK, runs)
     rows = int(round(sc.simulation.duration / sc.simulation.control_period)) + 1
-    check_memory(2 * Recording.nbytes(rows, chunk, 0, 0, lean=True),
+    check_memory(2 * (Recording.nbytes(rows, chunk, 0, 0, lean=True)
+                      + record_nbytes(sc, rows, chunk, lean=True)),
                  f"--chunk {chunk}: {sc.simulation.duration:g} s runs in chunks of {chunk}")
     if args.out is None:
         args.out = default_out

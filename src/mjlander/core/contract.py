@@ -134,6 +134,12 @@ class Task(abc.ABC):
     def shape_command(self, t: float, cmd) -> None:
         """Change the controller's Command in place before allocation."""
 
+    def record_nbytes(self, nrec: int, lean: bool) -> int:
+        """Bytes of the recording channels allocate will add for nrec control steps (lean: a
+        lean recording's), which the loop's memory check counts before it allocates; 0 by
+        default."""
+        return 0
+
     def before_step(self, t: float, physics) -> None:
         """Write into MuJoCo what must hold over the coming physics steps."""
 

@@ -9,11 +9,19 @@ simulation gives the same numbers alone or in a batch.
 Settings: ``cache=True`` (compiled once per machine, into __pycache__), ``error_model="numpy"``
 (x / 0 gives inf or nan, as in numpy, instead of raising), no fastmath (IEEE arithmetic, no
 reassociation or fused multiply-add). NUMBA_DISABLE_JIT=1 runs the same kernels as Python.
+
+A cache index numba cannot read is a cache miss, not an error: numba pickles the types of a
+kernel's arguments and callees into its index (``__pycache__/*.nbi``) and unpickles them before
+it compares the source's stamp, so an index left by another version of this package (a kernel
+or record that moved or was renamed since) raised ModuleNotFoundError or AttributeError on
+import. ``kernel`` reads such an index as empty: the kernel compiles again and its index is
+written anew.
 """
 
 from __future__ import annotations
 
 import math
+import pickle
 
 import numba
 
@@ -23,7 +31,28 @@ TWO_PI = 2.0 * math.pi
 
 def kernel(fn):
     """Compile fn as a per-step kernel (see module docstring)."""
-    return numba.njit(cache=True, nogil=True, error_model="numpy")(fn)
+    dispatcher = numba.njit(cache=True, nogil=True, error_model="numpy")(fn)
+    _tolerate_stale_index(dispatcher)
+    return dispatcher
+
+
+def _tolerate_stale_index(dispatcher) -> None:
+    """Make the dispatcher's cache read an index it cannot unpickle as empty (see the module
+    docstring). The cache file object is numba's (``_cache._cache_file``, numba 0.60-0.68);
+    where a numba lays it out otherwise, its own behaviour stays."""
+    index = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    load = getattr(index, "_load_index", None)
+    if load is None:   # NUMBA_DISABLE_JIT=1, or another numba's layout
+        return
+
+    def load_or_miss():
+        try:
+            return load()
+        except (AttributeError, ImportError, EOFError, TypeError, ValueError, IndexError,
+                pickle.UnpicklingError):
+            return {}
+
+    index._load_index = load_or_miss
 
 
 @kernel

@@ -201,7 +201,8 @@ class BatchSim:
         duration = self.scenario.simulation.duration if duration is None else duration
         nsteps = int(round(duration / self.dt))
         check_memory(Recording.nbytes(nsteps + 1, self.nsim, self.plant.model.nq,
-                                      self.plant.model.nv, lean=lean),
+                                      self.plant.model.nv, lean=lean)
+                     + task.record_nbytes(nsteps + 1, lean),
                      f"simulation.duration [s]: {duration:g} s of {self.nsim} simulation(s) at "
                      f"control_period {self.dt:g} s")
         rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq,

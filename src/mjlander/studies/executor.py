@@ -21,12 +21,23 @@ from mjlander.config import ConfigError, Scenario, from_dict, to_dict
 from mjlander.core import interrupt
 
 MAX_CHUNK = 256   # simulations per batch: past this the numpy work per step is amortised
+# a chunk's work is bounded so that a parent killed at any instant loses at most about this much
+# of each worker's (the chunks still running: the finished ones are in runs.csv)
+CHUNK_WORK = 60.0   # s of wall time
+# wall time per simulated second per simulation in a chunk on one worker thread, an upper bound
+# of our measurement (Table 5 landings in a chunk of 64: 0.0010 s; of 128: 0.0008 s; 2 cores,
+# 18 Dec 2026); the bound takes the scenario's whole duration, which a landing rarely flies
+SIM_COST = 1.0e-3   # s per simulated s
 
 
-def auto_chunk(nruns: int, workers: int) -> int:
+def auto_chunk(nruns: int, workers: int, duration: float | None = None) -> int:
     """Chunk size for nruns runs on workers: about four chunks per worker (so that a slow
-    chunk does not leave the others idle at the end), at most MAX_CHUNK simulations."""
-    return int(min(MAX_CHUNK, max(1, math.ceil(nruns / (4 * max(workers, 1))))))
+    chunk does not leave the others idle at the end), at most MAX_CHUNK simulations, and with a
+    duration (s, the scenario's) at most CHUNK_WORK s of work by SIM_COST."""
+    size = min(MAX_CHUNK, max(1, math.ceil(nruns / (4 * max(workers, 1)))))
+    if duration is not None and duration > 0:
+        size = min(size, max(1, math.floor(CHUNK_WORK / (duration * SIM_COST))))
+    return int(size)
 
 
 def chunk_payloads(sc: Scenario, seeds, overrides: dict | None, size: int,

@@ -44,7 +44,8 @@ def monte_carlo(sc: Scenario, n: int, seed: int, out: Path, *, executor=None,
     executor = executor or LocalExecutor()
     finished = {r["index"] for r in done}
     todo = np.array([i for i in range(n) if i not in finished], dtype=np.int64)
-    chunk = chunk or auto_chunk(max(len(todo), 1), executor.workers)
+    chunk = chunk or auto_chunk(max(len(todo), 1), executor.workers,
+                                sc.simulation.duration)
     payloads = chunk_payloads(sc, seed + todo, None, chunk, index=todo)
     records, interrupted = collect(executor, payloads, done, n, out, f"montecarlo {sc.name}",
                                     progress)

@@ -86,7 +86,8 @@ def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: i
     finished = {r["index"] for r in done}
     todo = np.array([i for i in range(len(run_seeds)) if i not in finished], dtype=np.int64)
     keys = [k for k, _ in grids]
-    chunk = chunk or auto_chunk(max(len(todo), 1), executor.workers)
+    chunk = chunk or auto_chunk(max(len(todo), 1), executor.workers,
+                                sc.simulation.duration)
     if all(k in VECTOR_KEYS for k in keys):
         ov = {k: cells[cell_of[todo], j] for j, k in enumerate(keys)}
         payloads = chunk_payloads(sc, run_seeds[todo], ov, chunk, index=todo)

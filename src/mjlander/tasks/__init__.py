@@ -29,6 +29,17 @@ def task_for(scenario, sim):
     return PathTask(scenario, sim.nsim)
 
 
+def record_nbytes(scenario, nrec: int, nsim: int, lean: bool) -> int:
+    """Bytes of the recording channels the scenario's task adds for nrec control steps of nsim
+    simulations (its Task.record_nbytes), without building a batch: for a study's memory check
+    before any work."""
+    if not is_landing(scenario):
+        return 0   # PathTask records nothing of its own
+    from mjlander.tasks.landing.task import channels_nbytes, recording_channels
+
+    return channels_nbytes(recording_channels(nrec, nsim, lean, scenario.ship.rolls))
+
+
 def run(scenario, seeds, *, nthread: int | None = None, progress=None,
         overrides: dict | None = None, gains: dict | None = None, lean: bool = False):
     """Fly nsim = len(seeds) simulations of scenario with its task; returns (the BatchResult,

@@ -22,6 +22,10 @@ NROTOR = 4
 ROTOR_DIRECTIONS = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
 SPIN = np.array([1.0, 1.0, -1.0, -1.0])
 LEG_MASS = 1e-4  # kg, see quadrotor.xml
+# the largest radius of gyration sqrt(I / m) a vehicle may have, in its span (arm_length +
+# rotor_radius): every mass inside the span gives at most 1; twice leaves room for a slung or
+# outrigged payload (our choice). A 1e9 kg m^2 inertia on the 100 kg vehicle is 3 km.
+GYRATION_FACTOR = 2.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,6 +88,14 @@ def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g
         raise ConfigError(f"vehicle.inertia [kg m^2]: must be >= [{low[0]:.3g}, {low[1]:.3g}, "
                           f"{low[2]:.3g}] (twice the landing legs' share), got "
                           f"{list(vehicle.inertia)!r}")
+    span = vehicle.arm_length + vehicle.rotor_radius
+    top = vehicle.mass * (GYRATION_FACTOR * span) ** 2
+    if np.any(np.asarray(vehicle.inertia) > top):
+        k = float(np.sqrt(max(vehicle.inertia) / vehicle.mass))
+        raise ConfigError(f"vehicle.inertia [kg m^2]: must be <= {top:.4g} (a radius of gyration "
+                          f"of at most {GYRATION_FACTOR:g} x the {span:g} m span, arm_length + "
+                          f"rotor_radius, at {vehicle.mass:g} kg), got {list(vehicle.inertia)!r}: "
+                          f"a radius of gyration of {k:.3g} m")
     hover = vehicle.mass * g / NROTOR / vehicle.thrust_constant
     if hover >= vehicle.omega_max:
         raise ConfigError(f"vehicle.mass [kg]: {vehicle.mass:g} kg needs {hover:.4g} rad/s per "

@@ -118,17 +118,9 @@ class ShipLanding(Task):
         prm["feet"], prm["foot_radius"], prm["clearance"] = self.feet, self.foot_radius, \
             self.clearance
         rec = physics.recording
-        # a lean recording (batch summaries) keeps the contact force, not the deck's track
-        rows = 0 if rec.lean else nrec
-        rec.extra.update(phase=np.zeros((rows, self.n), np.int8),
-                         deck_pos=np.zeros((rows, self.n, 3)),
-                         deck_vel=np.zeros((rows, self.n, 3)), deck_yaw=np.zeros((rows, self.n)),
-                         contact_force=np.zeros((nrec, self.n)),
-                         target=np.zeros((nrec, self.n, 3)))
+        rec.extra.update({k: np.zeros(shape, dtype) for k, (shape, dtype) in
+                          recording_channels(nrec, self.n, rec.lean, self.sc.ship.rolls).items()})
         self._target = rec.extra["target"]
-        if self.sc.ship.rolls:   # a rolling deck: its pitch and roll, rad, too
-            rec.extra.update(deck_pitch=np.zeros((rows, self.n)),
-                             deck_roll=np.zeros((rows, self.n)))
         self.lock = DeckLock(physics)
         # radius of the sphere about the vehicle's origin that holds every foot, any attitude
         self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
@@ -260,6 +252,9 @@ class ShipLanding(Task):
             ends.add(np.arange(self.n) == i, ExitStatus.LANDED if ok else ExitStatus.CRASHED,
                      why)
 
+    def record_nbytes(self, nrec: int, lean: bool) -> int:
+        return channels_nbytes(recording_channels(nrec, self.n, lean, self.sc.ship.rolls))
+
     def finalize(self, sim: Physics, ends: Ends) -> None:
         ends.add(sim.active.copy(), ExitStatus.TIMED_OUT,
                  f"never landed within {self.sc.simulation.duration:g} s")
@@ -286,6 +281,25 @@ class ShipLanding(Task):
         for i in np.flatnonzero(mask):
             enter(i, phase, self.phase, self.physics.active, self._log_rows)
         self._log(t)
+
+
+def recording_channels(nrec: int, n: int, lean: bool, rolls: bool) -> dict:
+    """The landing's recording channels for nrec control steps of n simulations: {name: (shape,
+    dtype)}. A lean recording (batch summaries) keeps the contact force and the true target, not
+    the deck's track; a rolling deck adds its pitch and roll, rad."""
+    rows = 0 if lean else nrec
+    f8 = np.float64
+    out = dict(phase=((rows, n), np.int8), deck_pos=((rows, n, 3), f8),
+               deck_vel=((rows, n, 3), f8), deck_yaw=((rows, n), f8),
+               contact_force=((nrec, n), f8), target=((nrec, n, 3), f8))
+    if rolls:
+        out.update(deck_pitch=((rows, n), f8), deck_roll=((rows, n), f8))
+    return out
+
+
+def channels_nbytes(channels: dict) -> int:
+    """Bytes of recording channels {name: (shape, dtype)}."""
+    return sum(math.prod(shape) * np.dtype(dtype).itemsize for shape, dtype in channels.values())
 
 
 def landing_params(sc: Scenario, pred_prm: np.ndarray) -> np.ndarray:
