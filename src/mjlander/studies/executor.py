@@ -9,6 +9,7 @@ run alone.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import logging
 import math
 import multiprocessing as mp
 import os
@@ -171,7 +172,9 @@ class DaskExecutor:
     """Chunks on a Dask distributed cluster (``pip install mjlander[cluster]``).
 
     An interrupt cancels the chunks not finished; the runs that had ended inside a running
-    chunk on the cluster are lost (they are not signalled).
+    chunk on the cluster are lost (they are not signalled). A scheduler lost mid-study (killed,
+    or its machine gone) is a one-line error naming it (ConfigError: exit code 2); the chunks
+    that had finished are in runs.csv already, and ``--resume`` continues the study.
     """
 
     def __init__(self, address):
@@ -183,10 +186,18 @@ class DaskExecutor:
         self._own = not hasattr(address, "submit")
         if not self._own:
             self.client = address
+            self.address = address.scheduler.address
             return
+        self.address = str(address)
+        # a lost scheduler is reported in one line (map); the client's own traceback of its
+        # reconnection attempts is not shown while this executor holds the client
+        self._log = logging.getLogger("distributed.client")
+        self._level = self._log.level
+        self._log.setLevel(logging.CRITICAL)
         try:
             self.client = Client(address, timeout=CONNECT_TIMEOUT)
         except (OSError, TimeoutError, ValueError) as e:
+            self._log.setLevel(self._level)
             raise ConfigError(f"--scheduler {address}: no Dask scheduler answered within "
                               f"{CONNECT_TIMEOUT} s ({' '.join(str(e).split())[:160]})") from None
 
@@ -195,6 +206,7 @@ class DaskExecutor:
         caller's)."""
         if self._own:
             self.client.close()
+            self._log.setLevel(self._level)
 
     @property
     def workers(self) -> int:
@@ -209,7 +221,34 @@ class DaskExecutor:
             for f in as_completed(futs):
                 if interrupt.requested():
                     break
-                yield f.result()
+                try:
+                    result = f.result()
+                except Exception as e:
+                    if _connection_lost(e):
+                        raise ConfigError(
+                            f"--scheduler {self.address}: lost the cluster's scheduler "
+                            f"mid-study ({type(e).__name__}); the chunks that had finished are "
+                            "in runs.csv: continue with --resume (on a cluster or local "
+                            "workers)") from None
+                    raise   # the chunk's own error: a bug, with its traceback
+                yield result
         finally:   # after an interrupt (or an error): nothing left running on the cluster
             for f in futs:
                 f.cancel()
+
+
+def _connection_lost(e: BaseException) -> bool:
+    """Whether a chunk's future failed because the client lost its scheduler (not because the
+    chunk raised)."""
+    import asyncio
+    import concurrent.futures
+
+    try:
+        from distributed.comm.core import CommClosedError
+    except ImportError:  # pragma: no cover - depends on the optional extra
+        CommClosedError = OSError
+    if isinstance(e, (CommClosedError, ConnectionError, TimeoutError)):
+        return True
+    if isinstance(e, (asyncio.CancelledError, concurrent.futures.CancelledError)):
+        return "connection" in str(e).lower() or "lost" in str(e).lower()
+    return False
