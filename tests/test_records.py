@@ -71,3 +71,25 @@ def test_a_row_torn_by_a_kill_is_dropped_and_a_resume_writes_the_rest_whole(tmp_
     assert path.read_text().endswith("\n")
     log.append([_rec(2)])
     assert [r["index"] for r in records.read_csv(path)] == [0, 1, 2]
+
+
+def test_a_sweeps_resume_manifest_stays_small_and_exact_for_a_long_axis():
+    import json
+
+    import numpy as np
+
+    from mjlander import config
+    from mjlander.studies.sweep import sweep_request
+
+    sc = config.load_scenario("ship_landing")
+    axis = np.linspace(1.0, 90.0, 100_000)
+    req = sweep_request(sc, [("sensors.translation_cutoff", axis)], 1, 0)
+    grid = json.dumps(req["grid"])
+    assert len(grid) < 300, len(grid)              # was every value: 1.7 MB
+    assert req["grid"]["sensors.translation_cutoff"]["count"] == 100_000
+    # one value moved by one ulp is another study
+    moved = axis.copy()
+    moved[50_000] = np.nextafter(moved[50_000], 100.0)
+    other = sweep_request(sc, [("sensors.translation_cutoff", moved)], 1, 0)
+    assert other["grid"] != req["grid"]
+    assert sweep_request(sc, [("sensors.translation_cutoff", axis.copy())], 1, 0) == req

@@ -4,6 +4,7 @@ seeds per cell, split into chunks for an executor as a Monte Carlo is; runs.csv,
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 from pathlib import Path
@@ -64,9 +65,18 @@ def grid_cells(grids: list[tuple[str, np.ndarray]]) -> np.ndarray:
 
 def sweep_request(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int,
                   seed: int) -> dict:
-    """What a sweep asks for (its manifest keeps it; --resume must ask for the same)."""
+    """What a sweep asks for (its manifest keeps it; --resume must ask for the same). Each
+    axis is kept by its count, ends and a SHA-256 of its values (float64 bytes): exact, and
+    small whatever the axis's length."""
     return {"study": "sweep", "scenario": to_dict(sc), "seeds": seeds, "seed": seed,
-            "grid": {k: [float(x) for x in v] for k, v in grids}}
+            "grid": {k: axis_digest(v) for k, v in grids}}
+
+
+def axis_digest(values) -> dict:
+    """A grid axis as a resume manifest keeps it: {count, first, last, sha256}."""
+    v = np.ascontiguousarray(values, dtype=np.float64)
+    return {"count": int(len(v)), "first": float(v[0]), "last": float(v[-1]),
+            "sha256": hashlib.sha256(v.tobytes()).hexdigest()}
 
 
 def sweep(sc: Scenario, grids: list[tuple[str, np.ndarray]], seeds: int, seed: int, out: Path,
