@@ -130,3 +130,88 @@ def test_a_scheduler_killed_mid_study_is_one_line_and_resume_finishes_the_study(
     b = records.read_csv(tmp_path / "local" / "runs.csv")
     strip = [{k: v for k, v in r.items() if k != "chunk_wall_time"} for r in a]
     assert strip == [{k: v for k, v in r.items() if k != "chunk_wall_time"} for r in b]
+
+
+def _openssl(*args, cwd):
+    subprocess.run(["openssl", *args], cwd=cwd, check=True, capture_output=True)
+
+
+def _certificates(d: Path) -> dict:
+    """A CA, a certificate and key it signed (for the scheduler, the workers and the client),
+    and an intruder's certificate it did not sign."""
+    _openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", "ca.key", "-out",
+             "ca.pem", "-days", "2", "-subj", "/CN=mjlander-test-ca", cwd=d)
+    (d / "ext.cnf").write_text("subjectAltName=IP:127.0.0.1\nbasicConstraints=CA:FALSE\n")
+    _openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", "key.pem", "-out", "req.csr",
+             "-subj", "/CN=127.0.0.1", cwd=d)
+    _openssl("x509", "-req", "-in", "req.csr", "-CA", "ca.pem", "-CAkey", "ca.key",
+             "-CAcreateserial", "-out", "cert.pem", "-days", "2", "-extfile", "ext.cnf", cwd=d)
+    _openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", "intruder.key",
+             "-out", "intruder.pem", "-days", "2", "-subj", "/CN=127.0.0.1", cwd=d)
+    return {k: str(d / f) for k, f in (("ca", "ca.pem"), ("cert", "cert.pem"), ("key", "key.pem"),
+                                       ("intruder_cert", "intruder.pem"),
+                                       ("intruder_key", "intruder.key"))}
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(subprocess.run(["which", "openssl"], capture_output=True).returncode != 0,
+                    reason="needs the openssl command to make test certificates")
+def test_a_tls_cluster_runs_the_study_and_refuses_a_client_without_its_credentials(tmp_path):
+    from distributed.security import Security
+
+    c = _certificates(tmp_path)
+    tls = ["--tls-ca-file", c["ca"], "--tls-cert", c["cert"], "--tls-key", c["key"]]
+    sched_file = tmp_path / "scheduler.json"
+    log = open(tmp_path / "cluster.log", "w")
+    procs = [_start([str(BIN / "dask"), "scheduler", "--protocol", "tls", "--host", "127.0.0.1",
+                     "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file), *tls],
+                    log)]
+    env = {**os.environ, "DASK_DISTRIBUTED__COMM__TLS__CA_FILE": c["ca"],
+           "DASK_DISTRIBUTED__COMM__TLS__CLIENT__CERT": c["cert"],
+           "DASK_DISTRIBUTED__COMM__TLS__CLIENT__KEY": c["key"]}
+    argv = ["montecarlo", "ship_landing", "--n", "4", "--seed", "5", "--chunk", "2"]
+    for kv in SETS:
+        argv += ["--set", kv]
+    try:
+        deadline = time.monotonic() + 60
+        while not sched_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        address = json.loads(sched_file.read_text())["address"]
+        assert address.startswith("tls://127.0.0.1:")
+        procs.append(_start([str(BIN / "dask"), "worker", address, "--nworkers", "1",
+                             "--nthreads", "1", "--no-dashboard", *tls], log))
+        cli = [sys.executable, "-m", "mjlander.app.cli", *argv, "--scheduler", address]
+        ok = subprocess.run(cli + ["--out", str(tmp_path / "remote")], env=env,
+                            capture_output=True, text=True, timeout=300)
+        assert ok.returncode == 0, ok.stderr
+        assert "warning" not in ok.stderr
+        # without the credentials in its config: one line, before any connection
+        bare = {k: v for k, v in os.environ.items() if not k.startswith("DASK_")}
+        no = subprocess.run(cli + ["--out", str(tmp_path / "no")], env=bare,
+                            capture_output=True, text=True, timeout=120)
+        assert no.returncode == 2 and "TLS needs" in no.stderr, no.stderr
+        # a client whose certificate the cluster's CA did not sign is refused by the scheduler
+        from dask.distributed import Client
+
+        intruder = Security(tls_ca_file=c["ca"], tls_client_cert=c["intruder_cert"],
+                            tls_client_key=c["intruder_key"], require_encryption=True)
+        with pytest.raises((OSError, TimeoutError)):
+            Client(address, security=intruder, timeout=5)
+    finally:
+        _stop(procs)
+        log.close()
+    assert main(argv + ["--workers", "1", "--out", str(tmp_path / "local")]) == 0
+    a = records.read_csv(tmp_path / "remote" / "runs.csv")
+    b = records.read_csv(tmp_path / "local" / "runs.csv")
+    drop = "chunk_wall_time"
+    assert [{k: v for k, v in r.items() if k != drop} for r in a] == \
+        [{k: v for k, v in r.items() if k != drop} for r in b]
+
+
+def test_a_plain_tcp_scheduler_off_this_machine_is_warned_of():
+    from mjlander.studies.executor import open_cluster_warning
+
+    assert "not encrypted" in open_cluster_warning("tcp://10.0.0.7:8786")
+    assert "not encrypted" in open_cluster_warning("scheduler.example.org:8786")
+    for quiet in ("tcp://127.0.0.1:8786", "tcp://localhost:8786", "tls://10.0.0.7:8786"):
+        assert open_cluster_warning(quiet) is None, quiet

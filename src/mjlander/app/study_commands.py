@@ -17,9 +17,14 @@ from mjlander.core.limits import MAX_RUNS, check_memory, run_count, seed_range
 
 
 def _executor(args):
-    from mjlander.studies.executor import DaskExecutor, LocalExecutor
+    import sys
+
+    from mjlander.studies.executor import DaskExecutor, LocalExecutor, open_cluster_warning
 
     if args.scheduler:
+        warning = open_cluster_warning(args.scheduler)
+        if warning:
+            print(f"mjlander: warning: {warning}", file=sys.stderr)
         return DaskExecutor(args.scheduler)
     return LocalExecutor(args.workers)
 

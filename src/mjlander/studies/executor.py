@@ -166,6 +166,30 @@ class LocalExecutor:
 
 
 CONNECT_TIMEOUT = 10   # s, for --scheduler to answer
+TLS_KEYS = ("distributed.comm.tls.ca-file", "distributed.comm.tls.client.cert",
+            "distributed.comm.tls.client.key")
+
+
+def open_cluster_warning(address: str) -> str | None:
+    """A one-line warning for a scheduler address that is neither encrypted nor on this
+    machine (None for tls:// and for loopback): whoever can reach a plain tcp:// scheduler can
+    run code on every worker."""
+    import ipaddress
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    if parts.scheme != "tcp":
+        return None
+    host = parts.hostname or ""
+    try:
+        loopback = host == "localhost" or ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        loopback = False
+    if loopback:
+        return None
+    return (f"--scheduler {address}: not encrypted and not on this machine: anyone who can "
+            "reach it can run code on every worker; use a tls:// cluster (docs/montecarlo.md, "
+            "On a cluster)")
 
 
 class DaskExecutor:
@@ -189,6 +213,15 @@ class DaskExecutor:
             self.address = address.scheduler.address
             return
         self.address = str(address)
+        if self.address.startswith("tls://"):
+            import dask
+
+            missing = [k for k in TLS_KEYS if not dask.config.get(k, None)]
+            if missing:
+                raise ConfigError(f"--scheduler {address}: TLS needs the cluster's CA and this "
+                                  f"client's certificate and key in the Dask config ("
+                                  f"{', '.join(missing)}; e.g. DASK_DISTRIBUTED__COMM__TLS__"
+                                  "CA_FILE, ...__CLIENT__CERT, ...__CLIENT__KEY)")
         # a lost scheduler is reported in one line (map); the client's own traceback of its
         # reconnection attempts is not shown while this executor holds the client
         self._log = logging.getLogger("distributed.client")
