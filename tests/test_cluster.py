@@ -215,3 +215,32 @@ def test_a_plain_tcp_scheduler_off_this_machine_is_warned_of():
     assert "not encrypted" in open_cluster_warning("scheduler.example.org:8786")
     for quiet in ("tcp://127.0.0.1:8786", "tcp://localhost:8786", "tls://10.0.0.7:8786"):
         assert open_cluster_warning(quiet) is None, quiet
+
+
+@pytest.mark.slow
+def test_a_worker_killed_mid_study_is_survived_and_the_rows_equal_a_local_run(tmp_path):
+    address, procs, log = _cluster(tmp_path, 2)
+    argv = ["montecarlo", "ship_landing", "--n", "8", "--seed", "5", "--chunk", "2"]
+    for kv in SETS:
+        argv += ["--set", kv]
+    out = tmp_path / "remote"
+    try:
+        p = subprocess.Popen([sys.executable, "-m", "mjlander.app.cli", *argv, "--scheduler",
+                              address, "--out", str(out)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 120
+        while not (out / "runs.csv").exists():
+            assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+            time.sleep(0.05)
+        os.killpg(procs[1].pid, signal.SIGKILL)   # a worker and its nanny, mid-chunk
+        stdout, stderr = p.communicate(timeout=300)
+    finally:
+        _stop(procs)
+        log.close()
+    assert p.returncode == 0, stderr
+    assert main(argv + ["--workers", "1", "--out", str(tmp_path / "local")]) == 0
+    a = records.read_csv(out / "runs.csv")
+    b = records.read_csv(tmp_path / "local" / "runs.csv")
+    drop = "chunk_wall_time"
+    assert len(a) == 8 and [{k: v for k, v in r.items() if k != drop} for r in a] == \
+        [{k: v for k, v in r.items() if k != drop} for r in b]
