@@ -244,3 +244,43 @@ def test_a_worker_killed_mid_study_is_survived_and_the_rows_equal_a_local_run(tm
     drop = "chunk_wall_time"
     assert len(a) == 8 and [{k: v for k, v in r.items() if k != drop} for r in a] == \
         [{k: v for k, v in r.items() if k != drop} for r in b]
+
+
+@pytest.mark.slow
+def test_an_interrupt_keeps_the_runs_that_ended_inside_a_chunk_running_on_the_cluster(tmp_path):
+    # one chunk of two: a run blown off its hover by a 400 m/s wind diverges 3.55 s in, the
+    # other hovers for an hour of simulated time; Ctrl-C while the chunk runs on the cluster
+    address, procs, log = _cluster(tmp_path, 1)
+    out = tmp_path / "sweep"
+    argv = ["sweep", "hover_wind", "--grid", "wind.max=20,400", "--set",
+            "simulation.duration=3600", "--seeds", "1", "--chunk", "2"]
+    from dask.distributed import Client
+
+    from mjlander import config
+    from mjlander.studies.executor import chunk_payloads, run_chunk
+
+    try:
+        with Client(address, timeout=30) as client:   # the worker imports and loads its kernels
+            warm = config.override(config.load_scenario("hover_wind"), "simulation.duration", 0.1)
+            assert client.submit(run_chunk, chunk_payloads(warm, [0], None, 1)[0]).result()
+        p = subprocess.Popen([sys.executable, "-m", "mjlander.app.cli", *argv, "--scheduler",
+                              address, "--out", str(out)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, start_new_session=True)
+        with Client(address, timeout=30) as client:
+            deadline = time.monotonic() + 120
+            while not any(client.processing().values()):   # the chunk is on the worker
+                assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+                time.sleep(0.05)
+        time.sleep(1.5)   # its short run has ended (3.55 s of flight), the long one flies on
+        os.killpg(p.pid, signal.SIGINT)
+        t0 = time.monotonic()
+        stdout, stderr = p.communicate(timeout=120)
+        took = time.monotonic() - t0
+    finally:
+        _stop(procs)
+        log.close()
+    assert p.returncode == 130, stderr
+    rows = records.read_csv(out / "runs.csv")
+    assert [(r["index"], r["status"]) for r in rows] == [(1, "diverged")], rows
+    assert rows[0]["sim_time"] == pytest.approx(3.55)
+    assert took < 10.0, took   # the chunk stopped within a poll, not after 3,600 s of flight

@@ -225,3 +225,19 @@ def test_an_interrupted_render_leaves_no_temporary_file(near, tmp_path):
     assert p.returncode == 143, err
     assert "Traceback" not in err
     assert sorted(x.name for x in tmp_path.iterdir()) == ["near.yaml", "run"]
+
+
+def test_a_remote_stop_is_a_stop_request_inside_its_block_only(monkeypatch):
+    asked = []
+
+    def parent_says():
+        asked.append(1)
+        return len(asked) >= 2          # the parent was interrupted after the first look
+
+    monkeypatch.setattr(interrupt, "REMOTE_POLL", 0.0)
+    assert not interrupt.requested()
+    with interrupt.remote_stop(parent_says):
+        assert not interrupt.requested()   # first look: not yet
+        assert interrupt.requested()       # second: stop
+        assert interrupt.requested() and len(asked) == 2   # raised: not asked again
+    assert not interrupt.requested() and len(asked) == 2   # cleared for the next chunk

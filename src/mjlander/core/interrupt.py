@@ -23,7 +23,7 @@ import os
 import signal
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 PARENT_POLL = 0.25   # s between a worker's checks that its parent is alive
@@ -47,9 +47,37 @@ def exit_code(signum: int | None = None) -> int:
     return 128 + int(signum or _signum or signal.SIGINT)
 
 
+REMOTE_POLL = 0.5   # s of wall time between looks at a remote stop (remote_stop)
+_remote = None      # () -> bool: whether this process's study asked it to stop (remote_stop)
+_remote_next = 0.0
+
+
 def requested() -> bool:
-    """Whether a signal asked this process to stop."""
+    """Whether a signal (or, inside ``remote_stop``, the study's parent) asked this process to
+    stop."""
+    global _signum, _remote_next
+    if _signum == 0 and _remote is not None and time.monotonic() >= _remote_next:
+        _remote_next = time.monotonic() + REMOTE_POLL
+        if _remote():
+            _signum = signal.SIGINT
     return _signum != 0
+
+
+@contextlib.contextmanager
+def remote_stop(asked: Callable[[], bool]) -> Iterator[None]:
+    """Within the block, requested() also asks asked() (at most every REMOTE_POLL s, from the
+    polling thread itself): a chunk on a cluster whose parent, far away, was interrupted stops
+    as a local worker does on a signal. The flag it raises is cleared when the block ends (the
+    next chunk on this worker may be another study's)."""
+    global _remote, _remote_next, _signum
+    before, _remote, _remote_next = _remote, asked, 0.0
+    raised = _signum == 0
+    try:
+        yield
+    finally:
+        _remote = before
+        if raised:
+            _signum = 0
 
 
 def received() -> int:

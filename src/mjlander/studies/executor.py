@@ -9,11 +9,13 @@ run alone.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import logging
 import math
 import multiprocessing as mp
 import os
 import time
+import uuid
 from collections.abc import Callable, Iterable
 
 import numpy as np
@@ -65,8 +67,27 @@ def run_chunk(payload: dict) -> list[dict]:
     After a graceful interrupt (mjlander.core.interrupt) the batch stops at the next control step
     and only the simulations that had already ended have records (each the same as in a full run).
     """
-    if interrupt.requested():
-        return []
+    with _remote_stop(payload.get("stop")):
+        if interrupt.requested():
+            return []
+        return _run_chunk(payload)
+
+
+def _remote_stop(name: str | None):
+    """On a Dask worker: the study's stop event (a distributed.Event its parent sets when it is
+    interrupted) as a stop request of this chunk (interrupt.remote_stop); elsewhere nothing."""
+    if name:
+        try:
+            from distributed import Event, get_worker
+
+            get_worker()
+            return interrupt.remote_stop(Event(name).is_set)
+        except (ImportError, ValueError):   # not on a Dask worker
+            pass
+    return contextlib.nullcontext()
+
+
+def _run_chunk(payload: dict) -> list[dict]:
     from mjlander.core.contract import ExitStatus
     from mjlander.studies.metrics import final_error, tracking_metrics
     from mjlander.tasks import is_landing, run
@@ -166,6 +187,8 @@ class LocalExecutor:
 
 
 CONNECT_TIMEOUT = 10   # s, for --scheduler to answer
+STOP_POLL = 0.2        # s between the parent's looks at an interrupt while chunks run remotely
+STOP_WAIT = 60.0       # s an interrupted study waits for its remote chunks' ended runs
 TLS_KEYS = ("distributed.comm.tls.ca-file", "distributed.comm.tls.client.cert",
             "distributed.comm.tls.client.key")
 
@@ -195,8 +218,10 @@ def open_cluster_warning(address: str) -> str | None:
 class DaskExecutor:
     """Chunks on a Dask distributed cluster (``pip install mjlander[cluster]``).
 
-    An interrupt cancels the chunks not finished; the runs that had ended inside a running
-    chunk on the cluster are lost (they are not signalled). A scheduler lost mid-study (killed,
+    An interrupt sets the study's stop event on the cluster: each running chunk stops at its
+    next control step and returns the runs that had ended (as a local worker does on a signal),
+    the chunks not started return nothing; what has not come back within STOP_WAIT s is
+    cancelled. A scheduler lost mid-study (killed,
     or its machine gone) is a one-line error naming it (ConfigError: exit code 2); the chunks
     that had finished are in runs.csv already, and ``--resume`` continues the study.
     """
@@ -247,27 +272,48 @@ class DaskExecutor:
         return max(1, sum(self.client.nthreads().values()))
 
     def map(self, fn: Callable, payloads: Iterable[dict]):
-        from dask.distributed import as_completed
+        from dask.distributed import Event, wait
 
-        futs = [self.client.submit(fn, p, pure=False) for p in payloads]
+        stop = f"mjlander-stop-{uuid.uuid4().hex}"
+        futs = [self.client.submit(fn, dict(p, stop=stop), pure=False) for p in payloads]
+        pending, stopping = set(futs), None   # stopping: when the stop event was set, s
         try:
-            for f in as_completed(futs):
-                if interrupt.requested():
-                    break
-                try:
-                    result = f.result()
+            while pending:
+                try:   # in short waits, so that an interrupt is seen while chunks run
+                    done, pending = wait(pending, timeout=STOP_POLL,
+                                         return_when="FIRST_COMPLETED")
+                except TimeoutError:
+                    done = set()
                 except Exception as e:
-                    if _connection_lost(e):
-                        raise ConfigError(
-                            f"--scheduler {self.address}: lost the cluster's scheduler "
-                            f"mid-study ({type(e).__name__}); the chunks that had finished are "
-                            "in runs.csv: continue with --resume (on a cluster or local "
-                            "workers)") from None
-                    raise   # the chunk's own error: a bug, with its traceback
-                yield result
+                    self._lost(e)
+                    raise
+                if interrupt.requested() and stopping is None:
+                    Event(stop, client=self.client).set()
+                    stopping = time.monotonic()
+                for f in done:
+                    if not f.cancelled():
+                        yield self._result(f)
+                if stopping is not None and time.monotonic() - stopping > STOP_WAIT:
+                    break
         finally:   # after an interrupt (or an error): nothing left running on the cluster
             for f in futs:
                 f.cancel()
+
+    def _result(self, future):
+        """A finished chunk's records; a lost scheduler as one line (ConfigError)."""
+        try:
+            return future.result()
+        except Exception as e:
+            self._lost(e)
+            raise   # the chunk's own error: a bug, with its traceback
+
+    def _lost(self, e: Exception) -> None:
+        """Raise the one-line error of a lost scheduler if e is one."""
+        if _connection_lost(e):
+            raise ConfigError(
+                f"--scheduler {self.address}: lost the cluster's scheduler mid-study "
+                f"({type(e).__name__}); the chunks that had finished are in runs.csv: "
+                "continue with --resume (on a cluster or local workers)") from None
 
 
 def _connection_lost(e: BaseException) -> bool:
