@@ -3,6 +3,9 @@
   .venv/bin/python benchmarks/soak.py [--n 100000] [--workers 2] [--scenario ship_landing]
       [--out out/soak] [--every 1.0]
 
+--scenario near: the Table 5 landing started 30 m aft of the spot, 120 s, ship speed and wave
+phase randomised (the landings take 30-70 s: about three times cheaper than Table 5's).
+
 Runs ``mjlander montecarlo SCENARIO --n N --workers W --out OUT --force`` and samples, every
 --every s, the resident memory (RSS, from /proc) of the parent and of each worker, the size of
 runs.csv and its row count, until the study ends. Prints the peak RSS of the parent and of each
@@ -22,6 +25,12 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+NEAR = """include: {base}
+name: near_ship
+simulation: {{duration: 120.0}}
+ship: {{start: [30.0, 10.0]}}
+randomize: {{ship_speed: [4.0, 15.0], wave_phase: [0.0, 6.28]}}
+"""
 
 
 def rss(pid: int) -> int:
@@ -56,7 +65,14 @@ def main() -> None:
     ap.add_argument("--every", type=float, default=1.0)
     a = ap.parse_args()
     out = Path(a.out)
-    cmd = [sys.executable, "-m", "mjlander.app.cli", "montecarlo", a.scenario, "--n", str(a.n),
+    out.mkdir(parents=True, exist_ok=True)
+    scenario = a.scenario
+    if scenario == "near":
+        from mjlander.resources import scenario_path
+
+        scenario = str(out / "near.yaml")
+        Path(scenario).write_text(NEAR.format(base=scenario_path("ship_landing")))
+    cmd = [sys.executable, "-m", "mjlander.app.cli", "montecarlo", scenario, "--n", str(a.n),
            "--workers", str(a.workers), "--out", str(out / "study"), "--force"]
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "osmesa"))
     t0 = time.monotonic()
