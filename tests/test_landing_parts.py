@@ -307,3 +307,25 @@ def test_the_commit_profile_meets_the_deck_at_touchdown_speed_without_accelerati
     # the descent to decision height: rest to rest, then held
     assert _rest_to_rest(10.0, 8.0, 18.0, 2.0) == (2.0, 0.0, 0.0)
     assert _rest_to_rest(4.0, 8.0, 18.0, 2.0)[0] == pytest.approx(10.0)
+
+
+def test_a_finished_landing_batch_is_freed_at_once_not_by_the_cycle_collector(table5):
+    # a reference cycle through the loop (the wind's deck once held the loop) kept every
+    # chunk's recording until a full collection: a worker grew ~170 MiB a chunk of 256
+    import gc
+    import weakref
+
+    from mjlander.tasks import task_for
+
+    sc = config.override(table5, "simulation.duration", 0.05)
+    gc.collect()
+    gc.disable()
+    try:
+        sim = loop.BatchSim(sc, [0, 1])
+        task = task_for(sc, sim)
+        res = sim.run(task, lean=True)
+        refs = [weakref.ref(sim), weakref.ref(sim.physics), weakref.ref(sim.deck)]
+        del sim, task, res
+        assert [r() is None for r in refs] == [True, True, True]
+    finally:
+        gc.enable()

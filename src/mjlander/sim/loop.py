@@ -128,7 +128,7 @@ class BatchSim:
             qfrc_applied=self.qfrc_applied, sensordata=b.bind("sensordata"), active=self.active,
             deck=self.deck, _batch=b,
             _attitude_gains=lambda: AttitudeGains(*ctrl.attitude_gains(), ctrl.limits.u_rp_max),
-            _wind_over_deck=lambda: self.wind.over_deck())
+            _wind_over_deck=self.wind.over_deck)   # bound to the wind: no cycle to the loop
 
     # --- state views --------------------------------------------------------------------------
     @property
