@@ -52,7 +52,7 @@ def test_per_simulation_values_are_typed_records_named_after_their_keys():
     assert v.rows.dtype == VARIATION and len(v) == 2
     assert v.translation_cutoff.tolist() == [7.0, 9.0]            # the sweep's
     assert v.ship_speed.tolist() == [sc.ship.speed] * 2           # the scenario's
-    assert {f for _, _, f in VECTOR_KEYS.values()} == set(VARIATION.names)
+    assert {f for f, _ in VECTOR_KEYS.values()} == set(VARIATION.names)
     # a path scenario has no ship: its ship fields are NaN and not among its keys
     hover = draw(config.load_scenario("hover"), [0])
     assert "ship.speed" not in hover.keys and np.isnan(hover.ship_speed[0])

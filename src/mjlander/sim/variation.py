@@ -18,38 +18,23 @@ from mjlander.config import ConfigError, Scenario
 from mjlander.core.jit import layout
 from mjlander.core.rng import generators
 
-# the values that may vary within a batch, one row per simulation (the unit, and the key each
-# varies: VECTOR_KEYS); NaN where the scenario has no such section
-VARIATION = layout(
-    ("ship_speed", "f8"),            # m/s                   ship.speed
-    ("ship_heading_deg", "f8"),      # deg, nautical         ship.heading_deg
-    ("ship_turn_rate_deg", "f8"),    # deg/s, clockwise      ship.turn_rate_deg
-    ("wave_amplitude", "f8"),        # m                     ship.wave_amplitude
-    ("wave_frequency", "f8"),        # rad/s                 ship.wave_frequency
-    ("wave_phase", "f8"),            # rad                   ship.wave_phase
-    ("wind_min", "f8"),              # m/s                   wind.min
-    ("wind_max", "f8"),              # m/s                   wind.max
-    ("wind_speed", "f8"),            # m/s                   wind.speed
-    ("wind_direction_deg", "f8"),    # deg                   wind.direction_deg
-    ("translation_cutoff", "f8"),    # rad/s                 sensors.translation_cutoff
-    ("rotation_cutoff", "f8"),       # rad/s                 sensors.rotation_cutoff
-)
-
-# scenario key -> (section, its field, the VARIATION field)
+# the values that may vary within a batch: scenario key -> (its field in VARIATION, unit)
 VECTOR_KEYS = {
-    "ship.speed": ("ship", "speed", "ship_speed"),
-    "ship.heading_deg": ("ship", "heading_deg", "ship_heading_deg"),
-    "ship.turn_rate_deg": ("ship", "turn_rate_deg", "ship_turn_rate_deg"),
-    "ship.wave_amplitude": ("ship", "wave_amplitude", "wave_amplitude"),
-    "ship.wave_frequency": ("ship", "wave_frequency", "wave_frequency"),
-    "ship.wave_phase": ("ship", "wave_phase", "wave_phase"),
-    "wind.min": ("wind", "min", "wind_min"),
-    "wind.max": ("wind", "max", "wind_max"),
-    "wind.speed": ("wind", "speed", "wind_speed"),
-    "wind.direction_deg": ("wind", "direction_deg", "wind_direction_deg"),
-    "sensors.translation_cutoff": ("sensors", "translation_cutoff", "translation_cutoff"),
-    "sensors.rotation_cutoff": ("sensors", "rotation_cutoff", "rotation_cutoff"),
+    "ship.speed": ("ship_speed", "m/s"),
+    "ship.heading_deg": ("ship_heading_deg", "deg, nautical"),
+    "ship.turn_rate_deg": ("ship_turn_rate_deg", "deg/s, clockwise"),
+    "ship.wave_amplitude": ("wave_amplitude", "m"),
+    "ship.wave_frequency": ("wave_frequency", "rad/s"),
+    "ship.wave_phase": ("wave_phase", "rad"),
+    "wind.min": ("wind_min", "m/s"),
+    "wind.max": ("wind_max", "m/s"),
+    "wind.speed": ("wind_speed", "m/s"),
+    "wind.direction_deg": ("wind_direction_deg", "deg"),
+    "sensors.translation_cutoff": ("translation_cutoff", "rad/s"),
+    "sensors.rotation_cutoff": ("rotation_cutoff", "rad/s"),
 }
+# one row per simulation, a field per key (NaN where the scenario has no such section)
+VARIATION = layout(*((field, "f8") for field, _ in VECTOR_KEYS.values()))
 # randomize field -> key, in draw order
 RANDOMIZE = (("ship_speed", "ship.speed"), ("ship_heading_deg", "ship.heading_deg"),
              ("ship_turn_rate_deg", "ship.turn_rate_deg"),
@@ -61,7 +46,7 @@ POSITIVE = {"ship.wave_frequency", "sensors.translation_cutoff", "sensors.rotati
 
 class Variation:
     """The batch's per-simulation values: rows (VARIATION, (nsim,)) and each field as a column
-    view (``ship_speed``, ... (nsim,), in the unit of VARIATION's comments).
+    view (``ship_speed``, ... (nsim,), in VECTOR_KEYS' units).
 
     Args:
       rows: the records, (nsim,).
@@ -79,7 +64,7 @@ class Variation:
 
     def of(self, key: str) -> np.ndarray:
         """The column that varies scenario key (a VECTOR_KEYS key), (nsim,)."""
-        return self.rows[VECTOR_KEYS[key][2]]
+        return self.rows[VECTOR_KEYS[key][0]]
 
     def items(self):
         """(scenario key, column) of every key the scenario has: what a study records as
@@ -101,7 +86,8 @@ def draw(sc: Scenario, seeds, overrides: dict | None = None) -> Variation:
     for name in VARIATION.names:
         rows[name] = math.nan
     keys = []
-    for key, (sec, name, field) in VECTOR_KEYS.items():
+    for key, (field, _) in VECTOR_KEYS.items():
+        sec, name = key.split(".")
         section = getattr(sc, sec)
         if section is not None:
             rows[field] = float(getattr(section, name))
@@ -112,7 +98,7 @@ def draw(sc: Scenario, seeds, overrides: dict | None = None) -> Variation:
         for j, (name, key) in enumerate(RANDOMIZE):
             rng = getattr(sc.randomize, name)
             if rng is not None and key in keys:
-                rows[VECTOR_KEYS[key][2]] = rng[0] + (rng[1] - rng[0]) * draws[:, j]
+                rows[VECTOR_KEYS[key][0]] = rng[0] + (rng[1] - rng[0]) * draws[:, j]
     for key, value in (overrides or {}).items():
         if key not in VECTOR_KEYS:
             raise ConfigError(f"{key}: cannot vary per simulation (supported: "
@@ -120,7 +106,7 @@ def draw(sc: Scenario, seeds, overrides: dict | None = None) -> Variation:
         value = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
         if key in POSITIVE and np.any(value <= 0):
             raise ConfigError(f"{key}: must be > 0, got {value[value <= 0][0]!r}")
-        rows[VECTOR_KEYS[key][2]] = value
+        rows[VECTOR_KEYS[key][0]] = value
         if key not in keys:
             keys.append(key)
     if "wind.min" in keys:
