@@ -19,17 +19,23 @@ from mjlander.config import ConfigError
 from mjlander.core.files import MANIFEST, atomic
 
 
-def write_csv(path: Path, records: list[dict]) -> None:
-    """records as runs.csv, atomically, in run order (their "index"); the columns every key of
-    them in the order first met."""
+def columns(records: list[dict]) -> list[str]:
+    """runs.csv's columns for records: every key of them, in the order first met."""
     keys: list[str] = []
     for r in records:
         keys += [k for k in r if k not in keys]
+    return keys
+
+
+def write_csv(path: Path, records: list[dict]) -> list[str]:
+    """records as runs.csv, atomically, in run order (their "index"); returns its columns."""
+    keys = columns(records)
     with atomic(path) as tmp, open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in sorted(records, key=lambda r: r["index"]):
             w.writerow(r)
+    return keys
 
 
 class RunsLog:
@@ -44,18 +50,14 @@ class RunsLog:
     def __init__(self, path: Path, records: list[dict]):
         self.path = Path(path)
         self.records = list(records)
-        self.keys: list[str] = []
-        for r in self.records:
-            self.keys += [k for k in r if k not in self.keys]
+        self.keys = columns(self.records)   # the file's header
         if self.records:   # a resumed study: its rows again, a torn last one gone
             write_csv(self.path, self.records)
 
     def append(self, rows: list[dict]) -> None:
-        new = [k for r in rows for k in r if k not in self.keys]
         self.records += rows
-        if new or not self.path.exists():
-            self.keys += list(dict.fromkeys(new))
-            write_csv(self.path, self.records)
+        if not self.path.exists() or any(k not in self.keys for r in rows for k in r):
+            self.keys = write_csv(self.path, self.records)
             return
         with open(self.path, "a", newline="") as f:
             w = csv.DictWriter(f, fieldnames=self.keys)
