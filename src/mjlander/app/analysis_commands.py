@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from mjlander.app.commands import EXIT_OK, _outputs, _writing
+from mjlander.app.commands import EXIT_OK, _check_table_out, _outputs, _print_table, _writing
 from mjlander.app.outputs import Outputs
 from mjlander.config import ConfigError
 from mjlander.core.files import atomic_write
@@ -27,8 +27,7 @@ def cmd_compare(args) -> int:
 
     ref = _study_folder(args.reference, "REFERENCE", "runs.csv")
     new = _study_folder(args.new, "NEW", "runs.csv")
-    if args.out:
-        Outputs("compare", force=args.force).file(args.out, "--out", (".md", ".txt"))
+    _check_table_out(args, "compare")
     try:
         text = table(compare(read_csv(ref / "runs.csv"), read_csv(new / "runs.csv")))
     except ImportError as e:
@@ -36,9 +35,7 @@ def cmd_compare(args) -> int:
                           f"'mjlander[stats]'): {e}") from None
     except ValueError as e:   # different seeds, a malformed runs.csv (read_csv names the row)
         raise ConfigError(f"{ref} vs {new}: {e}") from None
-    print(text)
-    if args.out:
-        atomic_write(Path(args.out), text + "\n")
+    _print_table(args, text)
     return EXIT_OK
 
 
@@ -104,12 +101,8 @@ def cmd_polar(args) -> int:
 def cmd_seakeeping(args) -> int:
     from mjlander.world.ship.seakeeping import seakeeping_markdown
 
-    if args.out:
-        Outputs("seakeeping", force=args.force).file(args.out, "--out", (".md", ".txt"))
-    text = seakeeping_markdown()
-    print(text)
-    if args.out:
-        atomic_write(Path(args.out), text + "\n")
+    _check_table_out(args, "seakeeping")
+    _print_table(args, seakeeping_markdown())
     return EXIT_OK
 
 

@@ -325,15 +325,25 @@ def cmd_reproduce(args) -> int:
     return EXIT_OK
 
 
+def _check_table_out(args, command: str) -> None:
+    """A table command's --out (a Markdown or text file; none: print only), checked before
+    any work."""
+    if args.out:
+        Outputs(command, force=args.force).file(args.out, "--out", (".md", ".txt"))
+
+
+def _print_table(args, text: str) -> None:
+    """The table on stdout, and into --out when given (checked by _check_table_out)."""
+    print(text)
+    if args.out:
+        atomic_write(Path(args.out), text + "\n")
+
+
 def cmd_table4(args) -> int:
     from mjlander.studies.paper.table4 import table4_markdown
 
     run_count(args.seeds, "--seeds")
-    if args.out:
-        Outputs("table4", force=args.force).file(args.out, "--out", (".md", ".txt"))
-    text = table4_markdown(seeds=range(args.seeds), scenario_dir=_scenario_dir(args),
-                           progress=Progress("table 4"))
-    print(text)
-    if args.out:
-        atomic_write(Path(args.out), text + "\n")
+    _check_table_out(args, "table4")
+    _print_table(args, table4_markdown(seeds=range(args.seeds), scenario_dir=_scenario_dir(args),
+                                       progress=Progress("table 4")))
     return EXIT_OK
