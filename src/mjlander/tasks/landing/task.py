@@ -129,6 +129,9 @@ class ShipLanding(Task):
         near["z_adr"], near["vz_adr"] = p.qpos_adr + 2, p.qvel_adr + 2
         near["clearance"], near["reach"], near["dt"] = self.clearance, self.reach, physics.dt
         near["thrust_cut"] = self.cfg.thrust_cut_time
+        # levelling on the gear flies the controller's own pitch and roll gains
+        self._level = physics.attitude_gains()
+        near["level_limit"] = self._level.limit
         self._force = rec.extra["contact_force"]
         self.monitor = TouchdownMonitor.of(p, self.n, self.sc.vehicle.mass, self.cfg)
 
@@ -159,9 +162,6 @@ class ShipLanding(Task):
         started = self._prev_euler is not None
         if not started:
             self._prev_euler = np.empty((self.n, 3))
-            g = self.physics.attitude_gains()
-            self._level = g
-            self.near["level_limit"] = g.limit
         g = self._level
         level_on_gear(t, np.ascontiguousarray(self._euler), self._prev_euler, started,
                       self.phase, self.touchdown_at, g.kp, g.kd, self.near, cmd.u)
