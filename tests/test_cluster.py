@@ -38,81 +38,96 @@ def _stop(procs, timeout=20.0):
             p.wait(5)
 
 
-@pytest.mark.slow
-def test_montecarlo_on_a_scheduler_and_two_worker_processes_equals_the_local_run(tmp_path):
+def _cluster(tmp_path, workers: int, tls=(), security=None):
+    """A scheduler and workers processes on 127.0.0.1 (with tls, the dask flags of its
+    certificates: a tls:// cluster; security, the test client's credentials for it): (its
+    address, the processes, the log). On a failure to start, nothing is left running."""
     sched_file = tmp_path / "scheduler.json"
     log = open(tmp_path / "cluster.log", "w")
-    procs = [_start([str(BIN / "dask"), "scheduler", "--host", "127.0.0.1", "--port", "0",
-                     "--no-dashboard", "--scheduler-file", str(sched_file)], log)]
+    protocol = ["--protocol", "tls"] if tls else []
+    procs = [_start([str(BIN / "dask"), "scheduler", *protocol, "--host", "127.0.0.1", "--port",
+                     "0", "--no-dashboard", "--scheduler-file", str(sched_file), *tls], log)]
     try:
         deadline = time.monotonic() + 60
         while not sched_file.exists() and time.monotonic() < deadline:
             time.sleep(0.2)
         assert sched_file.exists(), (tmp_path / "cluster.log").read_text()
         address = json.loads(sched_file.read_text())["address"]
-        assert address.startswith("tcp://127.0.0.1:")
-        for _ in range(2):
+        for _ in range(workers):
             procs.append(_start([str(BIN / "dask"), "worker", address, "--nworkers", "1",
-                                 "--nthreads", "1", "--no-dashboard"], log))
+                                 "--nthreads", "1", "--no-dashboard", *tls], log))
+        from dask.distributed import Client
+
+        with Client(address, timeout=60, security=security) as client:
+            client.wait_for_workers(workers, timeout=60)
+    except BaseException:
+        _stop(procs)
+        log.close()
+        raise
+    return address, procs, log
+
+
+def _montecarlo(n: int = 8) -> list[str]:
+    """The study the cluster tests run: n landings near the ship, chunks of 2."""
+    argv = ["montecarlo", "ship_landing", "--n", str(n), "--seed", "5", "--chunk", "2"]
+    for kv in SETS:
+        argv += ["--set", kv]
+    return argv
+
+
+def _cli(argv, address, out, **kw) -> subprocess.Popen:
+    """mjlander argv on the cluster at address, into out, as its own process."""
+    return subprocess.Popen([sys.executable, "-m", "mjlander.app.cli", *argv, "--scheduler",
+                             address, "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
+def _wait_for_runs(p: subprocess.Popen, out: Path) -> None:
+    """Until the study p writes out/runs.csv (a chunk has finished)."""
+    deadline = time.monotonic() + 120
+    while not (out / "runs.csv").exists():
+        assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+        time.sleep(0.05)
+
+
+def _rows(path: Path) -> list[dict]:
+    """A runs.csv's records but their chunks' wall time (which differs run to run)."""
+    return [{k: v for k, v in r.items() if k != "chunk_wall_time"}
+            for r in records.read_csv(path)]
+
+
+@pytest.mark.slow
+def test_montecarlo_on_a_scheduler_and_two_worker_processes_equals_the_local_run(tmp_path):
+    address, procs, log = _cluster(tmp_path, 2)
+    try:
+        assert address.startswith("tcp://127.0.0.1:")
         from dask.distributed import Client
 
         with Client(address, timeout=60) as client:
-            client.wait_for_workers(2, timeout=60)
             assert len(client.scheduler_info()["workers"]) == 2
-        argv = ["montecarlo", "ship_landing", "--n", "8", "--seed", "5", "--chunk", "2"]
-        for kv in SETS:
-            argv += ["--set", kv]
+        argv = _montecarlo()
         assert main(argv + ["--scheduler", address, "--out", str(tmp_path / "remote")]) == 0
         assert main(argv + ["--workers", "1", "--out", str(tmp_path / "local")]) == 0
     finally:
         _stop(procs)
         log.close()
-    remote = records.read_csv(tmp_path / "remote" / "runs.csv")
-    local = records.read_csv(tmp_path / "local" / "runs.csv")
+    remote = _rows(tmp_path / "remote" / "runs.csv")
+    local = _rows(tmp_path / "local" / "runs.csv")
     assert len(remote) == len(local) == 8
     for a, b in zip(remote, local):
-        a.pop("chunk_wall_time"), b.pop("chunk_wall_time")
         assert a == b
     # every process of the cluster has gone
     assert all(p.poll() is not None for p in procs)
 
 
-def _cluster(tmp_path, workers: int):
-    """A scheduler and workers processes on 127.0.0.1: (its address, the processes, the log)."""
-    sched_file = tmp_path / "scheduler.json"
-    log = open(tmp_path / "cluster.log", "w")
-    procs = [_start([str(BIN / "dask"), "scheduler", "--host", "127.0.0.1", "--port", "0",
-                     "--no-dashboard", "--scheduler-file", str(sched_file)], log)]
-    deadline = time.monotonic() + 60
-    while not sched_file.exists() and time.monotonic() < deadline:
-        time.sleep(0.2)
-    assert sched_file.exists(), (tmp_path / "cluster.log").read_text()
-    address = json.loads(sched_file.read_text())["address"]
-    for _ in range(workers):
-        procs.append(_start([str(BIN / "dask"), "worker", address, "--nworkers", "1",
-                             "--nthreads", "1", "--no-dashboard"], log))
-    from dask.distributed import Client
-
-    with Client(address, timeout=60) as client:
-        client.wait_for_workers(workers, timeout=60)
-    return address, procs, log
-
-
 @pytest.mark.slow
 def test_a_scheduler_killed_mid_study_is_one_line_and_resume_finishes_the_study(tmp_path):
     address, procs, log = _cluster(tmp_path, 1)
-    argv = ["montecarlo", "ship_landing", "--n", "8", "--seed", "5", "--chunk", "2"]
-    for kv in SETS:
-        argv += ["--set", kv]
+    argv = _montecarlo()
     out = tmp_path / "remote"
     try:
-        p = subprocess.Popen([sys.executable, "-m", "mjlander.app.cli", *argv, "--scheduler",
-                              address, "--out", str(out)], stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
-        deadline = time.monotonic() + 120
-        while not (out / "runs.csv").exists():   # a chunk has finished
-            assert p.poll() is None and time.monotonic() < deadline, p.communicate()
-            time.sleep(0.05)
+        p = _cli(argv, address, out)
+        _wait_for_runs(p, out)   # a chunk has finished
         os.killpg(procs[0].pid, signal.SIGKILL)   # the scheduler, as a machine lost
         stdout, stderr = p.communicate(timeout=120)
     finally:
@@ -126,10 +141,7 @@ def test_a_scheduler_killed_mid_study_is_one_line_and_resume_finishes_the_study(
     # resumed on local workers, the study equals one run locally at once
     assert main(argv + ["--workers", "1", "--out", str(out), "--resume"]) == 0
     assert main(argv + ["--workers", "1", "--out", str(tmp_path / "local")]) == 0
-    a = records.read_csv(out / "runs.csv")
-    b = records.read_csv(tmp_path / "local" / "runs.csv")
-    strip = [{k: v for k, v in r.items() if k != "chunk_wall_time"} for r in a]
-    assert strip == [{k: v for k, v in r.items() if k != "chunk_wall_time"} for r in b]
+    assert _rows(out / "runs.csv") == _rows(tmp_path / "local" / "runs.csv")
 
 
 def _openssl(*args, cwd):
@@ -161,25 +173,15 @@ def test_a_tls_cluster_runs_the_study_and_refuses_a_client_without_its_credentia
 
     c = _certificates(tmp_path)
     tls = ["--tls-ca-file", c["ca"], "--tls-cert", c["cert"], "--tls-key", c["key"]]
-    sched_file = tmp_path / "scheduler.json"
-    log = open(tmp_path / "cluster.log", "w")
-    procs = [_start([str(BIN / "dask"), "scheduler", "--protocol", "tls", "--host", "127.0.0.1",
-                     "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file), *tls],
-                    log)]
+    ours = Security(tls_ca_file=c["ca"], tls_client_cert=c["cert"], tls_client_key=c["key"],
+                    require_encryption=True)
+    address, procs, log = _cluster(tmp_path, 1, tls=tls, security=ours)
     env = {**os.environ, "DASK_DISTRIBUTED__COMM__TLS__CA_FILE": c["ca"],
            "DASK_DISTRIBUTED__COMM__TLS__CLIENT__CERT": c["cert"],
            "DASK_DISTRIBUTED__COMM__TLS__CLIENT__KEY": c["key"]}
-    argv = ["montecarlo", "ship_landing", "--n", "4", "--seed", "5", "--chunk", "2"]
-    for kv in SETS:
-        argv += ["--set", kv]
+    argv = _montecarlo(4)
     try:
-        deadline = time.monotonic() + 60
-        while not sched_file.exists() and time.monotonic() < deadline:
-            time.sleep(0.2)
-        address = json.loads(sched_file.read_text())["address"]
         assert address.startswith("tls://127.0.0.1:")
-        procs.append(_start([str(BIN / "dask"), "worker", address, "--nworkers", "1",
-                             "--nthreads", "1", "--no-dashboard", *tls], log))
         cli = [sys.executable, "-m", "mjlander.app.cli", *argv, "--scheduler", address]
         ok = subprocess.run(cli + ["--out", str(tmp_path / "remote")], env=env,
                             capture_output=True, text=True, timeout=300)
@@ -201,11 +203,7 @@ def test_a_tls_cluster_runs_the_study_and_refuses_a_client_without_its_credentia
         _stop(procs)
         log.close()
     assert main(argv + ["--workers", "1", "--out", str(tmp_path / "local")]) == 0
-    a = records.read_csv(tmp_path / "remote" / "runs.csv")
-    b = records.read_csv(tmp_path / "local" / "runs.csv")
-    drop = "chunk_wall_time"
-    assert [{k: v for k, v in r.items() if k != drop} for r in a] == \
-        [{k: v for k, v in r.items() if k != drop} for r in b]
+    assert _rows(tmp_path / "remote" / "runs.csv") == _rows(tmp_path / "local" / "runs.csv")
 
 
 def test_a_plain_tcp_scheduler_off_this_machine_is_warned_of():
@@ -220,18 +218,11 @@ def test_a_plain_tcp_scheduler_off_this_machine_is_warned_of():
 @pytest.mark.slow
 def test_a_worker_killed_mid_study_is_survived_and_the_rows_equal_a_local_run(tmp_path):
     address, procs, log = _cluster(tmp_path, 2)
-    argv = ["montecarlo", "ship_landing", "--n", "8", "--seed", "5", "--chunk", "2"]
-    for kv in SETS:
-        argv += ["--set", kv]
+    argv = _montecarlo()
     out = tmp_path / "remote"
     try:
-        p = subprocess.Popen([sys.executable, "-m", "mjlander.app.cli", *argv, "--scheduler",
-                              address, "--out", str(out)], stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
-        deadline = time.monotonic() + 120
-        while not (out / "runs.csv").exists():
-            assert p.poll() is None and time.monotonic() < deadline, p.communicate()
-            time.sleep(0.05)
+        p = _cli(argv, address, out)
+        _wait_for_runs(p, out)
         os.killpg(procs[1].pid, signal.SIGKILL)   # a worker and its nanny, mid-chunk
         stdout, stderr = p.communicate(timeout=300)
     finally:
@@ -239,11 +230,8 @@ def test_a_worker_killed_mid_study_is_survived_and_the_rows_equal_a_local_run(tm
         log.close()
     assert p.returncode == 0, stderr
     assert main(argv + ["--workers", "1", "--out", str(tmp_path / "local")]) == 0
-    a = records.read_csv(out / "runs.csv")
-    b = records.read_csv(tmp_path / "local" / "runs.csv")
-    drop = "chunk_wall_time"
-    assert len(a) == 8 and [{k: v for k, v in r.items() if k != drop} for r in a] == \
-        [{k: v for k, v in r.items() if k != drop} for r in b]
+    a = _rows(out / "runs.csv")
+    assert len(a) == 8 and a == _rows(tmp_path / "local" / "runs.csv")
 
 
 @pytest.mark.slow
@@ -263,9 +251,7 @@ def test_an_interrupt_keeps_the_runs_that_ended_inside_a_chunk_running_on_the_cl
         with Client(address, timeout=30) as client:   # the worker imports and loads its kernels
             warm = config.override(config.load_scenario("hover_wind"), "simulation.duration", 0.1)
             assert client.submit(run_chunk, chunk_payloads(warm, [0], None, 1)[0]).result()
-        p = subprocess.Popen([sys.executable, "-m", "mjlander.app.cli", *argv, "--scheduler",
-                              address, "--out", str(out)], stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True, start_new_session=True)
+        p = _cli(argv, address, out, start_new_session=True)
         with Client(address, timeout=30) as client:
             deadline = time.monotonic() + 120
             while not any(client.processing().values()):   # the chunk is on the worker

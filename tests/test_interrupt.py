@@ -101,16 +101,39 @@ def _mjlander(*args):
     return [sys.executable, "-m", "mjlander.app.cli", *map(str, args)]
 
 
-def _interrupt_monte_carlo(near, out, sig) -> tuple[subprocess.CompletedProcess, set[int]]:
-    """Start a Monte Carlo on two workers, signal it once the first runs are written."""
-    p = subprocess.Popen(_mjlander("montecarlo", near, "--n", 24, "--chunk", 6, "--workers", 2,
-                                   "--out", out), cwd=ROOT, stdout=subprocess.PIPE,
+def _monte_carlo(near, out, *more) -> list[str]:
+    """The command line of the interrupted studies: 24 runs near the ship on two workers."""
+    return _mjlander("montecarlo", near, "--n", 24, "--chunk", 6, "--workers", 2, "--out", out,
+                     *more)
+
+
+def _start_monte_carlo(near, out) -> tuple[subprocess.Popen, set[int]]:
+    """A Monte Carlo on two workers, once its first runs are written (the workers are flying
+    their chunks): the process and its children."""
+    p = subprocess.Popen(_monte_carlo(near, out), cwd=ROOT, stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 120
     while not (out / "runs.csv").exists():
         assert p.poll() is None and time.monotonic() < deadline, p.stderr.read()
         time.sleep(0.05)
-    kids = _children(p.pid)
+    return p, _children(p.pid)
+
+
+def _resume_and_whole(near, out, whole, chunk: int) -> tuple[list[dict], list[dict]]:
+    """--resume the study in out, fly it whole in chunks of chunk into whole: their records."""
+    again = subprocess.run(_monte_carlo(near, out, "--resume"), cwd=ROOT, capture_output=True,
+                           text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    argv = _mjlander("montecarlo", near, "--n", 24, "--chunk", chunk, "--workers", 2, "--out",
+                     whole)
+    done = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return records.read_csv(out / "runs.csv"), records.read_csv(whole / "runs.csv")
+
+
+def _interrupt_monte_carlo(near, out, sig) -> tuple[subprocess.CompletedProcess, set[int]]:
+    """Start a Monte Carlo on two workers, signal it once the first runs are written."""
+    p, kids = _start_monte_carlo(near, out)
     if sig == signal.SIGINT:   # Ctrl-C: the terminal signals the whole process group
         os.killpg(p.pid, signal.SIGINT)
     else:                      # kill PID: the parent only
@@ -145,16 +168,7 @@ def test_sigterm_stops_a_monte_carlo_cleanly_and_resume_finishes_it(near, tmp_pa
     rows = _check_consistent(out, res, 143)
     assert len(kids) >= 2 and not _gone(kids)
     assert "--resume" in res.stdout
-    again = subprocess.run(_mjlander("montecarlo", near, "--n", 24, "--chunk", 6, "--workers",
-                                     2, "--out", out, "--resume"), cwd=ROOT,
-                           capture_output=True, text=True, timeout=300)
-    assert again.returncode == 0, again.stderr
-    whole = subprocess.run(_mjlander("montecarlo", near, "--n", 24, "--chunk", 5, "--workers",
-                                     2, "--out", tmp_path / "whole"), cwd=ROOT,
-                           capture_output=True, text=True, timeout=300)
-    assert whole.returncode == 0, whole.stderr
-    a = records.read_csv(out / "runs.csv")
-    b = records.read_csv(tmp_path / "whole" / "runs.csv")
+    a, b = _resume_and_whole(near, out, tmp_path / "whole", chunk=5)
     assert len(a) == 24 and _rows(a) == _rows(b)
     final = {r["index"]: r for r in _rows(a)}
     assert all(final[r["index"]] == r for r in _rows(rows))   # the kept runs, as they were
@@ -168,14 +182,7 @@ def test_workers_end_within_two_seconds_of_a_parent_killed_without_a_signal(near
     # workers find their parent gone (interrupt.watch_parent) and exit, and with them the
     # resource tracker
     out = tmp_path / "mc"
-    p = subprocess.Popen(_mjlander("montecarlo", near, "--n", 24, "--chunk", 6, "--workers", 2,
-                                   "--out", out), cwd=ROOT, stdout=subprocess.DEVNULL,
-                         stderr=subprocess.PIPE, text=True, start_new_session=True)
-    deadline = time.monotonic() + 120
-    while not (out / "runs.csv").exists():   # the workers are flying their chunks
-        assert p.poll() is None and time.monotonic() < deadline, p.stderr.read()
-        time.sleep(0.05)
-    kids = _children(p.pid)
+    p, kids = _start_monte_carlo(near, out)
     assert len(kids) >= 2 and all(_alive(k) for k in kids)
     os.kill(p.pid, signal.SIGKILL)
     p.wait(timeout=10)
@@ -189,16 +196,8 @@ def test_workers_end_within_two_seconds_of_a_parent_killed_without_a_signal(near
     # what the finished chunks wrote is kept, and --resume finishes the study as if never killed
     kept = records.read_csv(out / "runs.csv")
     assert len(kept) >= 6 and len({r["index"] for r in kept}) == len(kept)
-    again = subprocess.run(_mjlander("montecarlo", near, "--n", 24, "--chunk", 6, "--workers",
-                                     2, "--out", out, "--resume"), cwd=ROOT,
-                           capture_output=True, text=True, timeout=300)
-    assert again.returncode == 0, again.stderr
-    whole = subprocess.run(_mjlander("montecarlo", near, "--n", 24, "--chunk", 8, "--workers",
-                                     2, "--out", tmp_path / "whole"), cwd=ROOT,
-                           capture_output=True, text=True, timeout=300)
-    assert whole.returncode == 0, whole.stderr
-    assert _rows(records.read_csv(out / "runs.csv")) == \
-        _rows(records.read_csv(tmp_path / "whole" / "runs.csv"))
+    a, b = _resume_and_whole(near, out, tmp_path / "whole", chunk=8)
+    assert _rows(a) == _rows(b)
 
 
 @pytest.mark.slow
