@@ -128,6 +128,61 @@ def test_wamits_zero_and_infinite_frequency_rows_are_read_past(tmp_path):
         rt.from_wamit(tmp_path / "w", mass, 2.5, 2.0, 0.05)
 
 
+def _write_wamit_4(path, xi, omega, beta_deg, length=1.0):
+    """A WAMIT .4 by hand (WAMIT User Manual sec. 4: PER, BETA, I, |xibar|, phase, Re, Im of
+    xibar = xi / (A / L^n), e^(+i omega t)) from motions xi (nw, nh, 6) per metre of wave in the
+    table's e^(-i omega t): the reference writer the importer's conversion is checked against."""
+    lines = []
+    for k, w in enumerate(omega):
+        for j, b in enumerate(beta_deg):
+            for i in range(6):
+                x = np.conj(xi[k, j, i]) * length ** (i >= 3)
+                lines.append(f"{2 * math.pi / w:13.6e} {b:11.6f} {i + 1:5d} {abs(x):13.6e} "
+                             f"{math.degrees(np.angle(x)):11.3f} {x.real:13.6e} {x.imag:13.6e}")
+    Path(path).write_text("\n".join(lines) + "\n")
+
+
+def test_wamits_own_motions_read_from_its_4_file(tmp_path):
+    # the peer's motions (Capytaine's cpt.post_pro.rao, no viscous damping) written as WAMIT
+    # writes a .4 beside Capytaine's .1/.3/.hst export: read back as the peer's to 7 digits, and
+    # within the export's 0.7 % of the motions solved from the .1/.3/.hst
+    peer = np.load(DATA / "capytaine_wigley40_rao.npz")["zero"][0]
+    z = rt.from_capytaine(ZERO, 0.0)
+    mass = np.loadtxt(DATA / "wamit_wigley40_mass.csv", delimiter=",")
+    for ext in (".1", ".3", ".hst"):
+        (tmp_path / f"w{ext}").write_text((DATA / f"wamit_wigley40{ext}").read_text())
+    _write_wamit_4(tmp_path / "w.4", peer, z.omega, np.degrees(z.heading))
+    read = rt.from_wamit(tmp_path / "w", mass, 2.5, 2.0, 0.0, motions=True)
+    solved = rt.from_wamit(tmp_path / "w", mass, 2.5, 2.0, 0.0)
+    assert "WAMIT" in read.info["source"] and ".4" in read.info["source"]
+    for k, d in enumerate(DOFS):
+        assert np.abs(read.transfer[d][0] - peer[..., k]).max() <= 2e-6 * np.abs(peer).max(), d
+        a, b = read.transfer[d], solved.transfer[d]
+        assert np.abs(a - b).max() <= 0.01 * np.abs(a).max() + 1e-9, d
+    # the rotations are per L of the wave amplitude: a run at ULEN = 3 m reads the same motion
+    _write_wamit_4(tmp_path / "w3.4", peer, z.omega, np.degrees(z.heading), length=3.0)
+    three = rt.read_wamit_4(tmp_path / "w3.4", z.omega, z.heading, length=3.0)
+    assert np.abs(three - peer).max() <= 2e-6 * np.abs(peer).max()
+    # a .4 whose columns disagree, or one that leaves a heading out, is one line
+    text = (tmp_path / "w.4").read_text().splitlines()
+    f = text[2].split()
+    f[3] = f"{2 * float(f[3]) + 1:13.6e}"
+    (tmp_path / "w.4").write_text("\n".join([text[0], text[1], " ".join(f)] + text[3:]))
+    with pytest.raises(ConfigError, match=r"w.4: row 3: \|xi\| = .* but Re, Im give"):
+        rt.from_wamit(tmp_path / "w", mass, 2.5, 2.0, 0.0, motions=True)
+    (tmp_path / "w.4").write_text("\n".join(r for r in text if " 45.000000 " not in r))
+    with pytest.raises(ConfigError, match="no motion at PER .* BETA 45 deg, mode 1"):
+        rt.from_wamit(tmp_path / "w", mass, 2.5, 2.0, 0.0, motions=True)
+    # the command: the .4 named takes WAMIT's motions
+    _write_wamit_4(tmp_path / "w.4", peer, z.omega, np.degrees(z.heading))
+    np.savetxt(tmp_path / "m.csv", mass, delimiter=",")
+    assert main(["ship", "import", str(tmp_path / "w.4"), "--mass-matrix", str(tmp_path /
+                 "m.csv"), "--draught", "2.5", "--kg", "2.0", "--roll-damping", "0.0", "--out",
+                 str(tmp_path / "w4.npz")]) == 0
+    table = rt.ResponseTable.load(tmp_path / "w4.npz")
+    assert np.array_equal(table.transfer["roll"], read.transfer["roll"])
+
+
 def _csv(tmp_path, text):
     p = tmp_path / "bad.csv"
     p.write_text(text)

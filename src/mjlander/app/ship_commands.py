@@ -23,7 +23,7 @@ def _format(path: Path, given: str | None) -> str:
         return "capytaine"
     if suffix == ".csv":
         return "csv"
-    if suffix in (".1", ".3", ".hst") or Path(str(path) + ".1").is_file():
+    if suffix in (".1", ".3", ".hst", ".4") or Path(str(path) + ".1").is_file():
         return "wamit"
     raise ConfigError(f"{path}: cannot tell its format from its name; give --format "
                       "capytaine, wamit or csv")
@@ -58,7 +58,8 @@ def cmd_ship_import(args) -> int:
         table = rt.from_capytaine(path, _fraction(args.roll_damping, "--roll-damping"),
                                   kg=args.kg)
     else:
-        stem = path.with_suffix("") if path.suffix.lower() in (".1", ".3", ".hst") else path
+        wamit = (".1", ".3", ".hst", ".4")
+        stem = path.with_suffix("") if path.suffix.lower() in wamit else path
         if args.mass_matrix is None or args.draught is None or args.kg is None:
             raise ConfigError("--mass-matrix, --draught and --kg: WAMIT's .1, .3 and .hst hold "
                               "no mass properties; give the 6x6 mass matrix (CSV), the "
@@ -70,7 +71,7 @@ def cmd_ship_import(args) -> int:
                               f"({str(e).splitlines()[0]})") from None
         table = rt.from_wamit(stem, mass, args.draught, args.kg,
                               _fraction(args.roll_damping, "--roll-damping"), rho=args.rho,
-                              length=args.wamit_length)
+                              length=args.wamit_length, motions=path.suffix.lower() == ".4")
     table.save(out)
     t = table.transfer
     print(f"wrote {out}: {len(table.speed)} speeds ({table.speed[0]:g}-{table.speed[-1]:g} "
@@ -87,15 +88,17 @@ def add_ship_commands(sub, force) -> None:
     """The parser of ``mjlander ship`` and its subcommands (force: adds --force)."""
     s = sub.add_parser("ship", help="bring your own ship: import its hydrodynamic data")
     ss = s.add_subparsers(dest="ship_command", required=True, parser_class=type(s))
-    i = ss.add_parser("import", help="a Capytaine dataset (.nc), WAMIT output (.1/.3/.hst) or "
-                      "an RAO CSV into a response table for ship.response")
+    i = ss.add_parser("import", help="a Capytaine dataset (.nc), WAMIT output (.1/.3/.hst, or "
+                      ".4) or an RAO CSV into a response table for ship.response")
     i.add_argument("file", metavar="FILE", help="the data: FILE.nc, FILE.csv, or WAMIT's stem "
-                   "or any of its .1, .3, .hst")
+                   "or any of its .1, .3, .hst (motions solved here) or its .4 (WAMIT's own "
+                   "motions)")
     i.add_argument("--out", required=True, help="the response table to write (.npz)")
     i.add_argument("--format", choices=("capytaine", "wamit", "csv"),
                    help="default: from the file's name")
     i.add_argument("--roll-damping", type=float, help="viscous roll damping added to BEM data, "
-                   "fraction of critical (Capytaine, WAMIT)")
+                   "fraction of critical (Capytaine, WAMIT; with a .4: the damping its run "
+                   "had, for the heel in turns)")
     i.add_argument("--mass-matrix", help="WAMIT: the 6x6 mass matrix about the data's "
                    "reference point, CSV (kg, kg m, kg m^2)")
     i.add_argument("--draught", type=float, help="WAMIT: the draught, m")

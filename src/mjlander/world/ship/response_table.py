@@ -1,6 +1,6 @@
 """A ship's response brought as RAOs (ship.response: an imported table), and the importers that
 make one from the tools ships are analysed with: a Capytaine dataset (NetCDF, at rest or with
-forward speed), WAMIT output (.1, .3, .hst with the mass matrix) and an RAO CSV with its
+forward speed), WAMIT output (.1, .3, .hst with the mass matrix; or its .4 RAOs) and an RAO CSV with its
 conventions written down (mjlander ship import; docs/own_ship.md).
 
 The table is ours: the six motions' complex transfer functions about a reference point (the
@@ -288,7 +288,8 @@ def _k(i, j):
 
 
 def from_wamit(stem, mass_matrix, draught: float, kg: float, roll_damping: float,
-               rho: float = 1025.0, g: float = 9.81, length: float = 1.0) -> ResponseTable:
+               rho: float = 1025.0, g: float = 9.81, length: float = 1.0,
+               motions: bool = False) -> ResponseTable:
     """WAMIT's .1 (added mass and damping), .3 (excitation) and .hst (hydrostatics) at stem,
     with the 6x6 mass matrix (kg, kg m, kg m^2 about the same point), at rest (WAMIT's files
     here are zero-speed). Conversion (WAMIT User Manual sec. 4): A = Abar rho L^k, B = Bbar rho
@@ -296,7 +297,12 @@ def from_wamit(stem, mass_matrix, draught: float, kg: float, roll_damping: float
     L^(k-1); WAMIT's e^(+i omega t) is Capytaine's conjugate, so F = conj(Xbar) ...; PER is the
     period 2 pi / omega s; BETA the direction of travel in deg from +x (the table's beta).
     I, J: force mode, motion mode. (Capytaine's export writes .hst with the exponents of A; they
-    agree at its L = 1.) draught, kg: m (the heel's particulars, not in the files)."""
+    agree at its L = 1.) draught, kg: m (the heel's particulars, not in the files).
+
+    motions: take the motions from WAMIT's own .4 (read_wamit_4) instead of solving them here:
+    then they hold whatever damping the WAMIT run had (its external damping), and roll_damping
+    is only the heel's oscillator's; the .1, .3 and .hst still give the particulars and the
+    natural roll period, and the .4 must cover the .3's periods and headings."""
     stem = str(stem)
     r1 = _wamit_rows(stem + ".1", 5)
     r3 = _wamit_rows(stem + ".3", 7)
@@ -338,10 +344,49 @@ def from_wamit(stem, mass_matrix, draught: float, kg: float, roll_damping: float
     aa = np.broadcast_to(a[:, None], (nw, len(beta), 6, 6))
     bb = np.broadcast_to(b[:, None], (nw, len(beta), 6, 6))
     xi, period = _motions(we, mass, aa, bb, c, f, roll_damping)
+    source = f"WAMIT {stem}.1/.3/.hst"
+    if motions:
+        xi = read_wamit_4(stem + ".4", omega, beta, length)
+        source = f"WAMIT {stem}.4 (particulars from .1/.3/.hst)"
     info = _particulars(mass, c, rho, g, draught, kg)
-    info.update(roll_natural_period=period, roll_damping=roll_damping,
-                source=f"WAMIT {stem}.1/.3/.hst")
+    info.update(roll_natural_period=period, roll_damping=roll_damping, source=source)
     return ResponseTable(omega, beta, [0.0], xi[None], info, where=stem)
+
+
+def read_wamit_4(path, omega, beta, length: float = 1.0):
+    """WAMIT's motion RAOs (.4: PER, BETA deg, I, |xi|, phase deg, Re, Im) on the grid omega
+    rad/s x beta rad (beta in [0, pi]; the file may hold more headings), (nw, nh, 6) complex in
+    the table's convention. Conversion (WAMIT User Manual sec. 4, the nondimensional motions
+    xibar_i = xi_i / (A / L^n), n = 0 for the translations and 1 for the rotations): per metre
+    of wave amplitude xi = conj(Re + i Im) / L^n (WAMIT's e^(+i omega t) conjugated; a phase
+    lead in WAMIT's convention is a lag in the table's). The phase is Re and Im's; the |xi| and
+    phase columns are checked against them (a file edited in one and not the other)."""
+    rows = _wamit_rows(path, 7)
+    nw, nh = len(omega), len(beta)
+    per = 2 * math.pi / np.asarray(omega)
+    xi = np.full((nw, nh, 6), np.nan, complex)
+    for n, (p, bd, i, mod, phase, re, im) in enumerate(rows, start=1):
+        i = int(i) - 1
+        if not 0 <= i < 6:
+            _fail(path, f"row {n}: mode {i + 1}, only the six rigid-body modes")
+        b = math.radians(bd) % (2 * math.pi)
+        k = np.flatnonzero(np.abs(per - p) <= 1e-5 * p)
+        j = np.flatnonzero(np.abs(beta - b) <= 1e-6)
+        if not len(k) or not len(j):
+            continue
+        h = re + 1j * im
+        if abs(abs(h) - mod) > 1e-3 * max(mod, 1e-12) + 1e-9:
+            _fail(path, f"row {n}: |xi| = {mod:g} but Re, Im give {abs(h):g}")
+        off = (phase - math.degrees(np.angle(h)) + 180.0) % 360.0 - 180.0
+        if abs(h) > 0 and abs(off) > 0.05:         # WAMIT writes the phase to 3 decimals
+            _fail(path, f"row {n}: phase {phase:g} deg but Re, Im give "
+                        f"{math.degrees(np.angle(h)):.3f} deg")
+        xi[k[0], j[0], i] = np.conj(h) / length ** (i >= 3)
+    if np.isnan(xi).any():
+        k, j, i = np.argwhere(np.isnan(xi))[0]
+        _fail(path, f"no motion at PER {per[k]:.6g} s, BETA {math.degrees(beta[j]):g} deg, "
+                    f"mode {i + 1} (the .4 must cover the .3's periods and headings 0-180 deg)")
+    return xi
 
 
 # --- RAO CSV ------------------------------------------------------------------------------
