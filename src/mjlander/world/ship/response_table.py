@@ -1,7 +1,7 @@
 """A ship's response brought as RAOs (ship.response: an imported table), and the importers that
 make one from the tools ships are analysed with: a Capytaine dataset (NetCDF, at rest or with
-forward speed), WAMIT output (.1, .3, .hst with the mass matrix; or its .4 RAOs) and an RAO CSV with its
-conventions written down (mjlander ship import; docs/own_ship.md).
+forward speed), WAMIT output (.1, .3, .hst with the mass matrix; or its .4 RAOs) and an RAO CSV
+with its conventions written down (mjlander ship import; docs/own_ship.md).
 
 The table is ours: the six motions' complex transfer functions about a reference point (the
 point the deck's ship.spot is measured from), m/m and rad/m, in Capytaine's e^(-i omega_e t)
