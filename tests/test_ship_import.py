@@ -183,6 +183,152 @@ def test_wamits_own_motions_read_from_its_4_file(tmp_path):
     assert np.array_equal(table.transfer["roll"], read.transfer["roll"])
 
 
+def _capytaine_coefficients(path):
+    """The zero-speed dataset's A, B (nw, 6, 6), F (nw, nh, 6) (e^(-i omega t)), C, omega, the
+    headings deg, rho, g, straight from the NetCDF (the peer data the BEMIO files are made of)."""
+    import xarray as xr
+
+    ds = xr.open_dataset(path, engine="h5netcdf").load()
+    ds = ds.sel(complex="re") + 1j * ds.sel(complex="im")
+    want = ["Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw"]
+    order = dict(influenced_dof=want, radiating_dof=want)
+    a, b = (np.real(ds[v].sel(order).transpose("omega", "influenced_dof",
+                                                "radiating_dof").values)
+            for v in ("added_mass", "radiation_damping"))
+    f = ds["excitation_force"].sel(influenced_dof=want).transpose(
+        "omega", "wave_direction", "influenced_dof").values
+    c = np.real(ds["hydrostatic_stiffness"].sel(order).values)
+    return (a, b, f, c, np.real(ds["omega"].values), np.degrees(np.real(
+        ds["wave_direction"].values)), float(np.real(ds["rho"].values)),
+        float(np.real(ds["g"].values)))
+
+
+def _write_bemio(path, flavour="matlab", bodies=1):
+    """A BEMIO .h5 by hand, as h5py sees the files WEC-Sim's writeBEMIOH5.m writes ("matlab":
+    (n, 1) columns, coefficients normalised as WAMIT's, scaled 0, the body's rows x every
+    body's columns x frequency, properties/dof_start) or the Python bemio's write_hdf5
+    ("python": 1-D vectors, scaled true: dimensional, no dof_start, frequencies as the BEM
+    code left them, here decreasing); e^(+i omega t), wave_dir deg. With bodies=2 the hull is
+    body2 and its coupling columns to body1 are filled with nonsense."""
+    import h5py
+
+    a, b, f, c, w, deg, rho, g = _capytaine_coefficients(ZERO)
+    x = np.conj(f)                                         # WAMIT's e^(+i omega t)
+    if flavour == "matlab":
+        a, b, x, c = a / rho, b / (rho * w[:, None, None]), x / (rho * g), c / (rho * g)
+        col = (lambda v: np.asarray(v, float).reshape(-1, 1))
+    else:
+        a, b, x, w = a[::-1], b[::-1], x[::-1], w[::-1]
+        col = (lambda v: np.asarray(v, float).ravel())
+    n6 = 6 * bodies
+    with h5py.File(path, "w") as h:
+        h["simulation_parameters/w"] = col(w)
+        h["simulation_parameters/T"] = col(2 * np.pi / w)
+        h["simulation_parameters/wave_dir"] = col(deg)
+        h["simulation_parameters/rho"] = col([rho]) if flavour == "matlab" else rho
+        h["simulation_parameters/g"] = col([g]) if flavour == "matlab" else g
+        h["simulation_parameters/scaled"] = col([0]) if flavour == "matlab" else True
+        h["simulation_parameters/water_depth"] = np.bytes_("infinite")
+        h["bem_data/code"] = np.bytes_("CAPYTAINE")
+        for k in range(1, bodies + 1):
+            am, rd = np.full((6, n6, len(w)), 7e7), np.full((6, n6, len(w)), -3e7)
+            am[:, 6 * (k - 1):6 * k] = np.moveaxis(a, 0, -1)      # (6, 6, nw)
+            rd[:, 6 * (k - 1):6 * k] = np.moveaxis(b, 0, -1)
+            e = x.transpose(2, 1, 0)                               # (6, nh, nw)
+            grp = h.create_group(f"body{k}")
+            grp["properties/name"] = np.bytes_("wigley40")
+            if flavour == "matlab":
+                grp["properties/dof_start"] = col([6 * (k - 1) + 1])
+            grp["hydro_coeffs/added_mass/all"] = am
+            grp["hydro_coeffs/radiation_damping/all"] = rd
+            grp["hydro_coeffs/excitation/re"] = e.real
+            grp["hydro_coeffs/excitation/im"] = e.imag
+            grp["hydro_coeffs/linear_restoring_stiffness"] = c
+
+
+@pytest.mark.parametrize("flavour, bodies", [("matlab", 1), ("python", 1), ("matlab", 2)])
+def test_a_bemio_file_gives_the_capytaine_datasets_table(tmp_path, flavour, bodies):
+    # WEC-Sim's BEMIO file of the same Capytaine solution (normalised or dimensional, one body
+    # or the second of two) reads as the dataset itself
+    _write_bemio(tmp_path / "w.h5", flavour, bodies)
+    mass = np.loadtxt(DATA / "wamit_wigley40_mass.csv", delimiter=",")
+    direct = rt.from_capytaine(ZERO, 0.05)
+    t = rt.from_bemio(tmp_path / "w.h5", mass, 2.5, 2.0, 0.05, body=bodies)
+    assert t.omega == pytest.approx(direct.omega, rel=1e-12)
+    assert np.array_equal(t.heading, direct.heading)
+    for d in DOFS:
+        assert np.abs(t.transfer[d] - direct.transfer[d]).max() <= (
+            1e-9 * np.abs(direct.transfer[d]).max() + 1e-12), d
+    assert t.natural_roll_period() == pytest.approx(direct.natural_roll_period(), rel=1e-9)
+    assert t.info["gm"] == pytest.approx(direct.info["gm"], rel=1e-9)
+
+
+def test_a_real_bemio_file_reads_as_first_principles_say():
+    # WEC-Sim's own writer's file (tests/data/README.md): a floating hemisphere, r = 5 m, G 2 m
+    # below the waterline, normalised coefficients in e^(+i omega t). Dimensional here:
+    d = rt.read_bemio(DATA / "bemio_sphere_extract.h5")
+    rho, g, r = d["rho"], d["g"], 5.0
+    volume = 2 / 3 * math.pi * r ** 3
+    c = d["stiffness"]
+    assert c[2, 2] == pytest.approx(rho * g * math.pi * r ** 2, rel=1e-3)     # rho g Awp
+    # roll: rho g V GM, GM = z_B + BM - z_G = -3r/8 + 3r/8 + 2 = 2 m (WAMIT's .hst with G)
+    assert c[3, 3] == pytest.approx(rho * g * volume * 2.0, rel=1e-3)
+    # 200 m of water: the waves over 400 m (under 0.39 rad/s) left out, and said
+    assert d["omega"][0] == pytest.approx(0.4, abs=1e-6) and "200 m bottom" in d["left_out"]
+    # long waves: the heave force is the crest's (phase 0 in e^(-i omega t)), the surge force
+    # the particles' acceleration, a quarter period ahead of the crest (phase -90 deg): WAMIT's
+    # phases conjugated, or the surge would be +90
+    f = d["force"][0, 0]
+    assert math.degrees(np.angle(f[2])) == pytest.approx(0.0, abs=3.0)
+    assert math.degrees(np.angle(f[0])) == pytest.approx(-90.0, abs=3.0)
+    # and the hemisphere rides a long wave: |heave| -> 1 in phase with it
+    w = d["omega"][0]
+    a, b = d["added_mass"][0, 2, 2], d["radiation_damping"][0, 2, 2]
+    xi = f[2] / (-w ** 2 * (rho * volume + a) - 1j * w * b + c[2, 2])
+    assert abs(xi) == pytest.approx(1.0, abs=0.02) and abs(np.angle(xi)) < math.radians(3)
+
+
+def test_a_bad_bemio_file_is_one_line(tmp_path, capsys):
+    import h5py
+
+    mass = np.loadtxt(DATA / "wamit_wigley40_mass.csv", delimiter=",")
+    p = tmp_path / "w.h5"
+    _write_bemio(p)
+    cases = []
+    with h5py.File(p, "a") as h:
+        del h["simulation_parameters/water_depth"]
+        h["simulation_parameters/water_depth"] = np.array([[20.0]])
+    # at 20 m the waves over 40 m (under 1.24 rad/s) feel the bottom: left out, and said
+    t = rt.from_bemio(p, mass, 2.5, 2.0, 0.05)
+    assert t.omega.min() > math.sqrt(2 * math.pi * 9.81 / 40) > t.omega.min() - 0.2
+    assert "frequencies under" in t.info["note"] and "20 m bottom" in t.info["note"]
+    with h5py.File(p, "a") as h:
+        h["simulation_parameters/water_depth"][...] = 2.0
+    cases.append(("water_depth 2 m: every wave of the file is longer than twice", 1))
+    for says, body in cases + [("no body3 (the file holds body1)", 3)]:
+        with pytest.raises(ConfigError) as e:
+            rt.from_bemio(p, mass, 2.5, 2.0, 0.05, body=body)
+        assert says in str(e.value) and "\n" not in str(e.value)
+    _write_bemio(p)
+    with h5py.File(p, "a") as h:
+        del h["body1/hydro_coeffs/excitation/im"]
+    with pytest.raises(ConfigError, match="no 'body1/hydro_coeffs/excitation/im'"):
+        rt.from_bemio(p, mass, 2.5, 2.0, 0.05)
+    (tmp_path / "x.h5").write_text("not hdf5")
+    with pytest.raises(ConfigError, match="x.h5: not an HDF5 file"):
+        rt.from_bemio(tmp_path / "x.h5", mass, 2.5, 2.0, 0.05)
+    # the command: the format from the name, the mass properties required
+    _write_bemio(p)
+    np.savetxt(tmp_path / "m.csv", mass, delimiter=",")
+    assert main(["ship", "import", str(p), "--roll-damping", "0.05", "--out",
+                 str(tmp_path / "a.npz")]) == 2
+    assert "--mass-matrix, --draught and --kg: a BEMIO .h5 holds" in capsys.readouterr().err
+    assert main(["ship", "import", str(p), "--roll-damping", "0.05", "--mass-matrix",
+                 str(tmp_path / "m.csv"), "--draught", "2.5", "--kg", "2.0", "--out",
+                 str(tmp_path / "a.npz")]) == 0
+    assert rt.is_table(tmp_path / "a.npz")
+
+
 def _csv(tmp_path, text):
     p = tmp_path / "bad.csv"
     p.write_text(text)

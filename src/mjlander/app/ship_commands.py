@@ -1,6 +1,6 @@
-"""``mjlander ship import``: a user's ship data (a Capytaine dataset, WAMIT output, an RAO CSV)
-into the simulator's response table, which a scenario names as ``ship.response: SHIP.npz``
-(mjlander.world.ship.response_table; docs/own_ship.md)."""
+"""``mjlander ship import``: a user's ship data (a Capytaine dataset, WAMIT output, a BEMIO .h5,
+an RAO CSV) into the simulator's response table, which a scenario names as ``ship.response:
+SHIP.npz`` (mjlander.world.ship.response_table; docs/own_ship.md)."""
 
 from __future__ import annotations
 
@@ -23,10 +23,12 @@ def _format(path: Path, given: str | None) -> str:
         return "capytaine"
     if suffix == ".csv":
         return "csv"
+    if suffix in (".h5", ".hdf5"):
+        return "bemio"
     if suffix in (".1", ".3", ".hst", ".4") or Path(str(path) + ".1").is_file():
         return "wamit"
     raise ConfigError(f"{path}: cannot tell its format from its name; give --format "
-                      "capytaine, wamit or csv")
+                      "capytaine, wamit, bemio or csv")
 
 
 def _fraction(value, key: str):
@@ -58,20 +60,27 @@ def cmd_ship_import(args) -> int:
         table = rt.from_capytaine(path, _fraction(args.roll_damping, "--roll-damping"),
                                   kg=args.kg)
     else:
-        wamit = (".1", ".3", ".hst", ".4")
-        stem = path.with_suffix("") if path.suffix.lower() in wamit else path
+        what = "WAMIT's .1, .3 and .hst hold" if fmt == "wamit" else "a BEMIO .h5 holds"
         if args.mass_matrix is None or args.draught is None or args.kg is None:
-            raise ConfigError("--mass-matrix, --draught and --kg: WAMIT's .1, .3 and .hst hold "
-                              "no mass properties; give the 6x6 mass matrix (CSV), the "
-                              "draught and KG, m")
+            raise ConfigError(f"--mass-matrix, --draught and --kg: {what} no mass "
+                              "properties; give the 6x6 mass matrix (CSV), the draught and "
+                              "KG, m")
         try:
             mass = np.loadtxt(args.mass_matrix, delimiter=",", ndmin=2)
         except (OSError, ValueError) as e:
             raise ConfigError(f"--mass-matrix {args.mass_matrix}: not a 6x6 CSV of numbers "
                               f"({str(e).splitlines()[0]})") from None
-        table = rt.from_wamit(stem, mass, args.draught, args.kg,
-                              _fraction(args.roll_damping, "--roll-damping"), rho=args.rho,
-                              length=args.wamit_length, motions=path.suffix.lower() == ".4")
+        damping = _fraction(args.roll_damping, "--roll-damping")
+        if args.body < 1:
+            raise ConfigError(f"--body: the bodies are counted from 1, got {args.body}")
+        if fmt == "bemio":
+            table = rt.from_bemio(path, mass, args.draught, args.kg, damping, body=args.body)
+        else:
+            wamit = (".1", ".3", ".hst", ".4")
+            stem = path.with_suffix("") if path.suffix.lower() in wamit else path
+            table = rt.from_wamit(stem, mass, args.draught, args.kg, damping, rho=args.rho,
+                                  length=args.wamit_length,
+                                  motions=path.suffix.lower() == ".4")
     table.save(out)
     t = table.transfer
     print(f"wrote {out}: {len(table.speed)} speeds ({table.speed[0]:g}-{table.speed[-1]:g} "
@@ -79,6 +88,8 @@ def cmd_ship_import(args) -> int:
           f"rad/s), {len(table.heading)} headings over 0-180 deg; natural roll period "
           f"{table.natural_roll_period():.2f} s; peak heave {np.abs(t['heave']).max():.3f} m/m, "
           f"roll {math.degrees(np.abs(t['roll']).max()):.2f} deg/m")
+    if table.info.get("note"):
+        print(f"  note: {table.info['note']}")
     print(f"  fly it: --set ship.response={out} (ship.spot from its reference point "
           f"{table.info.get('reference_point', 'as the data give it')})")
     return EXIT_OK
@@ -89,22 +100,24 @@ def add_ship_commands(sub, force) -> None:
     s = sub.add_parser("ship", help="bring your own ship: import its hydrodynamic data")
     ss = s.add_subparsers(dest="ship_command", required=True, parser_class=type(s))
     i = ss.add_parser("import", help="a Capytaine dataset (.nc), WAMIT output (.1/.3/.hst, or "
-                      ".4) or an RAO CSV into a response table for ship.response")
-    i.add_argument("file", metavar="FILE", help="the data: FILE.nc, FILE.csv, or WAMIT's stem "
-                   "or any of its .1, .3, .hst (motions solved here) or its .4 (WAMIT's own "
-                   "motions)")
+                      ".4), a WEC-Sim BEMIO .h5 or an RAO CSV into a response table for "
+                      "ship.response")
+    i.add_argument("file", metavar="FILE", help="the data: FILE.nc, FILE.h5, FILE.csv, or "
+                   "WAMIT's stem or any of its .1, .3, .hst (motions solved here) or its .4 "
+                   "(WAMIT's own motions)")
     i.add_argument("--out", required=True, help="the response table to write (.npz)")
-    i.add_argument("--format", choices=("capytaine", "wamit", "csv"),
+    i.add_argument("--format", choices=("capytaine", "wamit", "bemio", "csv"),
                    help="default: from the file's name")
     i.add_argument("--roll-damping", type=float, help="viscous roll damping added to BEM data, "
                    "fraction of critical (Capytaine, WAMIT; with a .4: the damping its run "
                    "had, for the heel in turns)")
-    i.add_argument("--mass-matrix", help="WAMIT: the 6x6 mass matrix about the data's "
+    i.add_argument("--mass-matrix", help="WAMIT, BEMIO: the 6x6 mass matrix about the data's "
                    "reference point, CSV (kg, kg m, kg m^2)")
-    i.add_argument("--draught", type=float, help="WAMIT: the draught, m")
+    i.add_argument("--draught", type=float, help="WAMIT, BEMIO: the draught, m")
     i.add_argument("--kg", type=float, help="the centre of gravity above the keel, m (WAMIT; "
                    "Capytaine: default its centre of mass)")
     i.add_argument("--rho", type=float, default=1025.0, help="WAMIT: water density, kg/m^3")
     i.add_argument("--wamit-length", type=float, default=1.0, help="WAMIT: ULEN, m")
+    i.add_argument("--body", type=int, default=1, help="BEMIO: which body of the file (1-based)")
     force(i)
     i.set_defaults(func=cmd_ship_import)

@@ -1,7 +1,8 @@
 """A ship's response brought as RAOs (ship.response: an imported table), and the importers that
 make one from the tools ships are analysed with: a Capytaine dataset (NetCDF, at rest or with
-forward speed), WAMIT output (.1, .3, .hst with the mass matrix; or its .4 RAOs) and an RAO CSV
-with its conventions written down (mjlander ship import; docs/own_ship.md).
+forward speed), WAMIT output (.1, .3, .hst with the mass matrix; or its .4 RAOs), a WEC-Sim
+BEMIO .h5 and an RAO CSV with its conventions written down (mjlander ship import;
+docs/own_ship.md).
 
 The table is ours: the six motions' complex transfer functions about a reference point (the
 point the deck's ship.spot is measured from), m/m and rad/m, in Capytaine's e^(-i omega_e t)
@@ -387,6 +388,132 @@ def read_wamit_4(path, omega, beta, length: float = 1.0):
         _fail(path, f"no motion at PER {per[k]:.6g} s, BETA {math.degrees(beta[j]):g} deg, "
                     f"mode {i + 1} (the .4 must cover the .3's periods and headings 0-180 deg)")
     return xi
+
+
+# --- WEC-Sim BEMIO HDF5 -------------------------------------------------------------------
+
+def _h5(f, key, path):
+    if key not in f:
+        _fail(path, f"no {key!r} (a BEMIO .h5 as WEC-Sim's writeBEMIOH5 writes it)")
+    v = f[key][()]
+    return v.decode() if isinstance(v, bytes) else v
+
+
+def from_bemio(path, mass_matrix, draught: float, kg: float, roll_damping: float,
+               body: int = 1) -> ResponseTable:
+    """One body of a WEC-Sim BEMIO HDF5 file (read_bemio has the layout and the conversion)
+    with the 6x6 mass matrix about the point the coefficients are about (BEMIO holds only the
+    displaced volume), at rest; its motions solved with roll_damping x critical of viscous roll
+    damping added; draught, kg m (the heel's particulars)."""
+    d = read_bemio(path, body)
+    keep, beta = _half_headings(np.radians(d["wave_dir_deg"]))
+    mass = np.asarray(mass_matrix, float)
+    if mass.shape != (6, 6):
+        _fail(path, f"the mass matrix must be 6 x 6, got {mass.shape}")
+    omega, nb = d["omega"], len(beta)
+    nw = len(omega)
+    we = np.broadcast_to(omega[:, None], (nw, nb))
+    aa = np.broadcast_to(d["added_mass"][:, None], (nw, nb, 6, 6))
+    bd = np.broadcast_to(d["radiation_damping"][:, None], (nw, nb, 6, 6))
+    xi, period = _motions(we, mass, aa, bd, d["stiffness"], d["force"][:, keep], roll_damping)
+    info = _particulars(mass, d["stiffness"], d["rho"], d["g"], draught, kg)
+    info.update(roll_natural_period=period, roll_damping=roll_damping,
+                source=f"BEMIO {path} body{body}")
+    if d["left_out"]:
+        info["note"] = d["left_out"]
+    return ResponseTable(omega, beta, [0.0], xi[None], info, where=path)
+
+
+def read_bemio(path, body: int = 1) -> dict:
+    """The dimensional coefficients of one body of a WEC-Sim BEMIO HDF5 file (WEC-Sim's
+    writeBEMIOH5.m, or the Python bemio's write_hdf5): omega rad/s (nw,) increasing,
+    wave_dir_deg (nh,), added_mass kg.. and radiation_damping (nw, 6, 6), force N per m (nw,
+    nh, 6) in the table's e^(-i omega t), stiffness (6, 6), rho, g, left_out (a note, or "").
+
+    Layout as h5py sees it (both writers): w (nw), wave_dir deg (the Python writer's 'rad'
+    attribute notwithstanding), bodyK/hydro_coeffs/added_mass/all and radiation_damping/all
+    (rows the body's dofs, columns every body's, nw), excitation/re, im (the body's dofs, nh,
+    nw), linear_restoring_stiffness (6, 6); the body's columns from properties/dof_start
+    (1-based) where present. Conversion: unless simulation_parameters/scaled is true the
+    coefficients are WAMIT's normalisation (WEC-Sim's normalizeBEM.m; bodyClass.m puts the
+    dimensions back the same way): A = Abar rho, B = Bbar rho omega, F = Xbar rho g, C = Cbar
+    rho g; the time convention is WAMIT's e^(+i omega t) (readCAPYTAINE.m negates Capytaine's
+    imaginary parts, readNEMOH.m its phases), so F = conj(re + i im); wave_dir is the direction
+    of travel with 0 along +x (the table's beta). The first six dofs are the rigid body's
+    (generalised modes are left out). The simulator's sea is deep water: at a finite depth d
+    the frequencies whose waves are longer than 2 d are left out (said in left_out)."""
+    try:
+        import h5py
+    except ImportError:
+        _fail(path, "reading a BEMIO .h5 needs h5py (pip install 'mjlander[airwake]')")
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        _fail(path, f"not an HDF5 file ({str(e).splitlines()[0]})")
+    with f:
+        b = f"body{body}"
+        if b not in f:
+            bodies = sorted(k for k in f if k.startswith("body"))
+            _fail(path, f"no {b} (the file holds {', '.join(bodies) or 'no bodies'})")
+        w = np.ravel(_h5(f, "simulation_parameters/w", path)).astype(float)
+        deg = np.ravel(_h5(f, "simulation_parameters/wave_dir", path)).astype(float)
+        rho = float(np.ravel(_h5(f, "simulation_parameters/rho", path))[0])
+        g = float(np.ravel(_h5(f, "simulation_parameters/g", path))[0])
+        scaled = "simulation_parameters/scaled" in f and bool(
+            np.ravel(f["simulation_parameters/scaled"][()])[0])
+        depth = (_h5(f, "simulation_parameters/water_depth", path)
+                 if "simulation_parameters/water_depth" in f else "infinite")
+        c = f"{b}/hydro_coeffs/"
+        a = np.asarray(_h5(f, c + "added_mass/all", path), float)
+        bb = np.asarray(_h5(f, c + "radiation_damping/all", path), float)
+        re = np.asarray(_h5(f, c + "excitation/re", path), float)
+        im = np.asarray(_h5(f, c + "excitation/im", path), float)
+        k = np.asarray(_h5(f, c + "linear_restoring_stiffness", path), float)
+        start = (int(np.ravel(f[f"{b}/properties/dof_start"][()])[0]) - 1
+                 if f"{b}/properties/dof_start" in f else 6 * (body - 1))
+    nw, nh = len(w), len(deg)
+    for name, v, want in (("added_mass/all", a, (None, None, nw)),
+                          ("radiation_damping/all", bb, (None, None, nw)),
+                          ("excitation/re", re, (None, nh, nw)),
+                          ("excitation/im", im, (None, nh, nw))):
+        if v.ndim != 3 or any(x is not None and v.shape[n] != x for n, x in enumerate(want)) \
+                or v.shape[0] < 6 or ("all" in name and v.shape[1] < start + 6):
+            _fail(path, f"{c}{name}: shape {v.shape}, expected (the body's dofs >= 6, "
+                        f"{'every dof' if 'all' in name else 'headings ' + str(nh)}, "
+                        f"frequencies {nw})")
+    if k.shape[0] < 6 or k.shape[1] < 6:
+        _fail(path, f"{c}linear_restoring_stiffness: shape {k.shape}, expected (6, 6)")
+    for name, v in (("added_mass", a), ("radiation_damping", bb), ("excitation", re + im),
+                    ("linear_restoring_stiffness", k), ("w", w), ("wave_dir", deg)):
+        if not np.all(np.isfinite(v)):
+            _fail(path, f"{name}: NaN or infinite values (a problem not solved)")
+    if np.any(w <= 0) or len(np.unique(w)) != nw:
+        _fail(path, "simulation_parameters/w: frequencies must be positive and distinct")
+    keep = np.ones(nw, bool)
+    left_out = ""
+    if not isinstance(depth, str):
+        d = float(np.ravel(depth)[0])
+        if math.isfinite(d):
+            keep = 2 * math.pi * g / w ** 2 <= 2 * d           # deep water: d >= lambda / 2
+            if not keep.any():
+                _fail(path, f"water_depth {d:g} m: every wave of the file is longer than "
+                            "twice the depth; the simulator's sea is deep water")
+            if not keep.all():
+                left_out = (f"{int((~keep).sum())} frequencies under {w[keep].min():.3g} "
+                            f"rad/s left out: their waves feel the {d:g} m bottom (the "
+                            "simulator's sea is deep water)")
+    order = np.flatnonzero(keep)[np.argsort(w[keep])]
+    cols = slice(start, start + 6)
+    added = np.moveaxis(a[:6, cols, :], -1, 0)[order]
+    damping = np.moveaxis(bb[:6, cols, :], -1, 0)[order]
+    force = (re[:6] + 1j * im[:6]).transpose(2, 1, 0)[order]          # (nw, nh, 6)
+    stiff = k[:6, :6].copy()
+    omega = w[order]
+    if not scaled:
+        added, damping = added * rho, damping * rho * omega[:, None, None]
+        force, stiff = force * rho * g, stiff * rho * g
+    return dict(omega=omega, wave_dir_deg=deg, added_mass=added, radiation_damping=damping,
+                force=np.conj(force), stiffness=stiff, rho=rho, g=g, left_out=left_out)
 
 
 # --- RAO CSV ------------------------------------------------------------------------------
