@@ -23,7 +23,9 @@ pressure rho (i omega_e + U d/dx) phi_0 = i omega rho phi_0). Why not Capytaine'
 problems directly: their encounter frequency differs for every (wave frequency, heading, speed),
 so each needs its own influence matrices and a potential gradient (20 s a point for this mesh on
 one core: some 14 h for the table, against a budget of 20 min); at a few points they are solved
-anyway and stored (check_*) for the tests to compare with.
+anyway and stored (check_*) for the tests to compare with. The solving is the library's
+(mjlander.world.ship.hull_build.build_database, which `mjlander ship build` calls); this script
+holds the two hulls, their meshes and Wigley I's extra peer.
 
 The frigate: a Wigley hull (y = B/2 (1 - (2x/L)^2) (1 - (z/T)^2)) at frigate size, L = 130 m,
 B = 16 m, T = 5 m (1280 panels: under lambda / 8 up to 2.45 rad/s; a lid on the inner free
@@ -101,7 +103,8 @@ def wigley_mesh(L, B, T, alpha, nx, nz):
 
 def main() -> None:
     import capytaine as cpt
-    from capytaine.bem.airy_waves import airy_waves_velocity
+
+    from mjlander.world.ship.hull_build import build_database, haskind_error, hull_body
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--hull", choices=sorted(HULLS), default="frigate")
@@ -113,121 +116,39 @@ def main() -> None:
     rho = h["rho"]
     t0 = time.perf_counter()
     mesh = wigley_mesh(h["L"], h["B"], h["T"], h["alpha"], h["nx"], h["nz"])
-    volume = float(mesh.disp_volume)
-    mass = rho * volume
-    kb = h["T"] + float(np.asarray(mesh.center_of_buoyancy)[2])
-    if "gm" in h:
-        body0 = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=(0, 0, 0)),
-                                 center_of_mass=(0, 0, 0), mass=mass)
-        zg = float(body0.transversal_metacentric_height) - h["gm"]
-    else:
-        zg = h["zg"]
-    cog = (0.0, 0.0, zg)
-    lid = mesh.generate_lid(z=-0.05 * h["T"])
-    body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=cog),
-                            lid_mesh=lid, center_of_mass=cog, mass=mass, name=args.hull)
-    stiffness = body.compute_hydrostatic_stiffness(rho=rho, g=G).values
-    inertia = body.compute_rigid_body_inertia(rho=rho).values
     kr = h["gyration"]
-    for j, k in zip((3, 4, 5), (kr[0] * h["B"], kr[1] * h["L"], kr[2] * h["L"])):
-        inertia[j, j] = mass * k**2                  # radii of gyration, not a solid hull
-    gm = stiffness[3, 3] / (rho * G * volume)
-    solver = cpt.BEMSolver()
+    hull = dict(rho=rho, g=G, gyration=(kr[0] * h["B"], kr[1] * h["L"], kr[2] * h["L"]),
+                name=args.hull, dimensions=(h["L"], h["B"], h["T"]),
+                **({"gm": h["gm"]} if "gm" in h else {"zg": h["zg"]}))
+    hb = hull_body(mesh, **hull)
     wr, w = h["radiation_omega"], h["omega"]
-    betas = np.radians(h["headings_deg"])
-    print(f"{args.hull}: {mesh.nb_faces} panels, displacement {mass:.4g} kg, GM {gm:.3f} m, "
-          f"{len(wr)} radiation frequencies, {len(w)} x {len(betas)} diffraction", flush=True)
+    print(f"{args.hull}: {mesh.nb_faces} panels, displacement {hb.mass:.4g} kg, GM {hb.gm:.3f} "
+          f"m, {len(wr)} radiation frequencies, {len(w)} x {len(h['headings_deg'])} "
+          "diffraction", flush=True)
 
-    # radiation at every grid frequency, with the potential on the hull, and the diffraction
-    # directly at zero speed (the check of the Haskind integral) at the table's wave
-    # frequencies, in one batch ordered by frequency so that both share each influence matrix
-    problems = []
-    for x in wr:
-        problems += [cpt.RadiationProblem(body=body, radiating_dof=d, omega=x, rho=rho, g=G)
-                     for d in DOFS]
-        if np.any(np.isclose(w, x)):
-            problems += [cpt.DiffractionProblem(body=body, wave_direction=b, omega=x, rho=rho,
-                                                g=G) for b in betas]
-    for x in w[~np.isin(np.round(w, 6), np.round(wr, 6))]:
-        problems += [cpt.DiffractionProblem(body=body, wave_direction=b, omega=x, rho=rho, g=G)
-                     for b in betas]
-    res = solver.solve_all(problems, n_jobs=args.jobs, keep_details=True, progress_bar=True)
-    nr, nf = len(wr), mesh.nb_faces
-    added, damping = np.zeros((nr, 6, 6)), np.zeros((nr, 6, 6))
-    psi = np.zeros((nr, 6, nf), complex)       # potential of a unit *velocity*, on the hull
-    direct = np.zeros((len(w), len(betas), 6), complex)
-    fk = np.zeros_like(direct)
-    for r in res:
-        if isinstance(r.problem, cpt.RadiationProblem):
-            i, j = int(np.argmin(np.abs(wr - r.omega))), DOFS.index(r.radiating_dof)
-            for k, d in enumerate(DOFS):
-                added[i, k, j] = r.added_masses[d]
-                damping[i, k, j] = r.radiation_dampings[d]
-            psi[i, j] = r.potential[body.hull_mask] / (-1j * r.omega)
-        else:
-            i = int(np.argmin(np.abs(w - r.omega)))
-            j = int(np.argmin(np.abs(betas - r.wave_direction)))
-            direct[i, j] = [r.forces[d] for d in DOFS]
-            fkf = cpt.bem.airy_waves.froude_krylov_force(r.problem)
-            fk[i, j] = [fkf[d] for d in DOFS]
-    print(f"  radiation and diffraction: {time.perf_counter() - t0:.0f} s", flush=True)
+    def progress(stage, done, total):
+        if stage != "Haskind" or done == total:
+            print(f"  {stage}: {done} / {total} ({time.perf_counter() - t0:.0f} s)", flush=True)
 
-    # the Haskind diffraction at each speed's encounter frequency
-    centres = mesh.faces_centers
-    normals = mesh.faces_normals
-    areas = mesh.faces_areas
-    speeds = h["speeds"]
-    haskind = np.zeros((len(speeds), len(w), len(betas), 6), complex)
-    for a, wa in enumerate(w):
-        for b, beta in enumerate(betas):
-            pb = cpt.DiffractionProblem(body=body, wave_direction=beta, omega=wa, rho=rho, g=G)
-            vn = np.sum(airy_waves_velocity(centres, pb) * normals, axis=1) * areas
-            for s, u in enumerate(speeds):
-                we = wa - wa**2 / G * u * math.cos(beta)
-                p = _interp_psi(wr, psi, abs(we))
-                if we < 0:
-                    p = np.conj(p)
-                haskind[s, a, b] = -rho * (-1j * we) * (p @ vn)
-    s0 = int(np.argmin(np.abs(speeds)))
-    if abs(speeds[s0]) < 1e-9:
-        err = np.abs(haskind[s0] - direct).max() / np.abs(direct).max()
+    db = build_database(mesh, omega=w, radiation_omega=wr, headings_deg=h["headings_deg"],
+                        speeds=h["speeds"], checks=h["check"], jobs=args.jobs,
+                        progress=progress, **hull)
+    err = haskind_error(db)
+    if not np.isnan(err):
         print(f"  Haskind against direct diffraction at zero speed: {100 * err:.2f} % of the "
               "largest force", flush=True)
-
-    # Capytaine's own forward-speed problems at a few points (the tests' peer reference)
-    checks = np.array(h["check"], float)
-    c_a, c_b = np.zeros((len(checks), 6, 6)), np.zeros((len(checks), 6, 6))
-    c_f, c_we = np.zeros((len(checks), 6), complex), np.zeros(len(checks))
-    for m, (wa, bdeg, u) in enumerate(checks):
-        beta = math.radians(bdeg)
-        pbs = [cpt.RadiationProblem(body=body, radiating_dof=d, omega=wa, wave_direction=beta,
-                                    forward_speed=u, rho=rho, g=G) for d in DOFS]
-        pbs.append(cpt.DiffractionProblem(body=body, omega=wa, wave_direction=beta,
-                                          forward_speed=u, rho=rho, g=G))
-        rs = solver.solve_all(pbs, n_jobs=args.jobs, progress_bar=False)
-        for r in rs[:6]:
-            j = DOFS.index(r.radiating_dof)
-            for k, d in enumerate(DOFS):
-                c_a[m, k, j] = r.added_masses[d]
-                c_b[m, k, j] = r.radiation_dampings[d]
-        fkf = cpt.bem.airy_waves.froude_krylov_force(rs[-1].problem)
-        c_f[m] = [rs[-1].forces[d] + fkf[d] for d in DOFS]
-        c_we[m] = rs[-1].problem.encounter_omega * np.sign(wa - wa**2 / G * u * math.cos(beta))
-    print(f"  forward-speed checks: {time.perf_counter() - t0:.0f} s", flush=True)
+    # the Wigley sections' own midship coefficient is rao.ikeda_hull's default: the file as
+    # before
+    db.pop("midship")
     extra = {}
     if args.hull == "wigley1":
-        extra = _capytaine_heave_pitch(cpt, body, solver, w, speeds, rho, inertia, stiffness)
+        extra = _capytaine_heave_pitch(cpt, hb.body, cpt.BEMSolver(), w, h["speeds"], rho,
+                                       hb.inertia, hb.stiffness)
         print(f"  Capytaine's forward speed, heave and pitch: {time.perf_counter() - t0:.0f} s",
               flush=True)
 
     out.parent.mkdir(parents=True, exist_ok=True)
-    np.savez(out, hull=args.hull, length=h["L"], beam=h["B"], draught=h["T"], rho=rho, g=G,
-             mass=mass, volume=volume, gm=gm, kg=h["T"] + zg, kb=kb, panels=nf,
-             mass_matrix=inertia, hydrostatic_stiffness=stiffness,
-             radiation_omega=wr, added_mass=added, radiation_damping=damping,
-             omega=w, heading=betas, speed=speeds, froude_krylov=fk, diffraction=haskind,
-             diffraction_direct=direct, check_points=checks, check_encounter_omega=c_we,
-             check_added_mass=c_a, check_radiation_damping=c_b, check_excitation=c_f, **extra)
+    np.savez(out, **db, **extra)
     print(f"wrote {out} in {time.perf_counter() - t0:.0f} s")
 
 
@@ -251,13 +172,6 @@ def _capytaine_heave_pitch(cpt, body, solver, w, speeds, rho, inertia, stiffness
             f = np.array([rs[2].forces[d] + fkf[d] for d in ("Heave", "Pitch")])
             rao[s, a] = np.linalg.solve(-we**2 * m + c - z, f)
     return {"capytaine_forward_speed_heave_pitch": rao}
-
-
-def _interp_psi(grid, psi, x):
-    """psi (n, 6, nf) linearly at x on grid (held at its ends)."""
-    i = int(np.clip(np.searchsorted(grid, x) - 1, 0, len(grid) - 2))
-    f = float(np.clip((x - grid[i]) / (grid[i + 1] - grid[i]), 0.0, 1.0))
-    return (1 - f) * psi[i] + f * psi[i + 1]
 
 
 if __name__ == "__main__":

@@ -48,17 +48,37 @@ ROLL_AMPLITUDE = math.radians(5.0)
 
 def ikeda_hull(info: dict, keel_length_fraction: float = KEEL_LENGTH_FRACTION,
                keel_breadth: float = KEEL_BREADTH) -> Hull:
-    """The Wigley hull of the database's particulars as roll_damping.Hull: Cb and the midship
-    coefficient of the form (2/3 for the plain Wigley section y = B/2 (1 - (z/T)^2)); the
-    keels at the section's 45-degree point (where dy/dz = -1: z = -T^2 / B)."""
+    """The hull of the database's particulars as roll_damping.Hull: Cb; the midship-section
+    coefficient Cm the database holds (midship: mjlander.world.ship.hull_build writes it),
+    else the plain Wigley section's 2/3 (y = B/2 (1 - (z/T)^2): the frigate's); the keels at
+    the 45-degree point (|dy/dz| = 1) of the section y = B/2 (1 - |z/T|^q), q = Cm/(1 - Cm)
+    (hull_build's parametric form, the one of that Cm; Wigley's q = 2: z = -T^2 / B), at the
+    keel where the section has no such point."""
     length, beam, t = info["length"], info["beam"], info["draught"]
     zg = info["kg"] - t                                  # G above the waterline, m
-    z = -min(t * t / beam, t)
-    y = beam / 2 * (1 - (z / t) ** 2)
+    if "midship" in info:
+        cm = float(info["midship"])
+        s = _bilge_depth(cm / (1 - cm), beam, t)         # the depth over the draught
+        z = -s * t
+        y = beam / 2 * (1 - s ** (cm / (1 - cm)))
+    else:                                                # the plain Wigley section's
+        cm = 2.0 / 3.0
+        z = -min(t * t / beam, t)
+        y = beam / 2 * (1 - (z / t) ** 2)
     return Hull(length=length, beam=beam, draught=t, block=info["volume"] / (length * beam * t),
-                midship=2.0 / 3.0, og=-zg, keel_length=keel_length_fraction * length,
+                midship=cm, og=-zg, keel_length=keel_length_fraction * length,
                 keel_breadth=keel_breadth, keel_radius=math.hypot(y, z - zg),
                 rho=info.get("rho", 1025.0))
+
+
+def _bilge_depth(q: float, beam: float, draught: float) -> float:
+    """s = -z/T in [0, 1] of the section y = B/2 (1 - s^q)'s 45-degree point: |dy/dz| =
+    (B q / 2T) s^(q-1) = 1, s = (2T / (q B))^(1 / (q - 1)); held at the keel (1) where the
+    section has no such point, and at the keel for the V-section q = 1 (our choice: its slope
+    is the same everywhere)."""
+    if abs(q - 1.0) < 1e-9:
+        return 1.0
+    return min(max((2 * draught / (q * beam)) ** (1 / (q - 1)), 0.0), 1.0)
 
 
 class ShipResponse:
