@@ -12,16 +12,16 @@ import math
 import sys
 from pathlib import Path
 
+import capytaine as cpt  # noqa: F401 (the test install's: pip install -e '.[test]')
+import meshio
 import numpy as np
 import pytest
 
-cpt = pytest.importorskip("capytaine")
-meshio = pytest.importorskip("meshio")
-
-from mjlander.config import ConfigError  # noqa: E402
-from mjlander.world.ship import hull_build as hb  # noqa: E402
-from mjlander.world.ship.hydrodynamics import HullData, wave_force  # noqa: E402
-from mjlander.world.ship.rao import ShipResponse, ikeda_hull  # noqa: E402
+from mjlander.app.cli import main
+from mjlander.config import ConfigError
+from mjlander.world.ship import hull_build as hb
+from mjlander.world.ship.hydrodynamics import HullData, wave_force
+from mjlander.world.ship.rao import ShipResponse, ikeda_hull
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
 from ship_raos import wigley_mesh  # noqa: E402
@@ -324,3 +324,70 @@ def test_bad_database_arguments_are_one_line():
         with pytest.raises(ConfigError) as e:
             hb.build_database(mesh, **(base | kw))
         assert key in _one_line(e), kw
+
+
+# --- the command ---------------------------------------------------------------------------
+
+COARSE = ["--speeds", "0,4", "--max-frequency", "2.5", "--frequency-step", "0.1",
+          "--heading-step", "45"]
+
+
+@pytest.mark.parametrize("argv, says", [
+    (["--mesh", "h.stl", "--length", "40", "--gm", "1"], "--length: a mesh gives the hull's"),
+    (["--length", "40", "--beam", "6", "--draught", "2.5", "--gm", "1"],
+     "--block: the parametric hull needs"),
+    (["--length", "40", "--beam", "6", "--draught", "2.5", "--block", "0.5"],
+     "--gm, --kg: give one"),
+    (["--length", "40", "--beam", "6", "--draught", "2.5", "--block", "0.5", "--gm", "1",
+      "--heading-step", "50"], "--heading-step: must divide 180 deg, got 50.0"),
+    (["--length", "40", "--beam", "6", "--draught", "2.5", "--block", "0.9", "--gm", "1"],
+     "block: must be below midship (0.8), got 0.9"),
+    (["--mesh", "nosuch.stl", "--gm", "1"], "nosuch.stl"),
+    (["--length", "40", "--beam", "6", "--draught", "2.5", "--block", "0.5", "--gm", "1",
+      "--speeds", "0,four"], "--speeds: expected numbers separated by commas (m/s)"),
+])
+def test_the_build_command_refuses_what_it_cannot_build_in_one_line(tmp_path, capsys, argv,
+                                                                     says, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(["ship", "build", *argv, "--out", "x.npz"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and says in err[0], err
+    assert not (tmp_path / "x.npz").exists()
+
+
+@pytest.mark.slow
+def test_the_build_command_writes_a_ship_from_particulars_or_a_mesh(tmp_path, capsys):
+    # the parametric hull, then the same hull as a user's STL: the same ship, give or take the
+    # STL's triangles (0.08 % of the volume)
+    a, b = tmp_path / "a.npz", tmp_path / "b.npz"
+    assert main(["ship", "build", "--length", str(L), "--beam", str(B), "--draught", str(T),
+                 "--block", str(CB), "--gm", str(GM), *COARSE, "--out", str(a)]) == 0
+    said = capsys.readouterr().out
+    assert "radiation and diffraction: 0 / " in said and "natural roll period" in said
+    ra = ShipResponse(a)
+    mesh = hb.parametric_hull(L, B, T, CB, CM, omega_max=2.5)
+    _write_stl(tmp_path / "hull.stl", mesh.vertices, np.asarray(mesh.faces))
+    assert main(["ship", "build", "--mesh", str(tmp_path / "hull.stl"), "--gm", str(GM),
+                 *COARSE, "--out", str(b)]) == 0
+    rb = ShipResponse(b)
+    assert ra.info["gm"] == pytest.approx(GM, rel=1e-9) == rb.info["gm"]
+    assert rb.info["mass"] == pytest.approx(ra.info["mass"], rel=2e-3)
+    assert rb.natural_roll_period() == pytest.approx(ra.natural_roll_period(), rel=0.02)
+    beam = int(np.argmin(np.abs(ra.heading - math.pi / 2)))
+    peak = np.abs(ra.transfer["roll"][0, :, beam]).max()
+    assert np.abs(rb.transfer["roll"][0, :, beam]).max() == pytest.approx(peak, rel=0.05)
+    # the database is what a scenario flies: a landing, a Monte Carlo and an envelope on it
+    on_it = ["--set", f"ship.response={a}", "--set", "ship.speed=4", "--set",
+             "ship.spot=[-12,0,1.5]"]
+    assert main(["land", "ship_landing_ss4", "--set", "weather.sea_state=3", "--out",
+                 str(tmp_path / "land")] + on_it) == 0
+    assert main(["montecarlo", "ship_landing_ss4", "--n", "2", "--workers", "1", "--set",
+                 "weather.sea_state=3", "--out", str(tmp_path / "mc")] + on_it) == 0
+    assert main(["envelope", "ship_landing_envelope", "--speeds", "10", "--directions", "0",
+                 "--n", "1", "--workers", "1", "--sea-states", "3", "--out",
+                 str(tmp_path / "env")] + on_it) == 0
+    # it sails no faster than it was solved for
+    capsys.readouterr()
+    assert main(["land", "ship_landing_ss4", "--set", f"ship.response={a}", "--set",
+                 "ship.speed=8", "--out", str(tmp_path / "fast")]) == 2
+    assert "tabulated up to 4 m/s, got 8" in capsys.readouterr().err
