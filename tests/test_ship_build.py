@@ -12,7 +12,7 @@ import math
 import sys
 from pathlib import Path
 
-import capytaine as cpt  # noqa: F401 (the test install's: pip install -e '.[test]')
+import capytaine as cpt
 import meshio
 import numpy as np
 import pytest

@@ -155,3 +155,17 @@ def test_installed_wheel_flies_a_shipped_scenario_by_name(installed):
              "print(_response(None, sc.sea, 'ship.npz').speed.tolist())")
     out = _run([str(bin_ / "python"), "-c", check], cwd=work, env=env).stdout.strip()
     assert out == "[0.0, 4.0]"
+    # and a ship from its hull, from the wheel: `mjlander ship build` (the hydro extra declares
+    # Capytaine) of a small parametric hull, read back as a hull database
+    check = ("import importlib.metadata as md; "
+             "print(any(r.startswith('capytaine') and 'extra == \"hydro\"' in r "
+             "for r in md.requires('mjlander')))")
+    assert _run([str(bin_ / "python"), "-c", check], cwd=work, env=env).stdout.strip() == "True"
+    _run([str(bin_ / "mjlander"), "ship", "build", "--length", "40", "--beam", "6", "--draught",
+          "2.5", "--block", "0.5", "--gm", "0.8", "--speeds", "0,4", "--max-frequency", "1.5",
+          "--frequency-step", "0.25", "--heading-step", "90", "--out", "hull.npz"], cwd=work,
+         env=env)
+    check = ("from mjlander.world.ship.rao import ShipResponse; "
+             "print(ShipResponse('hull.npz').speed.tolist())")
+    out = _run([str(bin_ / "python"), "-c", check], cwd=work, env=env).stdout.strip()
+    assert out == "[0.0, 4.0]"
