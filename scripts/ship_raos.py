@@ -119,7 +119,13 @@ def main() -> None:
     kr = h["gyration"]
     hull = dict(rho=rho, g=G, gyration=(kr[0] * h["B"], kr[1] * h["L"], kr[2] * h["L"]),
                 name=args.hull, dimensions=(h["L"], h["B"], h["T"]),
-                **({"gm": h["gm"]} if "gm" in h else {"zg": h["zg"]}))
+                **({"gm": h["gm"]} if "gm" in h else {"zg": h["zg"]}),
+                # the lid the shipped databases were solved with (Capytaine's default panels):
+                # the frigate's keeps an irregular frequency at 2.35 rad/s (heave added mass
+                # 17e6 kg for 4.6e6 around it), above the waves' range but met at speed in head
+                # seas; `mjlander ship build` lids finer (hull_build.hull_body). Regenerating
+                # the frigate with it changes every sea-state result: left for its own issue
+                fine_lid=False)
     hb = hull_body(mesh, **hull)
     wr, w = h["radiation_omega"], h["omega"]
     print(f"{args.hull}: {mesh.nb_faces} panels, displacement {hb.mass:.4g} kg, GM {hb.gm:.3f} "

@@ -391,3 +391,25 @@ def test_the_build_command_writes_a_ship_from_particulars_or_a_mesh(tmp_path, ca
     assert main(["land", "ship_landing_ss4", "--set", f"ship.response={a}", "--set",
                  "ship.speed=8", "--out", str(tmp_path / "fast")]) == 2
     assert "tabulated up to 4 m/s, got 8" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_the_fine_lid_takes_out_the_irregular_frequencies_capytaines_default_leaves():
+    # the interior free-surface problem of the hull's section resonates (the irregular
+    # frequencies of the BEM, John 1950), first in heave near omega^2 = g k coth(k T),
+    # k = 2 pi / B: 3.2 rad/s for this hull, met in head seas at speed; a lid with Capytaine's
+    # default panels leaves a jump of the heave added mass there, ours (half the hull's panels)
+    # a smooth curve from 2.5 to 4.5 rad/s
+    from capytaine import BEMSolver, RadiationProblem
+
+    mesh = hb.parametric_hull(L, B, T, CB, CM, omega_max=2.5)
+    ws = np.round(np.arange(2.5, 4.51, 0.1), 6)
+    jumps = {}
+    for fine in (False, True):
+        body = hb.hull_body(mesh, gm=GM, gyration=(0.38 * B, 0.25 * L, 0.25 * L),
+                            fine_lid=fine).body
+        res = BEMSolver().solve_all([RadiationProblem(body=body, radiating_dof="Heave", omega=w)
+                                     for w in ws], progress_bar=False)
+        a = np.array([r.added_masses["Heave"] for r in res])
+        jumps[fine] = np.abs(np.diff(a)).max() / np.abs(a).mean()
+    assert jumps[True] < 0.03 < 0.15 < jumps[False], jumps

@@ -127,6 +127,8 @@ def cmd_ship_build(args) -> int:
         raise ConfigError("--gm, --kg: give one, the metacentric height (m) or the centre of "
                           "gravity's height above the keel (m)")
     speeds = _list(args.speeds, "--speeds", "m/s")
+    if not speeds or speeds[0] != 0 or any(b <= a for a, b in zip(speeds, speeds[1:])):
+        raise ConfigError(f"--speeds: must start at 0 and increase (m/s), got {args.speeds!r}")
     for key, v in (("--frequency-step", args.frequency_step), ("--heading-step",
                                                                  args.heading_step)):
         if not (math.isfinite(v) and v > 0):
@@ -153,12 +155,18 @@ def cmd_ship_build(args) -> int:
         raise ConfigError(f"--max-frequency: must be above --frequency-step, got {top!r}")
     step = args.frequency_step
     omega = np.round(np.arange(2 * step, top + 1e-9, step), 9)
-    radiation = np.round(np.arange(step, top + 1e-9, step), 9)
+    # the radiation on to the encounter frequency of the shortest wave met head on at the top
+    # speed (4 x the step beyond the waves' range): held beyond its grid, the Haskind
+    # diffraction of the waves met above it is spurious (a heave of 0.087 m/m for 0.008 at
+    # 1.1 rad/s, 10 m/s, for a 130 m frigate whose grid stopped at 2.18 rad/s)
+    top_e = top + top ** 2 * max(speeds) / 9.81
+    radiation = np.unique(np.round(np.r_[np.arange(step, top + 1e-9, step),
+                                         np.arange(top, top_e + 4 * step, 4 * step)], 9))
     headings = np.arange(0.0, 180.0 + 1e-9, args.heading_step)
     gyration = (args.roll_gyration if args.roll_gyration is not None else 0.38 * beam,
                 args.pitch_gyration if args.pitch_gyration is not None else 0.25 * length,
                 args.yaw_gyration if args.yaw_gyration is not None else 0.25 * length)
-    print(f"{form}; {len(radiation)} radiation frequencies to {top:.3g} rad/s, "
+    print(f"{form}; {len(radiation)} radiation frequencies to {radiation[-1]:.3g} rad/s, "
           f"{len(omega)} x {len(headings)} wave frequencies x headings, speeds "
           f"{', '.join(f'{u:g}' for u in speeds)} m/s", flush=True)
     t0, shown = time.perf_counter(), {}

@@ -383,14 +383,15 @@ class HullBody:
 def hull_body(mesh, *, rho: float = RHO_SEA, g: float = G, gm: float | None = None,
               kg: float | None = None, zg: float | None = None,
               gyration: Sequence[float], name: str = "hull",
-              dimensions: Sequence[float] | None = None, midship: float | None = None
-              ) -> HullBody:
+              dimensions: Sequence[float] | None = None, midship: float | None = None,
+              fine_lid: bool = True) -> HullBody:
     """The hull of mesh (both sides, normals out; its part below z = 0 is the wetted hull) as a
     HullBody, floating at its displacement (mass rho V kg): G on the centreline at the height
     that gives the metacentric height gm m, or kg m above the keel, or zg m above the waterline
     (exactly one); the roll, pitch and yaw radii of gyration gyration m (kxx, kyy, kzz: the
     inertia's diagonal m k^2, the rest the solid hull's). dimensions (length, beam, draught m)
-    and midship default to the mesh's (hull_dimensions)."""
+    and midship default to the mesh's (hull_dimensions). fine_lid False: Capytaine's default
+    lid (the shipped frigate's database was solved with it; scripts/ship_raos.py keeps it)."""
     cpt = _capytaine()
     mesh = mesh.mesh if isinstance(mesh, HullMesh) else mesh
     rho = _number("rho", rho, "kg/m^3")
@@ -435,7 +436,13 @@ def hull_body(mesh, *, rho: float = RHO_SEA, g: float = G, gm: float | None = No
     else:
         zg = float(zg)
     cog = (0.0, 0.0, zg)
-    lid = mesh.generate_lid(z=-0.05 * t)
+    # the lid of the inner free surface, against irregular frequencies: Capytaine's own lid
+    # (its default panels) leaves them in (the 130 m frigates' heave added mass jumps to -9.4e6
+    # kg at 2.10 rad/s, the shipped database's to 17e6 at 2.35), panels of half the hull's
+    # largest take them out over the mesh's range (measured; the lid's panels are our choice)
+    radius = None if not fine_lid else 0.5 * float(np.max(np.linalg.norm(
+        mesh.vertices[mesh.faces] - mesh.faces_centers[:, None, :], axis=2)))
+    lid = mesh.generate_lid(z=-0.05 * t, faces_max_radius=radius)
     body = cpt.FloatingBody(mesh=mesh, dofs=cpt.rigid_body_dofs(rotation_center=cog),
                             lid_mesh=lid, center_of_mass=cog, mass=mass, name=name)
     stiffness = body.compute_hydrostatic_stiffness(rho=rho, g=g).values
@@ -465,7 +472,7 @@ def build_database(mesh, *, rho: float = RHO_SEA, g: float = G, gm: float | None
                    checks: Sequence[Sequence[float]] = (), jobs: int = 1,
                    progress: Callable[[str, int, int], None] | None = None,
                    name: str = "hull", dimensions: Sequence[float] | None = None,
-                   midship: float | None = None) -> dict:
+                   midship: float | None = None, fine_lid: bool = True) -> dict:
     """The hydrodynamic database of the hull of mesh (a capytaine Mesh, both sides, normals out:
     parametric_hull's, or load_hull's HullMesh), as the dict of arrays np.savez writes and
     HullData reads: zero-speed radiation at radiation_omega rad/s, the wave forces at the wave
@@ -474,7 +481,7 @@ def build_database(mesh, *, rho: float = RHO_SEA, g: float = G, gm: float | None
     frequency; radiation_omega should span those), with the direct zero-speed diffraction
     (diffraction_direct) and at the checks (wave frequency rad/s, heading deg, speed m/s)
     Capytaine's own forward-speed problems. The hull's mass, G and inertia: hull_body (rho
-    kg/m^3, g m/s^2, gm / kg / zg m, gyration m, dimensions, midship). jobs: Capytaine's
+    kg/m^3, g m/s^2, gm / kg / zg m, gyration m, dimensions, midship, fine_lid). jobs: Capytaine's
     parallel processes (joblib). progress(stage, done, total), if given, is called as the
     problems are solved (stage "radiation and diffraction", "Haskind", "forward-speed checks").
     Besides HullData's keys the dict holds midship, the section coefficient Ikeda's roll
@@ -501,7 +508,7 @@ def build_database(mesh, *, rho: float = RHO_SEA, g: float = G, gm: float | None
     if jobs < 1:
         raise ConfigError(f"jobs: must be at least 1 (processes), got {jobs}")
     hb = hull_body(mesh, rho=rho, g=g, gm=gm, kg=kg, zg=zg, gyration=gyration, name=name,
-                   dimensions=dimensions, midship=midship)
+                   dimensions=dimensions, midship=midship, fine_lid=fine_lid)
     rho, g, body, mesh = float(rho), float(g), hb.body, hb.mesh
     betas = np.radians(headings)
     solver = cpt.BEMSolver()
