@@ -54,9 +54,36 @@ class Gear:
     friction: float = param(0.8, "-", nonnegative)
 
 
+# vehicle.frame.layout (mjlander.vehicle.frame)
+FRAMES = ("paper", "quad_x", "hexa_x", "octo_x", "x8", "custom")
+
+
+def _spins(rotors: tuple) -> str | None:
+    bad = [i for i, r in enumerate(rotors) if r[2] not in (-1.0, 1.0)]
+    return f"rotor {bad[0]}'s spin must be +1 or -1, got {rotors[bad[0]][2]!r}" if bad else None
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Frame:
+    """The rotors' layout (mjlander.vehicle.frame: each layout's positions and spins). Every
+    rotor has the vehicle's thrust_constant, torque_constant and omega_max."""
+
+    layout: str = param("paper", "-", one_of(*FRAMES),
+                        doc="paper: the paper's plus quadrotor, a rudder under each rotor, "
+                            "numbered as eq. (10); quad_x, hexa_x, octo_x: 4, 6, 8 rotors "
+                            "arm_length from the centre, evenly spaced from half a spacing off "
+                            "the nose, spins alternating; x8: 4 arms of the X, a coaxial pair "
+                            "of opposite spins on each; custom: rotors. Only paper has rudders")
+    rotors: tuple[tuple[float, float, float], ...] = param(
+        (), "m, m, -", _spins,
+        doc="custom: each rotor's x (forward) and y (left) from the centre of mass and its "
+            "spin: +1 if its drag torque on the body is +z (it turns clockwise seen from "
+            "above), -1 if -z")
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Vehicle:
-    """Quadrotor physical parameters (Table 1)."""
+    """The multirotor's physical parameters (Table 1's quadrotor by default)."""
 
     mass: float = param(100.0, "kg", positive)
     inertia: tuple[float, float, float] = param((0.1, 0.1, 0.01), "kg m^2", length(3),
@@ -76,6 +103,7 @@ class Vehicle:
                                           "at a rotor (dryden; docs/air.md)")
     rudder: Rudder = section(Rudder)
     gear: Gear = section(Gear)
+    frame: Frame = section(Frame)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

@@ -31,7 +31,7 @@ def boxes(sc, action: str) -> tuple[gymnasium.spaces.Box, gymnasium.spaces.Box]:
     if action not in spaces.ACTIONS:
         raise ValueError(f"action: one of {', '.join(spaces.ACTIONS)}, got {action!r}")
     n_obs = spaces.LANDING_OBS if landing else spaces.HOVER_OBS
-    n_act = 4 if action == "thrust_attitude" else 5
+    n_act = spaces.action_dim(sc.vehicle, action)
     return (gymnasium.spaces.Box(-np.inf, np.inf, (n_obs,), np.float64),
             gymnasium.spaces.Box(-1.0, 1.0, (n_act,), np.float64))
 

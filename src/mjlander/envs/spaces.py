@@ -13,9 +13,10 @@ Actions (all in [-1, 1], float64):
     built-in controller fed back as a policy flies exactly as `mjlander land` (a map centred
     on the hover, u = m g + a S, would round near the ends, and one ulp is enough to move a
     landing's discrete decisions).
-  motors (5): the four rotor speeds omega_k = (a_k + 1) / 2 omega_max rad/s (eq. 10's
-    numbering) and the rudders' deflection a4 delta_max (the thrust loss and side force as the
-    allocator's), bypassing the cascade and the allocation.
+  motors (5; N + 1, or N without rudders, for another frame): the rotor speeds omega_k =
+    (a_k + 1) / 2 omega_max rad/s (eq. 10's numbering; vehicle.frame's) and the rudders'
+    deflection a_N delta_max (the thrust loss and side force as the allocator's), bypassing the
+    cascade and the allocation.
 
 On a landing, from weight on gear the landing task's own touchdown logic acts as in
 `mjlander land` (the vehicle levelled on its gear while the thrust ramps to zero; with motors,
@@ -56,9 +57,18 @@ import numpy as np
 from mjlander.config import Scenario
 from mjlander.core.contract import ExitStatus, Override
 from mjlander.core.jit import kernel, wrap1
+from mjlander.vehicle import frame
 from mjlander.vehicle.controller import Limits
 
 ACTIONS = ("thrust_attitude", "motors")
+
+
+def action_dim(vehicle, action: str) -> int:
+    """The action vector's length: 4 (thrust_attitude), or the frame's rotors and, where it
+    has them, the rudders' deflection (motors: 5 for the paper's quadrotor)."""
+    if action == "thrust_attitude":
+        return 4
+    return len(frame.rotors(vehicle)[1]) + (1 if frame.has_rudders(vehicle) else 0)
 YAW_SCALE = 4.0                     # rad per unit of the yaw action (a power of two above pi)
 TIME_COST = 0.1                     # reward per simulated second
 TERMINAL_REWARD = {ExitStatus.LANDED: 100.0}
@@ -96,16 +106,18 @@ class Spaces:
         self.dt = sim.dt
         self.time_cost = TIME_COST * sim.dt
         self.obs_dim = LANDING_OBS if landing else HOVER_OBS
-        self.action_dim = 4 if action == "thrust_attitude" else 5
+        self.rotors = sim.allocator.rotors
+        self.action_dim = action_dim(scenario.vehicle, action)
         self._prev_pos = None
 
     # --- actions ------------------------------------------------------------------------------
     def override(self, a: np.ndarray) -> Override:
         """The loop's Override for actions a (n, action_dim) in [-1, 1]."""
         if self.action == "motors":
-            m = np.empty((len(a), 5))
-            m[:, :4] = (a[:, :4] + 1.0) * (0.5 * self.omega_max)
-            m[:, 4] = a[:, 4]
+            n = self.rotors
+            m = np.empty((len(a), self.action_dim))
+            m[:, :n] = (a[:, :n] + 1.0) * (0.5 * self.omega_max)
+            m[:, n:] = a[:, n:]
             return Override(motors=m)
         d = np.empty((len(a), 4))
         d[:, 0] = a[:, 0] * self.thrust_scale

@@ -33,10 +33,9 @@ from mjlander.sim.stepping import FLIGHT_PHYSICS, coarse_groups, flight_flags
 from mjlander.sim.variation import draw
 from mjlander.vehicle import model as model_mod
 from mjlander.vehicle.actuation import (
-    ACTUATOR_IDS,
-    Allocation,
     Allocator,
     actuate,
+    actuator_ids,
     allocate_rows,
     set_motors,
 )
@@ -117,9 +116,11 @@ class BatchSim:
         self._vel = slice(p.qvel_adr, p.qvel_adr + 3)
         self._angvel = slice(p.qvel_adr + 3, p.qvel_adr + 6)
         # the allocation's buffers and where it goes in MuJoCo
-        self._alloc = Allocation(n)
+        self._alloc = self.allocator.allocation(n)
+        self._no_rudder = np.zeros(n)
         self._wind_force = np.zeros((n, 3))
-        self._actuator_ids = np.zeros(1, ACTUATOR_IDS)
+        self._actuator_ids = np.zeros(1, actuator_ids(self.allocator.rotors,
+                                                      self.allocator.rudders))
         ids = self._actuator_ids[0]
         ids["thrust"], ids["rudder"], ids["body"] = p.thrust_ids, p.rudder_ids, p.body
         ctrl = self.controller
@@ -201,12 +202,13 @@ class BatchSim:
         duration = self.scenario.simulation.duration if duration is None else duration
         nsteps = int(round(duration / self.dt))
         check_memory(Recording.nbytes(nsteps + 1, self.nsim, self.plant.model.nq,
-                                      self.plant.model.nv, lean=lean)
+                                      self.plant.model.nv, lean=lean,
+                                      rotors=self.allocator.rotors)
                      + task.record_nbytes(nsteps + 1, lean),
                      f"simulation.duration [s]: {duration:g} s of {self.nsim} simulation(s) at "
                      f"control_period {self.dt:g} s")
         rec = Recording.allocate(nsteps + 1, self.nsim, self.plant.model.nq,
-                                 self.plant.model.nv, lean=lean)
+                                 self.plant.model.nv, lean=lean, rotors=self.allocator.rotors)
         self.recording = self.physics.recording = rec
         deck, physics = self.deck, self.physics
         if deck is not None:   # the deck where the ship is at t = 0
@@ -263,7 +265,9 @@ class BatchSim:
                 pairs = ((rec.qpos, qpos), (rec.qvel, qvel), (rec.pos_meas, pos_f),
                          (rec.euler_meas, euler_f), (rec.pos_ref, sp.pos), (rec.u, cmd.u),
                          (rec.motor, alloc.motor), (rec.wind, air), (rec.wind_force, fw),
-                         (rec.psi_ref, sp.psi), (rec.rudder, alloc.rudder[:, 0]))
+                         (rec.psi_ref, sp.psi),
+                         (rec.rudder, alloc.rudder[:, 0] if self.allocator.rudders else
+                          self._no_rudder))
             rec.write(k, pairs, None if k == 0 or self.nactive == self.nsim else self.active)
             self.end_step[self.active] = k
             if k == nsteps:

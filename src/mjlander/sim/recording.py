@@ -31,7 +31,7 @@ class Recording:
     pos_ref: np.ndarray      # m, (n, nsim, 3)
     psi_ref: np.ndarray      # rad, (n, nsim)
     u: np.ndarray            # (u_z, u_theta, u_phi, u_psi), (n, nsim, 4)
-    motor: np.ndarray        # rad/s, (n, nsim, 4)
+    motor: np.ndarray        # rad/s, (n, nsim, rotors)
     rudder: np.ndarray       # rad, (n, nsim)
     wind: np.ndarray         # air velocity, m/s, (n, nsim, 3)
     wind_force: np.ndarray   # N, (n, nsim, 3)
@@ -45,24 +45,28 @@ class Recording:
     LEAN = ("t", "pos", "pos_ref")
 
     @classmethod
-    def _shapes(cls, n: int, nsim: int, nq: int, nv: int, lean: bool) -> dict:
+    def _shapes(cls, n: int, nsim: int, nq: int, nv: int, lean: bool, rotors: int = 4) -> dict:
         shapes = dict(t=(n,), pos=(n, nsim, 3), quat=(n, nsim, 4), vel=(n, nsim, 3),
                       angvel=(n, nsim, 3), pos_meas=(n, nsim, 3), euler_meas=(n, nsim, 3),
                       pos_ref=(n, nsim, 3), psi_ref=(n, nsim), u=(n, nsim, 4),
-                      motor=(n, nsim, 4), rudder=(n, nsim), wind=(n, nsim, 3),
+                      motor=(n, nsim, rotors), rudder=(n, nsim), wind=(n, nsim, 3),
                       wind_force=(n, nsim, 3), qpos=(n, nsim, nq), qvel=(n, nsim, nv))
         return {k: (0,) + s[1:] if lean and k not in cls.LEAN else s for k, s in shapes.items()}
 
     @classmethod
-    def nbytes(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> int:
+    def nbytes(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False,
+               rotors: int = 4) -> int:
         """Bytes that allocate() takes (the task's records come on top, less than this)."""
-        return 8 * sum(math.prod(s) for s in cls._shapes(n, nsim, nq, nv, lean).values())
+        return 8 * sum(math.prod(s) for s in cls._shapes(n, nsim, nq, nv, lean,
+                                                         rotors).values())
 
     @classmethod
-    def allocate(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False) -> Recording:
-        """Zeroed records for n control steps; lean: the fields not in LEAN get no rows."""
-        return cls(**{k: np.zeros(s) for k, s in cls._shapes(n, nsim, nq, nv, lean).items()},
-                   lean=lean)
+    def allocate(cls, n: int, nsim: int, nq: int, nv: int, *, lean: bool = False,
+                 rotors: int = 4) -> Recording:
+        """Zeroed records for n control steps (rotors: the motors'); lean: the fields not in
+        LEAN get no rows."""
+        return cls(**{k: np.zeros(s) for k, s in cls._shapes(n, nsim, nq, nv, lean,
+                                                             rotors).items()}, lean=lean)
 
     def write(self, k: int, pairs, active: np.ndarray | None) -> None:
         """Row k of each (record, value) pair; active (nsim,): only those simulations, the

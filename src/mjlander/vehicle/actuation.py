@@ -31,70 +31,70 @@ from mjlander.config import Vehicle
 from mjlander.config.schema import MIXERS
 from mjlander.core.geometry import rownorm
 from mjlander.core.jit import clip1, kernel, layout, max1, min1
+from mjlander.vehicle import frame
 from mjlander.vehicle.drag import drag
-from mjlander.vehicle.model import ROTOR_DIRECTIONS, SPIN
-
-
-def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
-    """Eq. (10): motor speeds (rad/s) -> (u_z N, u_theta N m, u_phi N m, u_psi N m), shape (4, 4)."""
-    K, L, Kpsi = vehicle.thrust_constant, vehicle.arm_length, vehicle.torque_constant
-    return np.array([
-        [K, K, K, K],
-        [K * L, -K * L, 0.0, 0.0],
-        [0.0, 0.0, K * L, -K * L],
-        [K * Kpsi, K * Kpsi, -K * Kpsi, -K * Kpsi],
-    ])
-
+from mjlander.vehicle.frame import mixer_matrix  # noqa: F401 (eq. 10's B, here since issue 9)
+from mjlander.vehicle.model import ROTOR_DIRECTIONS
 
 CLIP, DESATURATE, IDEAL = range(3)   # MIXERS.index(controller.mixer)
 
-# the allocator's constants (Allocator.prm)
-ALLOCATOR_PARAMS = layout(
-    ("K", "f8"),               # thrust constant, N/(rad/s)
-    ("omega_max", "f8"),       # rad/s
-    ("k_r", "f8"),             # eq. (21)'s yaw gain
-    ("delta_max", "f8"),       # rad, the rudders' deflection limit
-    ("side", "f8"),            # the rudders' lateral force ratio
-    ("loss", "f8"),            # the rudders' thrust loss at full deflection
-    ("arm", "f8"),             # m, the rudders' mean radial arm
-    ("Binv", "f8", (4, 4)),    # the inverse mixer
-    ("mode", "i8"),            # the mixer: MIXERS.index(controller.mixer)
-    # last: where a field sits changes numba's code for the others (with this field after
-    # "loss" the heavy vehicle's landings moved by 1 ulp from the first 0.14 s)
-    ("loss_exponent", "f8"),   # the loss law: loss |delta / delta_max|^loss_exponent
-)
+
+def allocator_params(n: int):
+    """The allocator's constants (Allocator.prm) for n rotors; the paper's 4 give the layout
+    its kernels were first compiled for, field for field."""
+    return layout(
+        ("K", "f8"),               # thrust constant, N/(rad/s)
+        ("omega_max", "f8"),       # rad/s
+        ("k_r", "f8"),             # eq. (21)'s yaw gain
+        ("delta_max", "f8"),       # rad, the rudders' deflection limit
+        ("side", "f8"),            # the rudders' lateral force ratio (0: no rudders)
+        ("loss", "f8"),            # the rudders' thrust loss at full deflection
+        ("arm", "f8"),             # m, the rudders' mean radial arm
+        ("Binv", "f8", (n, 4)),    # the inverse mixer (B's pseudo-inverse beyond 4 rotors)
+        ("mode", "i8"),            # the mixer: MIXERS.index(controller.mixer)
+        # last: where a field sits changes numba's code for the others (with this field after
+        # "loss" the heavy vehicle's landings moved by 1 ulp from the first 0.14 s)
+        ("loss_exponent", "f8"),   # the loss law: loss |delta / delta_max|^loss_exponent
+    )
 
 
-# actuator commands for one control step, one row per simulation (Allocation.rows)
-ALLOCATION = layout(
-    ("motor", "f8", (4,)),         # rad/s
-    ("rudder", "f8", (4,)),        # rad
-    ("thrust_gear", "f8"),         # N/(rad/s), K (1 - loss): the thrust actuators' gear z
-    ("rudder_gain", "f8", (4,)),   # N/rad, side force per rad of deflection
-    ("rotor_factor", "f8", (4,)),  # each rotor's thrust against free air (the wind's: ground
-                                   # effect, inflow; 1 in the paper's model)
-)
+def allocation_layout(n: int, rudders: int):
+    """Actuator commands for one control step, one row per simulation (Allocation.rows), for n
+    rotors and that many rudders (4 and 4: the paper's frame; 0 without rudders)."""
+    return layout(
+        ("motor", "f8", (n,)),             # rad/s
+        ("rudder", "f8", (rudders,)),      # rad
+        ("thrust_gear", "f8"),             # N/(rad/s), K (1 - loss): the thrust actuators' z
+        ("rudder_gain", "f8", (rudders,)),  # N/rad, side force per rad of deflection
+        ("rotor_factor", "f8", (n,)),      # each rotor's thrust against free air (the wind's:
+                                           # ground effect, inflow; 1 in the paper's model)
+    )
+
+
+# the paper's frame's
+ALLOCATOR_PARAMS = allocator_params(4)
+ALLOCATION = allocation_layout(4, 4)
 
 
 class Allocation:
-    """Actuator commands for one control step, all (nsim, ...), views of rows (ALLOCATION), the
-    array the allocator's kernel fills.
+    """Actuator commands for one control step, all (nsim, ...), views of rows (ALLOCATION for
+    the paper's frame; allocation_layout(n, rudders)), the array the allocator's kernel fills.
 
     Attributes:
-      motor: motor speeds, rad/s, (nsim, 4).
-      rudder: rudder deflections, rad, (nsim, 4).
+      motor: motor speeds, rad/s, (nsim, n).
+      rudder: rudder deflections, rad, (nsim, rudders).
       thrust_gear: K (1 - loss), N/(rad/s), (nsim,): the thrust actuators' gear z.
-      rudder_gain: side force per rad of deflection, N/rad, (nsim, 4).
+      rudder_gain: side force per rad of deflection, N/rad, (nsim, rudders).
     """
 
-    def __init__(self, n: int):
-        self.rows = np.zeros(n, ALLOCATION)
+    def __init__(self, n: int, rotors: int = 4, rudders: int = 4):
+        self.rows = np.zeros(n, allocation_layout(rotors, rudders))
         self.motor, self.rudder = self.rows["motor"], self.rows["rudder"]
         self.thrust_gear, self.rudder_gain = self.rows["thrust_gear"], self.rows["rudder_gain"]
 
 
 class Allocator:
-    """Batched allocation for one vehicle.
+    """Batched allocation for one vehicle (any frame: mjlander.vehicle.frame).
 
     Args:
       vehicle: vehicle parameters.
@@ -106,29 +106,31 @@ class Allocator:
             raise ValueError(f"mixer must be one of {', '.join(MIXERS)}, got {mixer!r}")
         self.vehicle = vehicle
         self.mixer = mixer
-        self.B = mixer_matrix(vehicle)
-        self.Binv = np.linalg.inv(self.B)
+        self.B = frame.mixer_matrix(vehicle)
+        self.Binv = frame.inverse_mixer(vehicle)
+        self.rotors = self.B.shape[1]
+        self.rudders = self.rotors if frame.has_rudders(vehicle) else 0
         self.omega_max = vehicle.omega_max
         r = vehicle.rudder
         self.k_r = r.k_r
-        self.delta_max = math.radians(r.max_deflection_deg)
-        self.side = r.lateral_force_ratio
-        self.loss = r.thrust_loss
+        self.delta_max = math.radians(r.max_deflection_deg) if self.rudders else 0.0
+        self.side = r.lateral_force_ratio if self.rudders else 0.0
+        self.loss = r.thrust_loss if self.rudders else 0.0
         # radial arm of each rudder's tangential force, m
         self.rudder_arm = vehicle.arm_length * rownorm(ROTOR_DIRECTIONS)
-        self.prm = np.zeros(1, ALLOCATOR_PARAMS)
+        self.prm = np.zeros(1, allocator_params(self.rotors))
         p = self.prm[0]
         p["K"], p["omega_max"], p["k_r"] = vehicle.thrust_constant, self.omega_max, self.k_r
         p["delta_max"], p["side"], p["loss"] = self.delta_max, self.side, self.loss
         p["loss_exponent"] = r.thrust_loss_exponent
         p["arm"], p["Binv"], p["mode"] = float(self.rudder_arm.mean()), self.Binv, \
             MIXERS.index(mixer)
-        assert np.allclose(np.abs(SPIN), 1.0)
 
     def mix(self, u: np.ndarray) -> np.ndarray:
-        """Motor speeds (rad/s, (nsim, 4)) for demands u = (u_z, u_theta, u_phi, u_psi), (nsim, 4)."""
+        """Motor speeds (rad/s, (nsim, N)) for demands u = (u_z, u_theta, u_phi, u_psi), (nsim,
+        4)."""
         u = np.ascontiguousarray(u, dtype=float)
-        out = np.empty_like(u)
+        out = np.empty((len(u), self.rotors))
         _mix_rows(u, self.Binv, self.omega_max, MIXERS.index(self.mixer), out)
         return out
 
@@ -142,9 +144,13 @@ class Allocator:
           The actuator commands.
         """
         u = np.ascontiguousarray(u, dtype=float)
-        out = Allocation(len(u))
+        out = self.allocation(len(u))
         allocate_rows(u, self.prm, out.rows)
         return out
+
+    def allocation(self, n: int) -> Allocation:
+        """An empty Allocation of n rows for this vehicle's rotors and rudders."""
+        return Allocation(n, self.rotors, self.rudders)
 
 
 @kernel
@@ -155,18 +161,19 @@ def _mix_rows(u, Bi, wmax, mode, out):
 
 @kernel
 def _mix(u, Bi, wmax, mode, out):
-    """Motor speeds for one demand u (4,) into out (4,) by mixer mode (MIXERS): B^-1 u as it is
+    """Motor speeds for one demand u (4,) into out (N,) by mixer mode (MIXERS): B^-1 u as it is
     (IDEAL), clipped per motor to [0, wmax] (CLIP), or the desaturating mixer (see module
-    docstring)."""
+    docstring); Bi (N, 4), its collective column uniform (frame.inverse_mixer)."""
+    n = out.shape[0]
     if mode == IDEAL or mode == CLIP:
-        for k in range(4):
+        for k in range(n):
             w = u[0] * Bi[k, 0] + u[1] * Bi[k, 1] + u[2] * Bi[k, 2] + u[3] * Bi[k, 3]
             out[k] = w if mode == IDEAL else clip1(w, 0.0, wmax)
         return
     c = u[0] * Bi[0, 0]                            # the collective (equal for every motor)
-    rp = np.empty(4)
+    rp = np.empty(n)
     rp_max, rp_min = -np.inf, np.inf
-    for k in range(4):                             # roll/pitch part
+    for k in range(n):                             # roll/pitch part
         rp[k] = u[1] * Bi[k, 1] + u[2] * Bi[k, 2]
         rp_max, rp_min = max1(rp_max, rp[k]), min1(rp_min, rp[k])
     # 1. roll/pitch alone wider than the motor range: scale them down together (a positive
@@ -176,7 +183,7 @@ def _mix(u, Bi, wmax, mode, out):
     c = clip1(c, -(rp_min * scale), wmax - rp_max * scale)
     # 3. add as much of the yaw as the headroom allows
     alpha = np.inf
-    for k in range(4):
+    for k in range(n):
         base = c + rp[k] * scale
         yaw = u[3] * Bi[k, 3]
         if yaw > 0:
@@ -187,7 +194,7 @@ def _mix(u, Bi, wmax, mode, out):
             room = np.inf
         alpha = min1(alpha, room)
     alpha = clip1(alpha, 0.0, 1.0)
-    for k in range(4):
+    for k in range(n):
         out[k] = clip1(c + rp[k] * scale + alpha * (u[3] * Bi[k, 3]), 0.0, wmax)
 
 
@@ -224,8 +231,11 @@ def allocate_rows(u, params, out):
         _mix(demand, Bi, wmax, mode, o.motor)
         # the mixer may have moved the collective (desaturation): re-aim the rudders at the
         # planned torque with the thrust the rotors really give
-        actual = K * (o.motor[0] + o.motor[1] + o.motor[2] + o.motor[3])
-        refit = tau_rudder / (side * arm * actual) if actual > 0 else 0.0
+        actual = 0.0
+        for k in range(o.motor.shape[0]):
+            actual += o.motor[k]
+        actual = K * actual
+        refit = tau_rudder / (side * arm * actual) if actual > 0 and side * arm > 0 else 0.0
         _rudders(o, clip1(0.0 if math.isnan(refit) else refit, -1.0, 1.0), const)
 
 
@@ -236,7 +246,7 @@ def _rudders(o, frac, const):
     row's rotor speeds; c: an ALLOCATOR_PARAMS row."""
     keep = 1.0 - _loss(const.loss, frac, const.loss_exponent)
     o.thrust_gear = const.K * keep
-    for k in range(4):
+    for k in range(o.rudder.shape[0]):
         o.rudder[k] = frac * const.delta_max
         o.rudder_gain[k] = (const.side * const.K / const.delta_max) * o.motor[k] \
             if const.delta_max > 0 else 0.0
@@ -247,22 +257,30 @@ def set_motors(motors, rows, params, out):
     """Rotor speeds and rudder deflection given directly (mjlander.envs' ``action: motors``)
     into out (ALLOCATION rows) for the simulations where rows (nsim,) is True: motors (nsim, 5)
     holds the four speeds rad/s (clipped to [0, omega_max]) and the rudders' deflection as a
-    fraction of delta_max (clipped to [-1, 1]); params: ALLOCATOR_PARAMS."""
+    fraction of delta_max (clipped to [-1, 1]; absent without rudders: motors (nsim, N));
+    params: ALLOCATOR_PARAMS."""
     const = params[0]
+    n = out[0].motor.shape[0] if out.shape[0] else 0
     for i in range(motors.shape[0]):
         if rows[i]:
             o = out[i]
-            for k in range(4):
+            for k in range(n):
                 o.motor[k] = clip1(motors[i, k], 0.0, const.omega_max)
-            _rudders(o, clip1(motors[i, 4], -1.0, 1.0), const)
+            _rudders(o, clip1(motors[i, n], -1.0, 1.0) if motors.shape[1] > n else 0.0,
+                     const)
 
 
-# where the allocation goes in MuJoCo: the thrust and rudder actuator ids and the vehicle's body
-ACTUATOR_IDS = layout(
-    ("thrust", "i8", (4,)),
-    ("rudder", "i8", (4,)),
-    ("body", "i8"),
-)
+def actuator_ids(rotors: int, rudders: int):
+    """Where the allocation goes in MuJoCo: the thrust and rudder actuator ids and the
+    vehicle's body."""
+    return layout(
+        ("thrust", "i8", (rotors,)),
+        ("rudder", "i8", (rudders,)),
+        ("body", "i8"),
+    )
+
+
+ACTUATOR_IDS = actuator_ids(4, 4)
 
 
 @kernel

@@ -14,6 +14,7 @@ import numpy as np
 
 from mjlander.config import Controller, Vehicle
 from mjlander.core.jit import clip1, kernel, layout, max1, wrap1
+from mjlander.vehicle import frame
 from mjlander.vehicle.observer import (
     DisturbanceObserver,
     TorqueObserver,
@@ -96,10 +97,20 @@ class Limits:
 
     @classmethod
     def of(cls, vehicle: Vehicle, max_tilt_deg: float) -> Limits:
+        """Table 2's for the paper's frame; for another (vehicle.frame) the same bounds of what
+        its rotors give at [0, omega_max]: every rotor full (u_z), the rotors on one side of an
+        axis full and the rest stopped (u_theta, u_phi: the smaller axis'), the rotors of one
+        spin full (u_psi)."""
         K, w = vehicle.thrust_constant, vehicle.omega_max
-        return cls(max_tilt=math.radians(max_tilt_deg), uz_max=4 * K * w,
-                   u_rp_max=vehicle.arm_length * K * w,
-                   u_psi_max=2 * K * vehicle.torque_constant * w)
+        if vehicle.frame.layout == "paper":
+            return cls(max_tilt=math.radians(max_tilt_deg), uz_max=4 * K * w,
+                       u_rp_max=vehicle.arm_length * K * w,
+                       u_psi_max=2 * K * vehicle.torque_constant * w)
+        B = frame.mixer_matrix(vehicle) * w
+        return cls(max_tilt=math.radians(max_tilt_deg), uz_max=float(B[0].sum()),
+                   u_rp_max=float(min(np.clip(B[1], 0, None).sum(),
+                                      np.clip(B[2], 0, None).sum())),
+                   u_psi_max=float(np.clip(B[3], 0, None).sum()))
 
 
 # one control step's outputs, one row per simulation (Command.rows)

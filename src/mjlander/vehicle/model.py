@@ -16,11 +16,10 @@ import numpy as np
 
 from mjlander.config import ConfigError, Vehicle
 from mjlander.resources import models_dir
+from mjlander.vehicle import frame
 
-NROTOR = 4
-# eq. (10): rotor positions in units of L and the sign of each reaction torque
-ROTOR_DIRECTIONS = np.array([[-1.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
-SPIN = np.array([1.0, 1.0, -1.0, -1.0])
+# eq. (10): the paper's rotor positions in units of L and the sign of each reaction torque
+ROTOR_DIRECTIONS, SPIN = frame.PAPER_DIRECTIONS, frame.PAPER_SPIN
 LEG_MASS = 1e-4  # kg, see quadrotor.xml
 # the largest radius of gyration sqrt(I / m) a vehicle may have, in its span (arm_length +
 # rotor_radius): every mass inside the span gives at most 1; twice leaves room for a slung or
@@ -35,7 +34,8 @@ class Plant:
     Attributes:
       model: the compiled MjModel.
       vehicle: the vehicle parameters written into it.
-      thrust_ids, rudder_ids: actuator ids, shape (4,).
+      thrust_ids, rudder_ids: actuator ids, shape (N,) for the N rotors and (4,) for the paper
+        frame's rudders, (0,) without rudders.
       body: the vehicle body id.
       qpos_adr, qvel_adr: start of the vehicle's free joint in qpos (7) and qvel (6).
       deck: deck body id, or -1 without a ship.
@@ -46,7 +46,7 @@ class Plant:
       leg_qpos_adr: qpos address of each leg joint, shape (4,).
       touch_adr: sensordata address of each foot's touch sensor, shape (4,).
       lock: id of the deck-lock weld equality, or -1.
-      rotor_offsets: each rotor hub (its thrust site) in the vehicle's frame, m, (4, 3).
+      rotor_offsets: each rotor hub (its thrust site) in the vehicle's frame, m, (N, 3).
       hangar: the deck's superstructure block ("bridge"), whose lee holds the airwake: its aft
         face's x from the landing spot along the deck, its height above the deck and its half
         width, m, (3,); NaN without a ship.
@@ -88,15 +88,15 @@ def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g
         raise ConfigError(f"vehicle.inertia [kg m^2]: must be >= [{low[0]:.3g}, {low[1]:.3g}, "
                           f"{low[2]:.3g}] (twice the landing legs' share), got "
                           f"{list(vehicle.inertia)!r}")
-    span = vehicle.arm_length + vehicle.rotor_radius
+    span = frame.span(vehicle)
     top = vehicle.mass * (GYRATION_FACTOR * span) ** 2
     if np.any(np.asarray(vehicle.inertia) > top):
         k = float(np.sqrt(max(vehicle.inertia) / vehicle.mass))
         raise ConfigError(f"vehicle.inertia [kg m^2]: must be <= {top:.4g} (a radius of gyration "
-                          f"of at most {GYRATION_FACTOR:g} x the {span:g} m span, arm_length + "
-                          f"rotor_radius, at {vehicle.mass:g} kg), got {list(vehicle.inertia)!r}: "
+                          f"of at most {GYRATION_FACTOR:g} x the {span:g} m span, the "
+                          f"farthest hub + rotor_radius, at {vehicle.mass:g} kg), got {list(vehicle.inertia)!r}: "
                           f"a radius of gyration of {k:.3g} m")
-    hover = vehicle.mass * g / NROTOR / vehicle.thrust_constant
+    hover = frame.hover_speed(vehicle, g)
     if hover >= vehicle.omega_max:
         raise ConfigError(f"vehicle.mass [kg]: {vehicle.mass:g} kg needs {hover:.4g} rad/s per "
                           f"rotor to hover, not below vehicle.omega_max ({vehicle.omega_max:g} "
@@ -153,10 +153,15 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
     body.inertia = np.asarray(vehicle.inertia) - leg_inertia
     body.explicitinertial = True
 
-    for i, (d, s) in enumerate(zip(ROTOR_DIRECTIONS, SPIN), start=1):
-        for name in (f"rotor{i}", f"rudder{i}"):
-            site = spec.site(name)
-            site.pos = [d[0] * L, d[1] * L, site.pos[2]]
+    hubs, spins = frame.rotors(vehicle)
+    if vehicle.frame.layout != "paper":
+        _reframe(spec, body, hubs)
+    for i, s in enumerate(spins, start=1):
+        if vehicle.frame.layout == "paper":
+            d = ROTOR_DIRECTIONS[i - 1]
+            for name in (f"rotor{i}", f"rudder{i}"):
+                site = spec.site(name)
+                site.pos = [d[0] * L, d[1] * L, site.pos[2]]
         act = spec.actuator(f"thrust{i}")
         act.gear = [0, 0, K, 0, 0, s * K * Kpsi]
         act.ctrlrange = [0.0, vehicle.omega_max]
@@ -166,11 +171,12 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
             # motor lag: thrust follows the commanded speed through 1 / (tau s + 1)
             act.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
             act.dynprm[0] = vehicle.motor_time_constant
-        rud = spec.actuator(f"rudder{i}")
-        dmax = math.radians(vehicle.rudder.max_deflection_deg)
-        rud.ctrlrange = [-dmax, dmax]
-        hover_thrust = vehicle.mass * g / NROTOR
-        rud.gainprm[0] = vehicle.rudder.lateral_force_ratio * hover_thrust / dmax
+        if frame.has_rudders(vehicle):
+            rud = spec.actuator(f"rudder{i}")
+            dmax = math.radians(vehicle.rudder.max_deflection_deg)
+            rud.ctrlrange = [-dmax, dmax]
+            hover_thrust = vehicle.mass * g / len(spins)
+            rud.gainprm[0] = vehicle.rudder.lateral_force_ratio * hover_thrust / dmax
 
     gear = vehicle.gear
     for i in range(1, 5):
@@ -181,10 +187,11 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
         spec.geom(f"foot{i}").friction[0] = gear.friction
 
     key = spec.key("hover")
-    hover = vehicle.mass * g / NROTOR / K
-    key.ctrl = [hover] * NROTOR + [0.0] * NROTOR
+    n = len(spins)
+    hover = vehicle.mass * g / n / K
+    key.ctrl = [hover] * n + [0.0] * (n if frame.has_rudders(vehicle) else 0)
     if vehicle.motor_time_constant > 0:
-        key.act = [hover] * NROTOR   # rotors already spinning at hover speed
+        key.act = [hover] * n   # rotors already spinning at hover speed
 
     if with_deck and rolling_deck:
         _rolling_deck(spec, spot_lever)
@@ -195,6 +202,44 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
         # detection would find no contact, so it is switched off (same results, cheaper steps)
         spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     return spec
+
+
+def _reframe(spec: mujoco.MjSpec, body, hubs: np.ndarray) -> None:
+    """The MJCF's plus quadrotor made the frame of hubs (N, 3) m: its rudders (actuators,
+    sites, fins) and arms taken off, rotor sites rotor1..N at the hubs with a thrust actuator
+    each (thrust5.. as the MJCF's thrust1, appended after it), a propeller disc and an arm to
+    each hub (visual)."""
+    for i in range(1, 5):
+        spec.delete(spec.actuator(f"rudder{i}"))
+        spec.delete(spec.site(f"rudder{i}"))
+        spec.delete(spec.geom(f"rudderfin{i}"))
+        spec.delete(spec.geom(f"prop{i}"))
+    for name in ("arm12", "arm34"):
+        spec.delete(spec.geom(name))
+    template = spec.actuator("thrust1")
+    for k, hub in enumerate(hubs, start=1):
+        if k <= 4:
+            spec.site(f"rotor{k}").pos = hub
+        else:
+            body.add_site(name=f"rotor{k}", pos=hub)
+            act = spec.add_actuator(name=f"thrust{k}", target=f"rotor{k}",
+                                    trntype=mujoco.mjtTrn.mjTRN_SITE)
+            act.gainprm[0] = template.gainprm[0]
+            act.ctrlrange = template.ctrlrange
+        body.add_geom(name=f"prop{k}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=hub,
+                      size=[min(0.55, _spacing(hubs)), 0.01, 0], rgba=[0.3, 0.5, 0.9, 0.35],
+                      contype=0, conaffinity=0, group=2, density=0)
+        body.add_geom(name=f"arm{k}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                      fromto=[0, 0, 0, hub[0], hub[1], 0], size=[0.04, 0, 0],
+                      rgba=[0.2, 0.2, 0.2, 1], contype=0, conaffinity=0, group=2, density=0)
+
+
+def _spacing(hubs: np.ndarray) -> float:
+    """Half the closest distance between two hubs on different arms, m (the discs drawn)."""
+    xy = hubs[:, :2]
+    d = np.linalg.norm(xy[:, None] - xy[None], axis=2)
+    d[d < 1e-9] = np.inf
+    return float(d.min()) / 2
 
 
 def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
@@ -235,14 +280,16 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
     else:
         deck_qpos = deck_qvel = deck_geom = -1
     ndeck = int(model.body_jntnum[deck]) if deck >= 0 else 0
+    n = len(frame.rotors(vehicle)[1])
+    nrud = n if frame.has_rudders(vehicle) else 0
     feet = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"foot{i}") for i in range(1, 5)]
     legs = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"leg{i}")]
             for i in range(1, 5)]
     return Plant(
         model=model,
         vehicle=vehicle,
-        thrust_ids=np.array([aid(f"thrust{i}") for i in range(1, 5)]),
-        rudder_ids=np.array([aid(f"rudder{i}") for i in range(1, 5)]),
+        thrust_ids=np.array([aid(f"thrust{i}") for i in range(1, n + 1)], dtype=int),
+        rudder_ids=np.array([aid(f"rudder{i}") for i in range(1, nrud + 1)], dtype=int),
         body=body,
         qpos_adr=int(model.jnt_qposadr[jnt]),
         qvel_adr=int(model.jnt_dofadr[jnt]),
@@ -256,16 +303,16 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
         touch_adr=np.array([model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR,
                                                                f"touch{i}")] for i in range(1, 5)]),
         lock=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, "deck_lock"),
-        rotor_offsets=_rotor_offsets(model, body),
+        rotor_offsets=_rotor_offsets(model, body, n),
         hangar=_hangar(model),
     )
 
 
-def _rotor_offsets(model: mujoco.MjModel, body: int) -> np.ndarray:
-    """The rotor sites' positions in the vehicle body's frame (sites of the body itself or of
+def _rotor_offsets(model: mujoco.MjModel, body: int, n: int) -> np.ndarray:
+    """The n rotor sites' positions in the vehicle body's frame (sites of the body itself or of
     bodies fixed to it at its origin)."""
-    out = np.empty((4, 3))
-    for i in range(4):
+    out = np.empty((n, 3))
+    for i in range(n):
         sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"rotor{i + 1}")
         if int(model.site_bodyid[sid]) != body:
             raise ValueError(f"rotor{i + 1}: its site must belong to the vehicle's body")

@@ -44,9 +44,10 @@ class WindField:
       low, high: per-simulation steady wind range, m/s, (nsim,); default cfg.min, cfg.max.
       deck: the ship's deck (mjlander.sim.deck.Deck; None without a ship): the paper's wind
         does not depend on the ship, its wind over deck does.
+      rotors: the frame's (rotor_factor's columns).
     """
 
-    def __init__(self, cfg: Wind, seeds, *, low=None, high=None, deck=None):
+    def __init__(self, cfg: Wind, seeds, *, low=None, high=None, deck=None, rotors: int = 4):
         seeds = np.atleast_1d(seeds)
         self.cfg = cfg
         n = len(seeds)
@@ -62,7 +63,7 @@ class WindField:
         self._gusts = BlockStream(seeds, "gust", 3, kind="uniform")
         self._next = 0.0
         self.gust = np.zeros((n, 3))
-        self.rotor_factor = np.ones((n, 4))   # every rotor in free air (the paper's)
+        self.rotor_factor = np.ones((n, rotors))   # every rotor in free air (the paper's)
         self._deck = deck
 
     def over_deck(self) -> np.ndarray:
@@ -84,25 +85,31 @@ class WindField:
 
 
 # --- wind.model: dryden ------------------------------------------------------------------------
-AIR_PARAMS = layout(
-    ("h_ref", "f8"),             # m, the mean wind's reference height above the sea
-    ("z0", "f8"),                # m, the sea's roughness length
-    ("sea_level", "f8"),         # m, world z of the mean sea surface
-    ("turbulence", "?"),
-    ("marine", "?"),             # the marine surface layer's turbulence (else Dryden's)
-    ("charnock", "f8"),          # its Charnock alpha (0: COARE 3.0's, with the wind)
-    ("relative", "?"),           # speed and direction are the wind over deck
-    ("ship", "?"),               # there is a deck (airwake, ground effect)
-    ("airwake", "?"),
-    ("cfd", "?"),                # the airwake is an imported field (airwake_field)
-    ("per_rotor", "?"),          # the wake's downwash at each rotor (else the centre's on all)
-    ("ground_effect", "?"),
-    ("rotors", "f8", (4, 3)),    # m, rotor hubs in the vehicle frame
-    ("radius", "f8"),            # m, rotor radius
-    ("inflow", "f8"),            # s/m, thrust change per m/s of vertical air at a rotor
-    ("deck_center", "f8", (2,)),  # m, the deck box's centre from the spot, deck frame
-    ("deck_half", "f8", (2,)),   # m, its half extents
-)
+def air_params(rotors: int):
+    """The dryden wind's constants (DrydenWind.prm) for a frame of that many rotors (4: the
+    paper's layout)."""
+    return layout(
+        ("h_ref", "f8"),             # m, the mean wind's reference height above the sea
+        ("z0", "f8"),                # m, the sea's roughness length
+        ("sea_level", "f8"),         # m, world z of the mean sea surface
+        ("turbulence", "?"),
+        ("marine", "?"),             # the marine surface layer's turbulence (else Dryden's)
+        ("charnock", "f8"),          # its Charnock alpha (0: COARE 3.0's, with the wind)
+        ("relative", "?"),           # speed and direction are the wind over deck
+        ("ship", "?"),               # there is a deck (airwake, ground effect)
+        ("airwake", "?"),
+        ("cfd", "?"),                # the airwake is an imported field (airwake_field)
+        ("per_rotor", "?"),          # the wake's downwash at each rotor (else the centre's on all)
+        ("ground_effect", "?"),
+        ("rotors", "f8", (rotors, 3)),  # m, rotor hubs in the vehicle frame
+        ("radius", "f8"),            # m, rotor radius
+        ("inflow", "f8"),            # s/m, thrust change per m/s of vertical air at a rotor
+        ("deck_center", "f8", (2,)),  # m, the deck box's centre from the spot, deck frame
+        ("deck_half", "f8", (2,)),   # m, its half extents
+    )
+
+
+AIR_PARAMS = air_params(4)
 
 AIR_STATE = layout(
     ("x", "f8", (5,)),           # the Dryden filters' states (mjlander.world.air.turbulence)
@@ -135,7 +142,7 @@ class DrydenWind:
     def __init__(self, sc, seeds, variation, plant, deck=None):
         cfg, n = sc.air, len(np.atleast_1d(seeds))
         self.cfg = cfg
-        self.prm = np.zeros(1, AIR_PARAMS)
+        self.prm = np.zeros(1, air_params(len(plant.rotor_offsets)))
         p = self.prm[0]
         p["h_ref"], p["z0"], p["sea_level"] = cfg.reference_height, cfg.roughness, cfg.sea_level
         p["turbulence"], p["relative"] = cfg.turbulence, cfg.relative_to == "ship"
@@ -181,7 +188,7 @@ class DrydenWind:
         self._deck = deck
         self._still = np.zeros(n, DECK_STATE)      # no ship: the deck rows are never read
         self.air = np.zeros((n, 3))
-        self.rotor_factor = np.ones((n, 4))
+        self.rotor_factor = np.ones((n, len(plant.rotor_offsets)))
 
     def over_deck(self) -> np.ndarray:
         """The mean wind relative to the ship at the reference height as last computed: speed
@@ -191,7 +198,7 @@ class DrydenWind:
     def velocity(self, t: float, pos: np.ndarray, vel: np.ndarray, quat: np.ndarray,
                  dt: float) -> np.ndarray:
         """The air at each vehicle's centre over the next dt s, m/s, world (nsim, 3); the rotors'
-        thrust factors into rotor_factor (nsim, 4)."""
+        thrust factors into rotor_factor (nsim, N)."""
         deck = self._deck.state().rows if self._deck is not None else self._still
         noise = (self.noise.next() if self.cfg.turbulence and self.noise is not None
                  else np.zeros((len(pos), 5)))
@@ -304,7 +311,7 @@ def _rotor_factors(const, wk, field, scratch, i, pos, quat, d, wod, theta, tw, w
     e0 = rotate_zyx1(d.yaw, d.pitch[0], d.roll[0], _EX)
     e1 = rotate_zyx1(d.yaw, d.pitch[0], d.roll[0], _EY)
     e2 = rotate_zyx1(d.yaw, d.pitch[0], d.roll[0], _EZ)
-    for j in range(4):
+    for j in range(const.rotors.shape[0]):
         rotor = const.rotors[j]
         hx, hy, hz = rotate1(qw, qx, qy, qz, rotor[0], rotor[1], rotor[2])
         px, py, pz = pos[i, 0] + hx, pos[i, 1] + hy, pos[i, 2] + hz
@@ -381,4 +388,5 @@ def wind_field(sc, seeds, variation, plant, deck=None):
     without a ship) when it is built."""
     if sc.air.model == "dryden":
         return DrydenWind(sc, seeds, variation, plant, deck)
-    return WindField(sc.air, seeds, low=variation.wind_min, high=variation.wind_max, deck=deck)
+    return WindField(sc.air, seeds, low=variation.wind_min, high=variation.wind_max, deck=deck,
+                     rotors=len(plant.rotor_offsets))

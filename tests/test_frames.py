@@ -1,0 +1,165 @@
+"""Any multirotor frame (vehicle.frame; mjlander.vehicle.frame, issue 30): each layout's
+effectiveness matrix is the rotors' geometry and MuJoCo applies it (the wrench of every mixer
+column in qfrc_actuator); the allocation gives any feasible demand exactly and gives up yaw
+first; the saturation limits are what the rotors give; frames that cannot fly are one line; a
+hexacopter and an octocopter land on the sea state 5 ship. The paper's frame stays eq. (10)
+(tests/test_actuation.py), bit for bit."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from mjlander import config
+from mjlander.app.cli import main
+from mjlander.config import ConfigError
+from mjlander.vehicle import frame, model
+from mjlander.vehicle.actuation import Allocator
+from mjlander.vehicle.controller import Limits
+
+LAYOUTS = ("quad_x", "hexa_x", "octo_x", "x8")
+COUNT = {"quad_x": 4, "hexa_x": 6, "octo_x": 8, "x8": 8}
+
+
+def _vehicle(layout, **kw):
+    return config.Vehicle(arm_length=1.0, frame=config.Frame(layout=layout, **kw))
+
+
+def _wrench(plant, motor):
+    """(F_z N, tau_y, tau_x, tau_z N m) of MuJoCo's qfrc_actuator, the vehicle at rest, level,
+    and its sideways force (2,)."""
+    m = plant.model
+    d = mujoco.MjData(m)
+    d.ctrl[plant.thrust_ids] = motor
+    mujoco.mj_forward(m, d)
+    f = d.qfrc_actuator[plant.qvel_adr:plant.qvel_adr + 6]
+    return np.array([f[2], f[4], f[3], f[5]]), f[:2]
+
+
+@pytest.mark.parametrize("layout", LAYOUTS)
+def test_each_mixer_column_is_the_wrench_mujoco_applies(layout):
+    v = _vehicle(layout)
+    plant = model.load(v, with_deck=False)
+    n = COUNT[layout]
+    assert len(plant.thrust_ids) == n and len(plant.rudder_ids) == 0
+    assert plant.model.nu == n
+    B, Bi = frame.mixer_matrix(v), frame.inverse_mixer(v)
+    np.testing.assert_allclose(B @ Bi, np.eye(4), atol=1e-12)
+    # the rotors' geometry: every hub at the arm's length, spins balanced, neighbours opposite
+    hubs, spin = frame.rotors(v)
+    np.testing.assert_allclose(np.hypot(hubs[:, 0], hubs[:, 1]), 1.0, rtol=1e-12)
+    assert spin.sum() == 0
+    hover = np.full(n, 100.0 * 9.81 / n)
+    base, side = _wrench(plant, hover)
+    np.testing.assert_allclose(base, [981.0, 0.0, 0.0, 0.0], atol=1e-9)
+    for j, size in enumerate([100.0, 50.0, 50.0, 20.0]):
+        demand = np.zeros(4)
+        demand[j] = size
+        w, side = _wrench(plant, hover + Bi[:, j] * size)
+        np.testing.assert_allclose(w - base, demand, atol=1e-9)
+        np.testing.assert_allclose(side, 0.0, atol=1e-9)
+
+
+def test_the_layouts_put_their_rotors_where_the_airframes_do():
+    # hexa X: rotors at 30, 90, ..., 330 deg; x8: a coaxial pair of opposite spins on each arm
+    hubs, spin = frame.rotors(_vehicle("hexa_x"))
+    np.testing.assert_allclose(np.degrees(np.arctan2(hubs[:, 1], hubs[:, 0])) % 360,
+                               [30, 90, 150, 210, 270, 330], atol=1e-9)
+    assert spin.tolist() == [1, -1, 1, -1, 1, -1]
+    hubs, spin = frame.rotors(_vehicle("x8"))
+    np.testing.assert_allclose(hubs[0::2, :2], hubs[1::2, :2])
+    assert np.all(spin[0::2] == -spin[1::2])
+    assert np.all(hubs[0::2, 2] - hubs[1::2, 2] == pytest.approx(frame.COAX_SPACING))
+    # a custom frame is the rotors given
+    v = _vehicle("custom", rotors=((1.0, 0.0, 1.0), (0.0, 1.0, -1.0), (-1.0, 0.0, 1.0),
+                                   (0.0, -1.0, -1.0)))
+    B = frame.mixer_matrix(v)
+    np.testing.assert_allclose(B[1], [-1.0, 0.0, 1.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(B[2], [0.0, 1.0, 0.0, -1.0], atol=1e-15)
+
+
+@pytest.mark.parametrize("layout", ("hexa_x", "octo_x"))
+def test_the_allocation_is_exact_when_it_fits_and_gives_up_yaw_first(layout):
+    v = _vehicle(layout)
+    alloc = Allocator(v, "desaturate")
+    B = frame.mixer_matrix(v)
+    rng = np.random.default_rng(2)
+    u = rng.uniform([800, -50, -50, -20], [1200, 50, 50, 20], (50, 4))
+    m = alloc.mix(u)
+    np.testing.assert_allclose((B @ m.T).T, u, atol=1e-9)
+    # near the top of the thrust range a yaw demand that cannot all fit: thrust, pitch and roll
+    # kept, the yaw cut, every motor in range
+    n = COUNT[layout]
+    u = np.array([[0.9 * n * 500.0, 60.0, -40.0, 400.0]])
+    m = alloc.mix(u)
+    got = B @ m[0]
+    assert m.min() >= 0 and m.max() <= 500.0
+    np.testing.assert_allclose(got[:3], u[0, :3], atol=1e-9)
+    assert 0 <= got[3] < u[0, 3]
+    # the whole allocation (no rudders: the rotors give all of k_r u_psi)
+    a = alloc.allocate(np.array([[981.0, 10.0, -10.0, 5.0]]))
+    np.testing.assert_allclose(B @ a.motor[0], [981.0, 10.0, -10.0, 5.0 * v.rudder.k_r],
+                               atol=1e-9)
+    assert a.rudder.shape == (1, 0) and a.thrust_gear[0] == v.thrust_constant
+
+
+def test_the_saturation_limits_are_what_the_rotors_give():
+    # Table 2's for the paper's frame; for a hexa X of arm L: u_z 6 K w, pitch 2 L cos 30 K w
+    # (the two aft rotors full; roll's 2 L is larger), yaw 3 K K_psi w
+    paper = Limits.of(config.Vehicle(), 45.0)
+    assert (paper.uz_max, paper.u_rp_max, paper.u_psi_max) == (2000.0, 375.0, 500.0)
+    hexa = Limits.of(_vehicle("hexa_x"), 45.0)
+    assert hexa.uz_max == pytest.approx(3000.0)
+    assert hexa.u_rp_max == pytest.approx(2 * math.cos(math.radians(30)) * 500.0)
+    assert hexa.u_psi_max == pytest.approx(3 * 0.5 * 500.0)
+
+
+@pytest.mark.parametrize("kw, says", [
+    (dict(layout="custom", rotors=((1, 0, 1), (0, 1, -1), (-1, 0, 1))),
+     "a custom frame needs at least 4 rotors"),
+    (dict(layout="custom", rotors=((1, 0, 1), (0, 1, 1), (-1, 0, 1), (0, -1, 1))),
+     "cannot give thrust, pitch, roll and yaw"),
+    (dict(layout="custom", rotors=((2, 0, 1), (0, 1, -1), (-1, 0, 1), (0, -1, -1))),
+     "do not share the collective thrust equally"),
+    (dict(layout="hexa_x", rotors=((1, 0, 1),)), "only for layout custom"),
+])
+def test_a_frame_that_cannot_fly_is_one_line(kw, says):
+    with pytest.raises(ConfigError) as e:
+        Allocator(config.Vehicle(frame=config.Frame(**kw)))
+    assert says in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_bad_frame_in_a_scenario_is_one_line(tmp_path, capsys):
+    assert main(["run", "hover", "--set", "vehicle.frame.layout=dodeca", "--out",
+                 str(tmp_path / "a")]) == 2
+    assert "vehicle.frame.layout" in capsys.readouterr().err
+    assert main(["run", "hover", "--set", "vehicle.frame.layout=custom", "--set",
+                 "vehicle.frame.rotors=[[1,0,2],[0,1,-1],[-1,0,1],[0,-1,-1]]", "--out",
+                 str(tmp_path / "b")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "spin must be +1 or -1, got 2.0" in err[0], err
+
+
+def test_the_motors_action_has_a_speed_for_each_rotor():
+    gym = pytest.importorskip("gymnasium")
+    import mjlander.envs  # noqa: F401 (registers the environments)
+
+    env = gym.make("mjlander/Hover-v0", scenario=config.override(
+        config.override(config.load_scenario("hover"), "vehicle.frame.layout", "hexa_x"),
+        "vehicle.arm_length", 1.0), action="motors")
+    assert env.action_space.shape == (6,)
+    env.reset(seed=0)
+    obs, *_ = env.step(np.zeros(6))
+    assert np.all(np.isfinite(obs))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["ship_landing_hexa", "ship_landing_octo"])
+def test_a_hexacopter_and_an_octocopter_land_on_the_sea_state_5_ship(tmp_path, name):
+    import json
+
+    assert main(["land", name, "--seed", "0", "--out", str(tmp_path / "o")]) == 0
+    rep = json.loads((tmp_path / "o" / "touchdown.json").read_text())
+    assert rep["success"], rep
+    assert rep["position_error"] < 0.5
