@@ -163,3 +163,121 @@ def test_a_hexacopter_and_an_octocopter_land_on_the_sea_state_5_ship(tmp_path, n
     rep = json.loads((tmp_path / "o" / "touchdown.json").read_text())
     assert rep["success"], rep
     assert rep["position_error"] < 0.5
+
+
+# --- rotor faults (mjlander.vehicle.faults) -------------------------------------------------
+
+def _faulted(layout, rotor=1, **kw):
+    sc = config.override(config.load_scenario("ship_landing_hexa"), "vehicle.frame.layout",
+                         layout)
+    return config.override(sc, "faults", dict(rotor=rotor, time=0.0, **kw))
+
+
+def _hover_margin(layout, rotor):
+    """The smallest speed of the live rotors, rad/s, in the re-planned hover (0: the frame
+    keeps no margin: a rotor pinned at its bound)."""
+    from mjlander.vehicle.faults import RotorFault, mix_rows_general
+
+    sc = _faulted(layout, rotor)
+    a = Allocator(sc.vehicle)
+    f = RotorFault(sc, [0], a)
+    out = np.empty((1, 6))
+    mix_rows_general(np.array([[981.0, 0.0, 0.0, 0.0]]), f.Binv, f.null, 500.0, out)
+    scale = np.ones(6)
+    scale[rotor - 1] = 0.0
+    if not np.allclose((a.B * scale) @ out[0], [981.0, 0, 0, 0], atol=1e-6):
+        return 0.0                         # not even the hover (PPNNPN without rotor 6)
+    return np.delete(out[0], rotor - 1).min()
+
+
+def test_a_hexa_x_loses_control_with_a_rotor_and_ppnnpn_keeps_it_but_for_rotors_5_and_6():
+    # the controllability result of Du, Quan, Yang and Cai (2015) for the alternating PNPNPN
+    # and the PPNNPN hexacopters, from first principles: in hover the rotors left must give
+    # the weight with no moment; the alternating hexa has to stop the rotor opposite the
+    # failed one (no speed to spend on a moment there), the PPNNPN keeps every live rotor
+    # turning for rotors 1-4 and not for 5 and 6
+    for rotor in range(1, 7):
+        assert _hover_margin("hexa_x", rotor) < 1e-3, rotor
+    margins = [_hover_margin("hexa_ppnnpn", rotor) for rotor in range(1, 7)]
+    assert min(margins[:4]) > 50.0 and max(margins[4:]) < 1e-3, margins
+
+
+def test_the_replanned_allocation_gives_the_demand_through_the_rotors_left():
+    from mjlander.vehicle.faults import RotorFault, mix_rows_general
+
+    sc = _faulted("hexa_ppnnpn", rotor=2)
+    a = Allocator(sc.vehicle)
+    f = RotorFault(sc, [0], a)
+    rng = np.random.default_rng(3)
+    u = rng.uniform([900, -40, -40, -10], [1100, 40, 40, 10], (40, 4))
+    out = np.empty((40, 6))
+    mix_rows_general(u, f.Binv, f.null, 500.0, out)
+    scale = np.ones(6)
+    scale[1] = 0.0
+    np.testing.assert_allclose((a.B * scale @ out.T).T, u, atol=1e-6)
+    assert out.min() >= 0.0 and out.max() <= 500.0
+    # a half-dead rotor (thrust 0.5) is still used, at twice the command
+    f = RotorFault(config.override(sc, "faults.thrust", 0.5), [0], a)
+    mix_rows_general(u, f.Binv, f.null, 500.0, out)
+    scale[1] = 0.5
+    np.testing.assert_allclose((a.B * scale @ out.T).T, u, atol=1e-6)
+
+
+def test_fault_times_come_from_each_runs_seed_alone_or_in_a_batch():
+    from mjlander.vehicle.faults import fault_times
+
+    sc = config.override(_faulted("hexa_ppnnpn"), "faults.time_range", [10.0, 50.0])
+    batch = fault_times(sc, [3, 4, 5, 6])
+    assert [fault_times(sc, [s])[0] for s in (3, 4, 5, 6)] == batch.tolist()
+    assert np.all((batch >= 10.0) & (batch <= 50.0)) and len(set(batch.tolist())) == 4
+
+
+@pytest.mark.parametrize("kw, says", [
+    (dict(rotor=7), "faults.rotor: the frame has 6 rotors"),
+    (dict(thrust=1.0), "faults.thrust"),
+])
+def test_a_fault_the_frame_cannot_have_is_one_line(tmp_path, capsys, kw, says):
+    argv = ["land", "ship_landing_hexa_fault", "--out", str(tmp_path / "o")]
+    for k, v in kw.items():
+        argv += ["--set", f"faults.{k}={v}"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and says in err[0], err
+    # the paper's quadrotor with its rudders is not re-planned
+    assert main(["land", "ship_landing", "--set", "faults={rotor: 1, time: 10}", "--out",
+                 str(tmp_path / "p")]) == 2
+    assert "faults.detected: re-planning" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_the_fault_tolerant_hexacopter_lands_with_a_dead_rotor_and_the_others_do_not(
+        tmp_path):
+    import json
+
+    def land(*extra):
+        main(["land", "ship_landing_hexa_fault", "--seed", "0", "--out", str(tmp_path / "o"),
+              "--force", *extra])
+        return json.loads((tmp_path / "o" / "touchdown.json").read_text())
+
+    rep = land()
+    assert rep["success"] and rep["fault"] == {"rotor": 1, "time": 90.0, "thrust": 0.0,
+                                               "detected": True, "detection_delay": 0.0}
+    # undetected, or on the alternating hexa, the vehicle tumbles: the report says so
+    for extra in (["--set", "faults.detected=false"], ["--set", "vehicle.frame.layout=hexa_x"]):
+        rep = land(*extra)
+        assert not rep["success"] and rep["reason"] == "tilt above 90 deg", extra
+
+
+@pytest.mark.slow
+def test_mjlander_tune_gives_a_new_frame_its_gains(tmp_path):
+    # MuJoCo's linearisation of the hexacopter (its rotors, its allocation) through the tuner:
+    # gains with the stability margins the tuner holds the paper's vehicle to
+    import yaml
+
+    out = tmp_path / "gains.yaml"
+    assert main(["tune", "lissajous_wind", "--set", "vehicle.frame.layout=hexa_ppnnpn",
+                 "--set", "vehicle.arm_length=1.0", "--candidates", "4", "--rounds", "1",
+                 "--seeds", "1", "--duration", "20", "--cycles", "1", "--out", str(out)]) == 0
+    gains = yaml.safe_load(out.read_text())["controller"]["gains"]
+    for loop in ("z", "theta", "phi", "psi"):
+        assert gains[loop]["kp"] > 0 and math.isfinite(gains[loop]["kd"]), loop

@@ -33,6 +33,7 @@ from mjlander.config.schema import (
                                   Controller,
                                   DeckNoise,
                                   Divergence,
+                                  Faults,
                                   Frame,
                                   Gains,
                                   Gear,
@@ -53,7 +54,8 @@ from mjlander.config.schema import (
 )
 
 __all__ = ["MJLANDER_PROFILE", "PID", "ArModel", "ConfigError", "Controller", "DeckNoise", "Divergence",
-           "Frame", "Gains", "Gear", "Landing", "Metrics", "Quiescence", "Randomize", "Reference", "Rudder",
+           "Faults", "Frame",
+           "Gains", "Gear", "Landing", "Metrics", "Quiescence", "Randomize", "Reference", "Rudder",
            "SEA_STATES", "SEA_STATE_WIND", "Scenario", "Sea", "Sensors", "Ship", "Simulation",
            "Stabilisers", "Success", "Swell", "Vehicle", "Weather", "Wind", "apply_profile",
            "data_file", "dump_yaml", "from_dict", "load_scenario", "override", "param", "to_dict",

@@ -55,7 +55,7 @@ class Gear:
 
 
 # vehicle.frame.layout (mjlander.vehicle.frame)
-FRAMES = ("paper", "quad_x", "hexa_x", "octo_x", "x8", "custom")
+FRAMES = ("paper", "quad_x", "hexa_x", "octo_x", "hexa_ppnnpn", "x8", "custom")
 
 
 def _spins(rotors: tuple) -> str | None:
@@ -72,7 +72,8 @@ class Frame:
                         doc="paper: the paper's plus quadrotor, a rudder under each rotor, "
                             "numbered as eq. (10); quad_x, hexa_x, octo_x: 4, 6, 8 rotors "
                             "arm_length from the centre, evenly spaced from half a spacing off "
-                            "the nose, spins alternating; x8: 4 arms of the X, a coaxial pair "
+                            "the nose, spins alternating; hexa_ppnnpn: hexa_x spun P P N N P N "
+                            "(fault tolerant); x8: 4 arms of the X, a coaxial pair "
                             "of opposite spins on each; custom: rotors. Only paper has rudders")
     rotors: tuple[tuple[float, float, float], ...] = param(
         (), "m, m, -", _spins,
@@ -573,6 +574,28 @@ class Randomize:
     wind_max: tuple[float, float] | None = rng_field("m/s", "wind.max")
 
 
+def _open_unit(v: float) -> str | None:
+    return None if 0 <= v < 1 else "must be in [0, 1) (the thrust left: 0 a dead rotor)"
+
+
+@dataclasses.dataclass(frozen=True, kw_only=True)
+class Faults:
+    """A rotor's failure in flight (mjlander.vehicle.faults): from its time on the rotor turns
+    at thrust x its commanded speed (its thrust and drag torque with it: a failing motor or
+    ESC); detected, the allocation re-plans on the rotors left (the demand's pseudo-inverse
+    through them) detection_delay s later."""
+
+    rotor: int = param(1, "-", positive, doc="which rotor, counted from 1 as vehicle.frame's")
+    time: float = param(100.0, "s", nonnegative, doc="when (time_range: drawn per run)")
+    time_range: tuple[float, float] | None = param(
+        None, "s", _range, all_of(nonnegative), doc="[low, high]: each run's fault time drawn uniformly from its seed "
+                       "(stream 'fault'; a Monte Carlo over fault times)")
+    thrust: float = param(0.0, "-", _open_unit, doc="the thrust left, a fraction of the "
+                          "commanded (0: the rotor dead)")
+    detected: bool = param(True, "-", doc="the controller is told: the allocation re-plans")
+    detection_delay: float = param(0.0, "s", nonnegative)
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Metrics:
     window_start_fraction: float = param(0.25, "-", lambda v: None if 0 <= v < 1
@@ -603,6 +626,7 @@ class Scenario:
     landing: Landing | None = optional_section(Landing)
     randomize: Randomize | None = optional_section(Randomize)
     weather: Weather | None = optional_section(Weather)
+    faults: Faults | None = optional_section(Faults)
 
     def replace(self, **changes: Any) -> Scenario:
         return dataclasses.replace(self, **changes)

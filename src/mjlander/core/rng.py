@@ -13,7 +13,7 @@ import numpy as np
 # (a SeedSequence's child i does not depend on how many are spawned: appending a purpose leaves
 # every earlier stream as it was)
 STREAMS = ("wind", "gust", "position_noise", "angle_noise", "deck_noise", "scenario", "sea",
-           "mru_noise", "turbulence", "swell", "surface layer")
+           "mru_noise", "turbulence", "swell", "surface layer", "fault")
 
 
 def generators(seed: int, purpose: str) -> np.random.Generator:

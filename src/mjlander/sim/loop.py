@@ -41,6 +41,7 @@ from mjlander.vehicle.actuation import (
 )
 from mjlander.vehicle.controller import CascadePID
 from mjlander.vehicle.drag import drag_coefficient
+from mjlander.vehicle.faults import RotorFault
 from mjlander.vehicle.sensors import SensorSuite
 from mjlander.world.air.wind import wind_field
 
@@ -103,6 +104,8 @@ class BatchSim:
                                      translation_cutoff=var.translation_cutoff[:, None],
                                      gravity=model_mod.gravity(m))
         self.allocator = Allocator(scenario.vehicle, scenario.controller.mixer)
+        self.fault = (RotorFault(scenario, self.seeds, self.allocator)
+                      if scenario.faults is not None else None)
         self._all = np.arange(n)
         self._flags = None    # MuJoCo's disable flags per simulation, for flight physics
         # multi-rate physics (0: off): in flight, and for a vehicle locked to the deck
@@ -255,6 +258,8 @@ class BatchSim:
             allocate_rows(cmd.u, aprm, alloc.rows)
             if over is not None and over.motors is not None:
                 set_motors(over.motors, over.motor_rows, aprm, alloc.rows)
+            if self.fault is not None:
+                self.fault.apply(t, cmd.u, alloc)
             actuate(aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc, ids,
                     alloc.rows, fw)
             # record the state at t_k and the commands held over [t_k, t_k+1)

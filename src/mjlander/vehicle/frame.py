@@ -21,6 +21,11 @@ opposite):
 * paper: the plus quadrotor of eq. (10), a rudder under each rotor;
 * quad_x, hexa_x, octo_x: N = 4, 6, 8 rotors at arm_length, at angles 180/N + k 360/N deg
   counter-clockwise from the nose (k = 0..N-1), spins +1, -1 alternating from the first;
+* hexa_ppnnpn: hexa_x's rotors spun P P N N P N around the ring (P +1): the layout Du, Quan,
+  Yang and Cai (2015, "Controllability analysis for multirotor helicopter rotor degradation
+  and failure", J. Guidance, Control, and Dynamics 38(5)) showed to stay controllable when
+  one rotor fails, where the alternating hexa_x does not (in hover its opposite rotor must
+  stop: measured in the tests);
 * x8: the four arms of quad_x, each with an upper rotor (spin as quad_x's) and a lower one of
   the opposite spin 0.2 m below (a coaxial pair; the lower rotor's loss in the upper's wake,
   10-25 % in measurements, is not modelled: our simplification);
@@ -40,6 +45,9 @@ PAPER_SPIN = np.array([1.0, 1.0, -1.0, -1.0])
 # rotor of a coaxial pair's below it (x8): our choices
 HUB_HEIGHT = 0.08
 COAX_SPACING = 0.2
+# hexa_ppnnpn's spins around the ring (P: +1, N: -1), the hexacopter that keeps control after
+# one rotor fails (mjlander.vehicle.faults)
+PPNNPN = (1.0, 1.0, -1.0, -1.0, 1.0, -1.0)
 
 
 def rotors(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
@@ -51,11 +59,12 @@ def rotors(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     if f.layout == "paper":
         xy, spin = PAPER_DIRECTIONS * L, PAPER_SPIN.copy()
         z = np.full(4, HUB_HEIGHT)
-    elif f.layout in ("quad_x", "hexa_x", "octo_x"):
-        n = {"quad_x": 4, "hexa_x": 6, "octo_x": 8}[f.layout]
+    elif f.layout in ("quad_x", "hexa_x", "octo_x", "hexa_ppnnpn"):
+        n = {"quad_x": 4, "hexa_x": 6, "octo_x": 8, "hexa_ppnnpn": 6}[f.layout]
         a = np.radians(180.0 / n + 360.0 / n * np.arange(n))
         xy = L * np.stack([np.cos(a), np.sin(a)], axis=1)
-        spin = np.where(np.arange(n) % 2 == 0, 1.0, -1.0)
+        spin = np.where(np.arange(n) % 2 == 0, 1.0, -1.0) if f.layout != "hexa_ppnnpn" else \
+            np.array(PPNNPN)
         z = np.full(n, HUB_HEIGHT)
     elif f.layout == "x8":
         a = np.radians(45.0 + 90.0 * np.arange(4))

@@ -9,6 +9,7 @@ import numpy as np
 from mjlander.config import Success
 from mjlander.core.contract import ExitStatus
 from mjlander.tasks.landing.touchdown import TouchdownMonitor
+from mjlander.vehicle.faults import describe, fault_times
 
 
 def judge(success: Success, mon: TouchdownMonitor, i: int) -> tuple[bool, str]:
@@ -58,7 +59,7 @@ def touchdown_report(task, i: int, status: ExitStatus, reason: str) -> dict:
     """Simulation i's touchdown report (ShipLanding.report), as plain data; None where an
     event did not happen."""
     mon, f = task.monitor, _num
-    return {
+    report = {
         "status": status.name.lower(),
         "success": status == ExitStatus.LANDED,
         "reason": reason,
@@ -105,3 +106,6 @@ def touchdown_report(task, i: int, status: ExitStatus, reason: str) -> dict:
         "wind_over_deck_from_deg": f(np.degrees(task.wod_at_contact[i, 1])),
         "lock_time": f(task.locked_at[i]),
     }
+    if task.sc.faults is not None:     # the fault the run flew (mjlander.vehicle.faults)
+        report["fault"] = describe(task.sc, fault_times(task.sc, task.seeds[i:i + 1])[0])
+    return report

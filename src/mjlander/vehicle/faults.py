@@ -1,0 +1,218 @@
+"""A rotor's failure in flight (the scenario's faults section) and the allocation that
+re-plans around it.
+
+From the fault's time t_f (per run: faults.time, or drawn from faults.time_range with the run's
+own stream "fault") rotor k turns at f x its commanded speed, f = faults.thrust: its thrust and
+drag torque scale with it (the paper's thrust and torque are linear in the speed). Undetected,
+the allocation goes on as if all rotors worked (the controller's loops fight the lost thrust
+and torque). Detected (faults.detected, detection_delay s after t_f), the allocation re-plans:
+the effectiveness through the rotors as they are, B' = B diag(1, .., f, .., 1), its
+pseudo-inverse the motor speeds of least sum of squares that give the demand (f = 0: the dead
+rotor commanded nothing), and a desaturating mixer that no longer needs the collective shared
+equally (mix_general): roll and pitch kept first (scaled down together only if no collective
+fits them), the collective as near the demand as fits, the yaw given up first. With the
+rotor's share gone a frame may not give every demand: a quadrotor has lost yaw (or more), a
+hexa X keeps thrust, roll and pitch with little yaw (its B' loses rank in no axis but yaw's
+authority is small: measured by the tests). The paper's rudders are not re-planned (a fault on
+the paper's frame is refused when detected).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mjlander.config import ConfigError, Scenario
+from mjlander.core.jit import clip1, kernel, max1, min1
+from mjlander.core.rng import generators
+
+
+def fault_times(sc: Scenario, seeds) -> np.ndarray:
+    """Each run's fault time, s (nsim,): faults.time, or one draw from faults.time_range
+    from the run's own stream (the same alone and in a batch); inf without a fault."""
+    seeds = np.atleast_1d(seeds)
+    f = sc.faults
+    if f is None:
+        return np.full(len(seeds), np.inf)
+    if f.time_range is None:
+        return np.full(len(seeds), float(f.time))
+    lo, hi = f.time_range
+    return np.array([generators(int(s), "fault").uniform(lo, hi) for s in seeds])
+
+
+class RotorFault:
+    """The scenario's rotor fault for a batch (apply, every control step after the allocation).
+
+    Args:
+      sc: the scenario (its faults section; None: no fault, apply does nothing).
+      seeds: per simulation, (nsim,).
+      allocator: the batch's (mjlander.vehicle.actuation.Allocator): its B, omega_max.
+    """
+
+    def __init__(self, sc: Scenario, seeds, allocator):
+        f = sc.faults
+        self.times = fault_times(sc, seeds)
+        self.cfg = f
+        n = allocator.rotors
+        if f.rotor > n:
+            raise ConfigError(f"faults.rotor: the frame has {n} rotors (counted from 1), got "
+                              f"{f.rotor}")
+        if f.detected and allocator.rudders:
+            raise ConfigError("faults.detected: re-planning around a failed rotor is for frames "
+                              "without rudders (vehicle.frame.layout other than paper); set "
+                              "faults.detected false to fly the fault undetected")
+        self.k = f.rotor - 1
+        scale = np.ones(n)
+        scale[self.k] = f.thrust
+        b = allocator.B * scale                             # the rotors as they are
+        self.Binv = np.linalg.pinv(b)
+        self.Binv[scale == 0] = 0.0                         # a dead rotor's row, not 1e-16s
+        # the speeds that give no wrench (B' null space, orthonormal columns (n, r)): the
+        # freedom the re-planning spends on keeping every rotor inside its range
+        live = scale > 0                                    # a dead rotor's speed is moot
+        _, sv, vt = np.linalg.svd(b[:, live])
+        rank = int((sv > 1e-9 * sv[0]).sum())
+        self.null = np.zeros((n, live.sum() - rank))
+        self.null[live] = vt[rank:].T
+        self.omega_max = allocator.omega_max
+        self.k_r = allocator.k_r
+
+    def apply(self, t: float, u: np.ndarray, alloc) -> None:
+        """The fault on this control step's allocation alloc (Allocation; its rows changed in
+        place) for the demands u (nsim, 4): re-planned where detected, the failed rotor's
+        speed scaled where failed."""
+        f = self.cfg
+        failed = t >= self.times - 1e-9
+        if not failed.any():
+            return
+        if f.detected:
+            rows = np.flatnonzero(t >= self.times + f.detection_delay - 1e-9)
+            if len(rows):
+                demand = np.ascontiguousarray(u[rows], dtype=float).copy()
+                demand[:, 3] *= self.k_r                # no rudders: all of k_r u_psi
+                out = np.empty((len(rows), alloc.motor.shape[1]))
+                mix_rows_general(demand, self.Binv, self.null, self.omega_max, out)
+                alloc.motor[rows] = out
+        alloc.motor[failed, self.k] *= f.thrust
+
+
+@kernel
+def mix_rows_general(u, Bi, null, wmax, out):
+    """mix_general for every row of u (n, 4) into out (n, N)."""
+    offset = np.empty(out.shape[1])
+    for i in range(u.shape[0]):
+        _centre(u[i], Bi, null, wmax, offset)
+        mix_general(u[i], Bi, offset, wmax, out[i])
+
+
+@kernel
+def _centre(u, Bi, null, wmax, offset):
+    """The null-space speeds o = null lambda (no wrench) that keep the demand's speeds Bi u + o
+    farthest inside [0, wmax]: lambda maximising the smallest margin, a concave function,
+    coordinate by coordinate by ternary search (3 passes of 60 steps; lambda within +- 2 wmax:
+    the null space is orthonormal). Without a null space (4 rotors left) o = 0."""
+    n, r = null.shape[0], null.shape[1]
+    m = np.empty(n)
+    for k in range(n):
+        m[k] = u[0] * Bi[k, 0] + u[1] * Bi[k, 1] + u[2] * Bi[k, 2] + u[3] * Bi[k, 3]
+    lam = np.zeros(r)
+    for _ in range(3):
+        for j in range(r):
+            a, b = -2.0 * wmax, 2.0 * wmax
+            for _ in range(60):
+                x1, x2 = a + (b - a) / 3.0, b - (b - a) / 3.0
+                if _margin(m, null, lam, j, x1, wmax) < _margin(m, null, lam, j, x2, wmax):
+                    a = x1
+                else:
+                    b = x2
+            lam[j] = 0.5 * (a + b)
+    for k in range(n):
+        o = 0.0
+        for j in range(r):
+            o += null[k, j] * lam[j]
+        offset[k] = o
+
+
+@kernel
+def _margin(m, null, lam, j, x, wmax):
+    """The smallest distance of the speeds m + null lambda (lambda_j = x) to 0 or wmax of the
+    rotors that turn (a dead rotor's row of null is 0 and its m 0: left out)."""
+    worst = np.inf
+    for k in range(m.shape[0]):
+        w = m[k]
+        live = False
+        for i in range(null.shape[1]):
+            w += null[k, i] * (x if i == j else lam[i])
+            live = live or abs(null[k, i]) > 1e-12
+        if live or abs(m[k]) > 1e-9:
+            worst = min1(worst, min1(w, wmax - w))
+    return worst
+
+
+@kernel
+def mix_general(u, Bi, offset, wmax, out):
+    """Motor speeds in [0, wmax] for one demand u (4,) through Bi (N, 4), whose collective
+    column need not be uniform, plus the no-wrench offset (N,): per motor the collective c_k =
+    u_z Bi[k, 0], roll and pitch rp_k, yaw y_k; roll and pitch scaled by the largest s in
+    [0, 1] (bisection, 40 steps) for which some collective scale t fits every motor, t the
+    nearest such to 1, then as much yaw as the headroom allows (the module docstring;
+    mjlander.vehicle.actuation._mix's priorities without its uniform collective)."""
+    n = out.shape[0]
+    c = np.empty(n)
+    rp = np.empty(n)
+    for k in range(n):
+        c[k] = u[0] * Bi[k, 0]
+        rp[k] = u[1] * Bi[k, 1] + u[2] * Bi[k, 2] + offset[k]
+    lo, hi = _collective_range(c, rp, offset, 1.0, wmax)
+    s = 1.0
+    if lo > hi:
+        a, b = 0.0, 1.0
+        for _ in range(40):
+            m = 0.5 * (a + b)
+            lo, hi = _collective_range(c, rp, offset, m, wmax)
+            if lo <= hi:
+                a = m
+            else:
+                b = m
+        s = a
+        lo, hi = _collective_range(c, rp, offset, s, wmax)
+    t = clip1(1.0, lo, hi) if lo <= hi else 0.0
+    alpha = np.inf
+    for k in range(n):
+        base = t * c[k] + offset[k] + s * (rp[k] - offset[k])
+        y = u[3] * Bi[k, 3]
+        if y > 1e-12:
+            alpha = min1(alpha, (wmax - base) / y)
+        elif y < -1e-12:
+            alpha = min1(alpha, -base / y)
+    alpha = clip1(alpha, 0.0, 1.0)
+    for k in range(n):
+        out[k] = clip1(t * c[k] + offset[k] + s * (rp[k] - offset[k])
+                       + alpha * (u[3] * Bi[k, 3]), 0.0, wmax)
+
+
+@kernel
+def _collective_range(c, rp, offset, s, wmax):
+    """The collective scales t for which 0 <= t c_k + o_k + s (rp_k - o_k) <= wmax for every
+    motor k (rp_k holds the offset o_k: it is kept whole, only roll and pitch scale): (lo,
+    hi), lo > hi where none (a motor with c_k = 0 must fit on its own)."""
+    lo, hi = -np.inf, np.inf
+    for k in range(c.shape[0]):
+        r = offset[k] + s * (rp[k] - offset[k])
+        if c[k] > 1e-12:
+            lo = max1(lo, -r / c[k])
+            hi = min1(hi, (wmax - r) / c[k])
+        elif c[k] < -1e-12:
+            lo = max1(lo, (wmax - r) / c[k])
+            hi = min1(hi, -r / c[k])
+        elif r < -1e-9 or r > wmax + 1e-9:
+            return 1.0, 0.0
+    return lo, hi
+
+
+def describe(sc: Scenario, t_fault: float) -> dict | None:
+    """The fault as a touchdown report names it (None without one)."""
+    f = sc.faults
+    if f is None:
+        return None
+    return {"rotor": f.rotor, "time": float(t_fault), "thrust": f.thrust,
+            "detected": f.detected, "detection_delay": f.detection_delay}
