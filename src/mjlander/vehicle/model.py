@@ -94,8 +94,8 @@ def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g
         k = float(np.sqrt(max(vehicle.inertia) / vehicle.mass))
         raise ConfigError(f"vehicle.inertia [kg m^2]: must be <= {top:.4g} (a radius of gyration "
                           f"of at most {GYRATION_FACTOR:g} x the {span:g} m span, the "
-                          f"farthest hub + rotor_radius, at {vehicle.mass:g} kg), got {list(vehicle.inertia)!r}: "
-                          f"a radius of gyration of {k:.3g} m")
+                          f"farthest hub + rotor_radius, at {vehicle.mass:g} kg), got "
+                          f"{list(vehicle.inertia)!r}: a radius of gyration of {k:.3g} m")
     hover = frame.hover_speed(vehicle, g)
     if hover >= vehicle.omega_max:
         raise ConfigError(f"vehicle.mass [kg]: {vehicle.mass:g} kg needs {hover:.4g} rad/s per "
