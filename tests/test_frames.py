@@ -182,7 +182,7 @@ def _hover_margin(layout, rotor):
     a = Allocator(sc.vehicle)
     f = RotorFault(sc, [0], a)
     out = np.empty((1, 6))
-    mix_rows_general(np.array([[981.0, 0.0, 0.0, 0.0]]), f.Binv, f.null, 500.0, out)
+    mix_rows_general(np.array([[981.0, 0.0, 0.0, 0.0]]), f.Binv, 500.0, out)
     scale = np.ones(6)
     scale[rotor - 1] = 0.0
     if not np.allclose((a.B * scale) @ out[0], [981.0, 0, 0, 0], atol=1e-6):
@@ -211,14 +211,22 @@ def test_the_replanned_allocation_gives_the_demand_through_the_rotors_left():
     rng = np.random.default_rng(3)
     u = rng.uniform([900, -40, -40, -10], [1100, 40, 40, 10], (40, 4))
     out = np.empty((40, 6))
-    mix_rows_general(u, f.Binv, f.null, 500.0, out)
+    mix_rows_general(u, f.Binv, 500.0, out)
     scale = np.ones(6)
     scale[1] = 0.0
     np.testing.assert_allclose((a.B * scale @ out.T).T, u, atol=1e-6)
     assert out.min() >= 0.0 and out.max() <= 500.0
+    # beyond what the rotors left can give (2.5 times the weight): less thrust, the pitch and
+    # roll kept, every rotor in range
+    big = np.array([[2500.0, 30.0, -20.0, 0.0]])
+    one = np.empty((1, 6))
+    mix_rows_general(big, f.Binv, 500.0, one)
+    got = a.B * scale @ one[0]
+    assert 981.0 < got[0] < 2500.0 and one.min() >= 0.0 and one.max() <= 500.0 + 1e-9
+    np.testing.assert_allclose(got[1:3], [30.0, -20.0], atol=1e-6)
     # a half-dead rotor (thrust 0.5) is still used, at twice the command
     f = RotorFault(config.override(sc, "faults.thrust", 0.5), [0], a)
-    mix_rows_general(u, f.Binv, f.null, 500.0, out)
+    mix_rows_general(u, f.Binv, 500.0, out)
     scale[1] = 0.5
     np.testing.assert_allclose((a.B * scale @ out.T).T, u, atol=1e-6)
 

@@ -8,7 +8,8 @@ the allocation goes on as if all rotors worked (the controller's loops fight the
 and torque). Detected (faults.detected, detection_delay s after t_f), the allocation re-plans:
 the effectiveness through the rotors as they are, B' = B diag(1, .., f, .., 1), its
 pseudo-inverse the motor speeds of least sum of squares that give the demand (f = 0: the dead
-rotor commanded nothing), and a desaturating mixer that no longer needs the collective shared
+rotor commanded nothing) but for the collective, centred in B's null space (its slowest rotor
+as fast as it goes: _centred), and a desaturating mixer that no longer needs the collective shared
 equally (mix_general): roll and pitch kept first (scaled down together only if no collective
 fits them), the collective as near the demand as fits, the yaw given up first. With the
 rotor's share gone a frame may not give every demand: a quadrotor has lost yaw (or more), a
@@ -73,6 +74,12 @@ class RotorFault:
         rank = int((sv > 1e-9 * sv[0]).sum())
         self.null = np.zeros((n, live.sum() - rank))
         self.null[live] = vt[rank:].T
+        # the collective through the rotors left, centred: of the speeds that give 1 N of
+        # thrust and no moment (the pseudo-inverse's column plus any null-space speeds), those
+        # whose slowest live rotor turns fastest, so that in hover every rotor keeps the most
+        # room for a moment either way (the pseudo-inverse's own would stop the rotor opposite
+        # a dead one on a PPNNPN hexa)
+        self.Binv[:, 0] = _centred(self.Binv[:, 0], self.null, live)
         self.omega_max = allocator.omega_max
         self.k_r = allocator.k_r
 
@@ -90,95 +97,74 @@ class RotorFault:
                 demand = np.ascontiguousarray(u[rows], dtype=float).copy()
                 demand[:, 3] *= self.k_r                # no rudders: all of k_r u_psi
                 out = np.empty((len(rows), alloc.motor.shape[1]))
-                mix_rows_general(demand, self.Binv, self.null, self.omega_max, out)
+                mix_rows_general(demand, self.Binv, self.omega_max, out)
                 alloc.motor[rows] = out
         alloc.motor[failed, self.k] *= f.thrust
 
 
-@kernel
-def mix_rows_general(u, Bi, null, wmax, out):
-    """mix_general for every row of u (n, 4) into out (n, N)."""
-    offset = np.empty(out.shape[1])
-    for i in range(u.shape[0]):
-        _centre(u[i], Bi, null, wmax, offset)
-        mix_general(u[i], Bi, offset, wmax, out[i])
+def _centred(c, null, live):
+    """c + null lambda (n,) with lambda maximising the smallest entry over the live rotors (a
+    concave function: coordinate-wise ternary search, 3 passes of 80 steps, lambda within +-10
+    |c|)."""
+    lam = np.zeros(null.shape[1])
+    span = 10.0 * np.abs(c).max()
 
+    def worst(x):
+        return float((c + null @ x)[live].min())
 
-@kernel
-def _centre(u, Bi, null, wmax, offset):
-    """The null-space speeds o = null lambda (no wrench) that keep the demand's speeds Bi u + o
-    farthest inside [0, wmax]: lambda maximising the smallest margin, a concave function,
-    coordinate by coordinate by ternary search (3 passes of 60 steps; lambda within +- 2 wmax:
-    the null space is orthonormal). Without a null space (4 rotors left) o = 0."""
-    n, r = null.shape[0], null.shape[1]
-    m = np.empty(n)
-    for k in range(n):
-        m[k] = u[0] * Bi[k, 0] + u[1] * Bi[k, 1] + u[2] * Bi[k, 2] + u[3] * Bi[k, 3]
-    lam = np.zeros(r)
     for _ in range(3):
-        for j in range(r):
-            a, b = -2.0 * wmax, 2.0 * wmax
-            for _ in range(60):
-                x1, x2 = a + (b - a) / 3.0, b - (b - a) / 3.0
-                if _margin(m, null, lam, j, x1, wmax) < _margin(m, null, lam, j, x2, wmax):
-                    a = x1
+        for j in range(len(lam)):
+            a, b = -span, span
+            for _ in range(80):
+                x1, x2 = lam.copy(), lam.copy()
+                x1[j], x2[j] = a + (b - a) / 3, b - (b - a) / 3
+                if worst(x1) < worst(x2):
+                    a = x1[j]
                 else:
-                    b = x2
+                    b = x2[j]
             lam[j] = 0.5 * (a + b)
-    for k in range(n):
-        o = 0.0
-        for j in range(r):
-            o += null[k, j] * lam[j]
-        offset[k] = o
+    return c + null @ lam
 
 
 @kernel
-def _margin(m, null, lam, j, x, wmax):
-    """The smallest distance of the speeds m + null lambda (lambda_j = x) to 0 or wmax of the
-    rotors that turn (a dead rotor's row of null is 0 and its m 0: left out)."""
-    worst = np.inf
-    for k in range(m.shape[0]):
-        w = m[k]
-        live = False
-        for i in range(null.shape[1]):
-            w += null[k, i] * (x if i == j else lam[i])
-            live = live or abs(null[k, i]) > 1e-12
-        if live or abs(m[k]) > 1e-9:
-            worst = min1(worst, min1(w, wmax - w))
-    return worst
+def mix_rows_general(u, Bi, wmax, out):
+    """mix_general for every row of u (n, 4) into out (n, N)."""
+    for i in range(u.shape[0]):
+        mix_general(u[i], Bi, wmax, out[i])
 
 
 @kernel
-def mix_general(u, Bi, offset, wmax, out):
+def mix_general(u, Bi, wmax, out):
     """Motor speeds in [0, wmax] for one demand u (4,) through Bi (N, 4), whose collective
-    column need not be uniform, plus the no-wrench offset (N,): per motor the collective c_k =
-    u_z Bi[k, 0], roll and pitch rp_k, yaw y_k; roll and pitch scaled by the largest s in
-    [0, 1] (bisection, 40 steps) for which some collective scale t fits every motor, t the
-    nearest such to 1, then as much yaw as the headroom allows (the module docstring;
-    mjlander.vehicle.actuation._mix's priorities without its uniform collective)."""
+    column need not be uniform: per motor the collective c_k = u_z Bi[k, 0], roll and pitch
+    rp_k, yaw y_k; roll and pitch scaled by the largest s in [0, 1] (bisection, 40 steps) for
+    which some collective scale t fits every motor, t the nearest such to 1 (a demand beyond
+    the rotors left: less thrust, the attitude kept), then as much yaw as the headroom allows
+    (the module docstring; mjlander.vehicle.actuation._mix's priorities without its uniform
+    collective)."""
     n = out.shape[0]
     c = np.empty(n)
     rp = np.empty(n)
     for k in range(n):
         c[k] = u[0] * Bi[k, 0]
-        rp[k] = u[1] * Bi[k, 1] + u[2] * Bi[k, 2] + offset[k]
-    lo, hi = _collective_range(c, rp, offset, 1.0, wmax)
+        rp[k] = u[1] * Bi[k, 1] + u[2] * Bi[k, 2]
+    lo, hi = _collective_range(c, rp, 1.0, wmax)
     s = 1.0
     if lo > hi:
         a, b = 0.0, 1.0
         for _ in range(40):
             m = 0.5 * (a + b)
-            lo, hi = _collective_range(c, rp, offset, m, wmax)
+            lo, hi = _collective_range(c, rp, m, wmax)
             if lo <= hi:
                 a = m
             else:
                 b = m
         s = a
-        lo, hi = _collective_range(c, rp, offset, s, wmax)
+        lo, hi = _collective_range(c, rp, s, wmax)
     t = clip1(1.0, lo, hi) if lo <= hi else 0.0
     alpha = np.inf
     for k in range(n):
-        base = t * c[k] + offset[k] + s * (rp[k] - offset[k])
+        base = t * c[k] + s * rp[k]
         y = u[3] * Bi[k, 3]
         if y > 1e-12:
             alpha = min1(alpha, (wmax - base) / y)
@@ -186,18 +172,16 @@ def mix_general(u, Bi, offset, wmax, out):
             alpha = min1(alpha, -base / y)
     alpha = clip1(alpha, 0.0, 1.0)
     for k in range(n):
-        out[k] = clip1(t * c[k] + offset[k] + s * (rp[k] - offset[k])
-                       + alpha * (u[3] * Bi[k, 3]), 0.0, wmax)
+        out[k] = clip1(t * c[k] + s * rp[k] + alpha * (u[3] * Bi[k, 3]), 0.0, wmax)
 
 
 @kernel
-def _collective_range(c, rp, offset, s, wmax):
-    """The collective scales t for which 0 <= t c_k + o_k + s (rp_k - o_k) <= wmax for every
-    motor k (rp_k holds the offset o_k: it is kept whole, only roll and pitch scale): (lo,
+def _collective_range(c, rp, s, wmax):
+    """The collective scales t for which 0 <= t c_k + s rp_k <= wmax for every motor k: (lo,
     hi), lo > hi where none (a motor with c_k = 0 must fit on its own)."""
     lo, hi = -np.inf, np.inf
     for k in range(c.shape[0]):
-        r = offset[k] + s * (rp[k] - offset[k])
+        r = s * rp[k]
         if c[k] > 1e-12:
             lo = max1(lo, -r / c[k])
             hi = min1(hi, (wmax - r) / c[k])
