@@ -289,3 +289,23 @@ def test_mjlander_tune_gives_a_new_frame_its_gains(tmp_path):
     gains = yaml.safe_load(out.read_text())["controller"]["gains"]
     for loop in ("z", "theta", "phi", "psi"):
         assert gains[loop]["kp"] > 0 and math.isfinite(gains[loop]["kd"]), loop
+
+
+def test_the_gear_spreads_as_asked_and_the_vehicle_weighs_the_same():
+    wide = config.Vehicle(arm_length=1.3, frame=config.Frame(layout="octo_x"),
+                          gear=config.Gear(spread=1.6))
+    for v, r in ((config.Vehicle(), math.hypot(0.7, 0.7)), (wide, 1.6)):
+        p = model.load(v, with_deck=False)
+        m, d = p.model, mujoco.MjData(p.model)
+        mujoco.mj_forward(m, d)
+        feet = d.geom_xpos[p.foot_geoms]
+        np.testing.assert_allclose(np.hypot(feet[:, 0], feet[:, 1]), r, rtol=1e-12)
+        # the legs' share is taken off the hub: the vehicle's mass and its inertia about its
+        # origin (the free joint's rotational block of MuJoCo's mass matrix) are the config's
+        assert mujoco.mj_getTotalmass(m) == pytest.approx(v.mass, rel=1e-12)
+        M = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)
+        a = p.qvel_adr
+        # (to the legs' own 4 x 1e-8 kg m^2, which the loader leaves on: 4e-7 of the paper's)
+        np.testing.assert_allclose(np.diag(M[a + 3:a + 6, a + 3:a + 6]), v.inertia, rtol=1e-12,
+                                   atol=4.1e-8)

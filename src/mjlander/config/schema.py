@@ -52,6 +52,10 @@ class Gear:
     damping: float = param(400.0, "N s/m", nonnegative)
     stroke: float = param(0.3, "m", positive)
     friction: float = param(0.8, "-", nonnegative)
+    spread: float | None = param(None, "m", positive,
+                                 doc="the four legs' distance from the centre, on the "
+                                     "diagonals (default the MJCF's: 0.99 m, 0.7 m on each "
+                                     "axis): a wider gear for a larger frame")
 
 
 # vehicle.frame.layout (mjlander.vehicle.frame)

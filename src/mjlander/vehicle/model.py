@@ -139,6 +139,11 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
 
     body = spec.body("quadrotor")
     legs = [spec.body(f"leg{i}") for i in range(1, 5)]
+    if vehicle.gear.spread is not None:   # the legs on the diagonals at that distance
+        for leg in legs:
+            x, y, z = leg.pos
+            leg.pos = [math.copysign(vehicle.gear.spread / math.sqrt(2.0), x),
+                       math.copysign(vehicle.gear.spread / math.sqrt(2.0), y), z]
     # the hub carries the vehicle's mass and inertia less the legs', so the total is exact
     leg_mass = 0.0
     leg_inertia = np.zeros(3)
