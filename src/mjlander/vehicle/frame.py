@@ -27,8 +27,8 @@ opposite):
   one rotor fails, where the alternating hexa_x does not (in hover its opposite rotor must
   stop: measured in the tests);
 * x8: the four arms of quad_x, each with an upper rotor (spin as quad_x's) and a lower one of
-  the opposite spin 0.2 m below (a coaxial pair; the lower rotor's loss in the upper's wake,
-  10-25 % in measurements, is not modelled: our simplification);
+  the opposite spin 0.2 m below (a coaxial pair; the lower rotor's loss in the upper's wake is
+  not modelled: our simplification);
 * custom: vehicle.frame.rotors, (x, y, spin) each.
 """
 
