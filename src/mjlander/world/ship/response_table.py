@@ -166,6 +166,25 @@ def _natural_roll(omega, mass, added, stiffness):
     return w
 
 
+def _mass_matrix(mass_matrix, where) -> np.ndarray:
+    """The 6x6 mass matrix given beside BEM data that hold none (WAMIT, BEMIO)."""
+    mass = np.asarray(mass_matrix, float)
+    if mass.shape != (6, 6):
+        _fail(where, f"the mass matrix must be 6 x 6, got {mass.shape}")
+    return mass
+
+
+def _at_rest(omega, mass, added, damping, stiffness, force, roll_damping):
+    """_motions at zero speed: the radiation (nw, 6, 6), the same at every heading, met at the
+    wave frequency omega (nw,); force (nw, nh, 6). Returns (xi (nw, nh, 6), natural roll
+    period s)."""
+    nw, nh = force.shape[:2]
+    we = np.broadcast_to(np.asarray(omega)[:, None], (nw, nh))
+    a = np.broadcast_to(added[:, None], (nw, nh, 6, 6))
+    b = np.broadcast_to(damping[:, None], (nw, nh, 6, 6))
+    return _motions(we, mass, a, b, stiffness, force, roll_damping)
+
+
 def _particulars(mass, stiffness, rho, g, draught, kg):
     m = float(mass[0, 0])
     volume = m / rho
@@ -308,9 +327,7 @@ def from_wamit(stem, mass_matrix, draught: float, kg: float, roll_damping: float
     r1 = _wamit_rows(stem + ".1", 5)
     r3 = _wamit_rows(stem + ".3", 7)
     rh = _wamit_rows(stem + ".hst", 3)
-    mass = np.asarray(mass_matrix, float)
-    if mass.shape != (6, 6):
-        _fail(stem, f"the mass matrix must be 6 x 6, got {mass.shape}")
+    mass = _mass_matrix(mass_matrix, stem)
     per = np.unique(r1[:, 0])
     omega = np.sort(2 * math.pi / per)
     nw = len(omega)
@@ -341,10 +358,7 @@ def from_wamit(stem, mass_matrix, draught: float, kg: float, roll_damping: float
     if np.isnan(f).any():
         _fail(stem + ".3", "the excitation does not cover every (period, heading, mode) of the "
                            ".1 file's periods and its headings in [0, 180] deg")
-    we = np.broadcast_to(omega[:, None], (nw, len(beta)))
-    aa = np.broadcast_to(a[:, None], (nw, len(beta), 6, 6))
-    bb = np.broadcast_to(b[:, None], (nw, len(beta), 6, 6))
-    xi, period = _motions(we, mass, aa, bb, c, f, roll_damping)
+    xi, period = _at_rest(omega, mass, a, b, c, f, roll_damping)
     source = f"WAMIT {stem}.1/.3/.hst"
     if motions:
         xi = read_wamit_4(stem + ".4", omega, beta, length)
@@ -407,15 +421,10 @@ def from_bemio(path, mass_matrix, draught: float, kg: float, roll_damping: float
     damping added; draught, kg m (the heel's particulars)."""
     d = read_bemio(path, body)
     keep, beta = _half_headings(np.radians(d["wave_dir_deg"]))
-    mass = np.asarray(mass_matrix, float)
-    if mass.shape != (6, 6):
-        _fail(path, f"the mass matrix must be 6 x 6, got {mass.shape}")
-    omega, nb = d["omega"], len(beta)
-    nw = len(omega)
-    we = np.broadcast_to(omega[:, None], (nw, nb))
-    aa = np.broadcast_to(d["added_mass"][:, None], (nw, nb, 6, 6))
-    bd = np.broadcast_to(d["radiation_damping"][:, None], (nw, nb, 6, 6))
-    xi, period = _motions(we, mass, aa, bd, d["stiffness"], d["force"][:, keep], roll_damping)
+    mass = _mass_matrix(mass_matrix, path)
+    omega = d["omega"]
+    xi, period = _at_rest(omega, mass, d["added_mass"], d["radiation_damping"], d["stiffness"],
+                          d["force"][:, keep], roll_damping)
     info = _particulars(mass, d["stiffness"], d["rho"], d["g"], draught, kg)
     info.update(roll_natural_period=period, roll_damping=roll_damping,
                 source=f"BEMIO {path} body{body}")
