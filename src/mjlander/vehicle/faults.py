@@ -12,10 +12,11 @@ rotor commanded nothing) but for the collective, centred in B's null space (its 
 as fast as it goes: _centred), and a desaturating mixer that no longer needs the collective shared
 equally (mix_general): roll and pitch kept first (scaled down together only if no collective
 fits them), the collective as near the demand as fits, the yaw given up first. With the
-rotor's share gone a frame may not give every demand: a quadrotor has lost yaw (or more), a
-hexa X keeps thrust, roll and pitch with little yaw (its B' loses rank in no axis but yaw's
-authority is small: measured by the tests). The paper's rudders are not re-planned (a fault on
-the paper's frame is refused when detected).
+rotor's share gone a frame may not give every demand: a quadrotor has lost yaw (or more), the
+alternating hexa X must stop the rotor opposite the failed one to hover and so keeps no room
+for a moment there (it tumbles), the PPNNPN hexa keeps every rotor turning when rotor 1-4
+fails (measured by the tests; Du et al. 2015). The paper's rudders are not re-planned (a fault
+on the paper's frame is refused when detected).
 """
 
 from __future__ import annotations
@@ -94,7 +95,7 @@ class RotorFault:
         if f.detected:
             rows = np.flatnonzero(t >= self.times + f.detection_delay - 1e-9)
             if len(rows):
-                demand = np.ascontiguousarray(u[rows], dtype=float).copy()
+                demand = np.ascontiguousarray(u[rows], dtype=float)   # a copy (fancy index)
                 demand[:, 3] *= self.k_r                # no rudders: all of k_r u_psi
                 out = np.empty((len(rows), alloc.motor.shape[1]))
                 mix_rows_general(demand, self.Binv, self.omega_max, out)

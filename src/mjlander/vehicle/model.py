@@ -222,6 +222,7 @@ def _reframe(spec: mujoco.MjSpec, body, hubs: np.ndarray) -> None:
     for name in ("arm12", "arm34"):
         spec.delete(spec.geom(name))
     template = spec.actuator("thrust1")
+    disc = min(0.55, _spacing(hubs))           # m, the propeller discs drawn, not overlapping
     for k, hub in enumerate(hubs, start=1):
         if k <= 4:
             spec.site(f"rotor{k}").pos = hub
@@ -232,7 +233,7 @@ def _reframe(spec: mujoco.MjSpec, body, hubs: np.ndarray) -> None:
             act.gainprm[0] = template.gainprm[0]
             act.ctrlrange = template.ctrlrange
         body.add_geom(name=f"prop{k}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=hub,
-                      size=[min(0.55, _spacing(hubs)), 0.01, 0], rgba=[0.3, 0.5, 0.9, 0.35],
+                      size=[disc, 0.01, 0], rgba=[0.3, 0.5, 0.9, 0.35],
                       contype=0, conaffinity=0, group=2, density=0)
         body.add_geom(name=f"arm{k}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                       fromto=[0, 0, 0, hub[0], hub[1], 0], size=[0.04, 0, 0],
