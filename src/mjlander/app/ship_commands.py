@@ -138,28 +138,27 @@ def cmd_ship_build(args) -> int:
     if args.jobs < 1:
         raise ConfigError(f"--jobs: must be at least 1, got {args.jobs}")
     logging.getLogger("capytaine").setLevel(logging.ERROR)   # its per-mesh notes
-    if args.mesh is not None:
-        hull = hb.load_hull(args.mesh)
-        length, beam, mesh, midship = hull.length, hull.beam, hull, None
+    hull = hb.load_hull(args.mesh) if args.mesh is not None else None
+    length, beam = (hull.length, hull.beam) if hull is not None else (args.length, args.beam)
+    top = args.max_frequency or hb.shortest_wave_frequency(length)
+    if not (math.isfinite(top) and top > args.frequency_step):
+        raise ConfigError(f"--max-frequency: must be above --frequency-step, got {top!r}")
+    if hull is not None:
+        mesh, midship = hull, None
         form = f"{args.mesh}: {hull.mesh.nb_faces} panels under the waterline"
     else:
-        length, beam = args.length, args.beam
-        top = args.max_frequency or hb.shortest_wave_frequency(length)
         mesh = hb.parametric_hull(args.length, args.beam, args.draught, args.block,
                                   midship=args.midship, omega_max=top)
         midship = args.midship
         form = (f"parametric hull {args.length:g} x {args.beam:g} x {args.draught:g} m, Cb "
                 f"{args.block:g}, Cm {args.midship:g}: {mesh.nb_faces} panels")
-    top = args.max_frequency or hb.shortest_wave_frequency(length)
-    if not (math.isfinite(top) and top > args.frequency_step):
-        raise ConfigError(f"--max-frequency: must be above --frequency-step, got {top!r}")
     step = args.frequency_step
     omega = np.round(np.arange(2 * step, top + 1e-9, step), 9)
     # the radiation on to the encounter frequency of the shortest wave met head on at the top
     # speed (4 x the step beyond the waves' range): held beyond its grid, the Haskind
     # diffraction of the waves met above it is spurious (a heave of 0.087 m/m for 0.008 at
     # 1.1 rad/s, 10 m/s, for a 130 m frigate whose grid stopped at 2.18 rad/s)
-    top_e = top + top ** 2 * max(speeds) / 9.81
+    top_e = top + top ** 2 * max(speeds) / hb.G
     radiation = np.unique(np.round(np.r_[np.arange(step, top + 1e-9, step),
                                          np.arange(top, top_e + 4 * step, 4 * step)], 9))
     headings = np.arange(0.0, 180.0 + 1e-9, args.heading_step)
