@@ -393,7 +393,11 @@ def hull_body(mesh, *, rho: float = RHO_SEA, g: float = G, gm: float | None = No
     and midship default to the mesh's (hull_dimensions). fine_lid False: Capytaine's default
     lid (the shipped frigate's database was solved with it; scripts/ship_raos.py keeps it)."""
     cpt = _capytaine()
-    mesh = mesh.mesh if isinstance(mesh, HullMesh) else mesh
+    known = None
+    if isinstance(mesh, HullMesh):             # load_hull measured it already
+        known = dict(length=mesh.length, beam=mesh.beam, draught=mesh.draught,
+                     volume=mesh.volume, midship=mesh.midship)
+        mesh = mesh.mesh
     rho = _number("rho", rho, "kg/m^3")
     g = _number("g", g, "m/s^2")
     if sum(x is not None for x in (gm, kg, zg)) != 1:
@@ -409,7 +413,7 @@ def hull_body(mesh, *, rho: float = RHO_SEA, g: float = G, gm: float | None = No
         mesh = mesh.immersed_part()                 # the wetted hull: what is under z = 0
     if mesh.nb_faces == 0:
         raise ConfigError("mesh: no panels below the waterline z = 0")
-    dims = hull_dimensions(mesh)
+    dims = known if known is not None else hull_dimensions(mesh)
     if dimensions is not None:
         dims["length"], dims["beam"], dims["draught"] = (float(x) for x in dimensions)
     if midship is not None:
@@ -489,7 +493,6 @@ def build_database(mesh, *, rho: float = RHO_SEA, g: float = G, gm: float | None
     cpt = _capytaine()
     from capytaine.bem.airy_waves import airy_waves_velocity, froude_krylov_force
 
-    mesh = mesh.mesh if isinstance(mesh, HullMesh) else mesh
     wr = _increasing("radiation_omega", radiation_omega, "rad/s")
     w = _increasing("omega", omega, "rad/s")
     headings = _increasing("headings_deg", headings_deg, "deg", lo=0.0, strict_lo=False)
