@@ -592,8 +592,9 @@ class Faults:
     rotor: int = param(1, "-", positive, doc="which rotor, counted from 1 as vehicle.frame's")
     time: float = param(100.0, "s", nonnegative, doc="when (time_range: drawn per run)")
     time_range: tuple[float, float] | None = param(
-        None, "s", _range, all_of(nonnegative), doc="[low, high]: each run's fault time drawn uniformly from its seed "
-                       "(stream 'fault'; a Monte Carlo over fault times)")
+        None, "s", _range, all_of(nonnegative),
+        doc="[low, high]: each run's fault time drawn uniformly from its seed (stream 'fault'; "
+            "a Monte Carlo over fault times)")
     thrust: float = param(0.0, "-", _open_unit, doc="the thrust left, a fraction of the "
                           "commanded (0: the rotor dead)")
     detected: bool = param(True, "-", doc="the controller is told: the allocation re-plans")
