@@ -21,6 +21,14 @@ from mjlander.tasks import is_landing
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 
 
+def _as_flown(sc):
+    """The scenario as flown, for its config.yaml: a user's vehicle file's mass and inertia in
+    place of the defaults (mjlander.vehicle.model.resolve; the file reads back the same)."""
+    from mjlander.vehicle.model import resolve
+
+    return sc.replace(vehicle=resolve(sc.vehicle))
+
+
 def _parse_set(items: list[str]) -> list[tuple[str, object]]:
     out = []
     for item in items or []:
@@ -157,7 +165,7 @@ def _run(args, sc) -> int:
         out["metrics"] = tracking_metrics(series["t"], series["pos"], series["pos_ref"], sc.metrics)
     if args.out:
         d = Path(args.out)
-        atomic_write(d / "config.yaml", dump_yaml(sc))
+        atomic_write(d / "config.yaml", dump_yaml(_as_flown(sc)))
         atomic_write(d / "results.json", json.dumps(out, indent=2))
         save_npz(d / "timeseries.npz", series)
     print(f"{sc.name}: {status.name.lower()} ({reason}) after {out['sim_time']:.2f} s, "
@@ -239,7 +247,7 @@ def _land(args, sc) -> int:
                sim_time=float(res.recording.t[res.end_step[0]]))
     if args.out:
         d = Path(args.out)
-        atomic_write(d / "config.yaml", dump_yaml(sc))
+        atomic_write(d / "config.yaml", dump_yaml(_as_flown(sc)))
         atomic_write(d / "touchdown.json", json.dumps(rep, indent=2))
         save_npz(d / "timeseries.npz", res.recording.select(0, int(res.end_step[0])))
     print_landing_report(sc.name, args.seed, rep)

@@ -184,9 +184,11 @@ def cmd_tune(args) -> int:
 
     base = _load(args.scenario, args.set)
     sc = base
-    if args.profile == "mjlander":
+    if args.profile == "mjlander":   # the profile's options, but for those --set names
+        given = {kv.split("=", 1)[0].strip() for kv in args.set or []}
         for k, v in MJLANDER_PROFILE.items():
-            sc = override(sc, f"controller.{k}", v)
+            if f"controller.{k}" not in given:
+                sc = override(sc, f"controller.{k}", v)
     for name in ("candidates", "rounds", "seeds", "cycles"):
         if not 1 <= getattr(args, name) <= 10_000:
             raise ConfigError(f"--{name}: must be 1 to 10,000, got {getattr(args, name)}")
@@ -216,6 +218,7 @@ def cmd_tune(args) -> int:
               f"--rounds {args.rounds} --duration {args.duration:g} "
               f"--references {' '.join(args.references)} --refine-spread {args.refine_spread:g} "
               f"--cycles {args.cycles}"
+              + "".join(f" --bandwidth {kv}" for kv in args.bandwidth or [])
               + "".join(f" --set {kv}" for kv in args.set or []) + "\n"
               f"cost (geometric mean 3D error, {' and '.join(args.references)}, calm and windy): "
               f"own gains "

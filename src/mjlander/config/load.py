@@ -16,6 +16,8 @@ import yaml
 from mjlander.config.fields import ConfigError
 from mjlander.config.landing import AR_WINDOW_MAX, ArModel
 from mjlander.config.schema import (
+    Frame,
+    Gear,
     Randomize,
     Scenario,
     Ship,
@@ -148,6 +150,18 @@ def from_dict(cls: type, data: Any, prefix: str = "") -> Any:
     return obj
 
 
+def _check_user_vehicle(obj: Vehicle, prefix: str) -> None:
+    """A vehicle naming its own MJCF (vehicle.mjcf): the file is there, and the frame and gear
+    keys, which the file's rotors and legs replace, are left out (the model loader reads the
+    file, its mass and inertia with it: mjlander.vehicle.model.resolve)."""
+    if not Path(obj.mjcf).is_file():
+        raise ConfigError(f"{prefix}mjcf: no such file: {obj.mjcf}")
+    for key, section, what in (("frame", Frame(), "rotors"), ("gear", Gear(), "legs")):
+        if getattr(obj, key) != section:
+            raise ConfigError(f"{prefix}{key}: vehicle.mjcf's file brings its own {what}; "
+                              f"leave {prefix}{key} out")
+
+
 def _check_defaults(obj: Any, prefix: str) -> None:
     """Cross-field checks of one section."""
     if isinstance(obj, Wind) and obj.min > obj.max:
@@ -171,6 +185,8 @@ def _check_defaults(obj: Any, prefix: str) -> None:
     if isinstance(obj, Randomize):
         _check_ranges(obj, prefix)
     if isinstance(obj, Vehicle):
+        if obj.mjcf is not None:
+            _check_user_vehicle(obj, prefix)
         j = obj.inertia
         for i in range(3):
             if j[i] > (j[(i + 1) % 3] + j[(i + 2) % 3]) * (1 + 1e-9):
@@ -298,6 +314,13 @@ def _read_yaml(path: Path, seen: tuple = ()) -> Any:
     if data is None and not seen:
         raise ConfigError(f"{path}: empty scenario (no keys); a scenario needs at least a name "
                           "and the sections it changes")
+    vehicle = data.get("vehicle") if isinstance(data, dict) else None
+    if isinstance(vehicle, dict) and isinstance(vehicle.get("mjcf"), str):
+        # a vehicle file beside its scenario: found from the scenario's folder too
+        name = vehicle["mjcf"]
+        beside = path.parent / name
+        if not Path(name).is_file() and beside.is_file():
+            data["vehicle"] = dict(vehicle, mjcf=str(beside.resolve()))
     if isinstance(data, dict) and "include" in data:
         inc = data.pop("include")
         inc = [inc] if isinstance(inc, str) else inc
@@ -307,6 +330,8 @@ def _read_yaml(path: Path, seen: tuple = ()) -> Any:
         base: dict = {}
         for name in inc:
             p = (path.parent / name).resolve()
+            if not p.is_file() and Path(name).parent == Path("."):
+                p = scenario_path(name).resolve()   # a shipped scenario by name
             if p in seen:
                 raise ConfigError(f"{path}: include: {name} includes itself")
             sub = _read_yaml(p, seen + (p,))

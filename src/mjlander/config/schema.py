@@ -46,8 +46,13 @@ class Rudder:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Gear:
-    """Sprung, damped landing legs (one slide joint each)."""
+    """Sprung, damped landing gear: four legs (one slide joint each) or two skids (one slide
+    joint each: the cross tubes' give), on the frames the model loader builds (a vehicle.mjcf
+    brings its own)."""
 
+    kind: str = param("legs", "-", one_of("legs", "skids"),
+                      doc="legs: four on the diagonals, a sphere foot each; skids: two tubes "
+                          "along x, under each side (their ends meet the deck)")
     stiffness: float = param(4000.0, "N/m", positive)
     damping: float = param(400.0, "N s/m", nonnegative)
     stroke: float = param(0.3, "m", positive)
@@ -55,7 +60,11 @@ class Gear:
     spread: float | None = param(None, "m", positive,
                                  doc="the four legs' distance from the centre, on the "
                                      "diagonals (default the MJCF's: 0.99 m, 0.7 m on each "
-                                     "axis): a wider gear for a larger frame")
+                                     "axis): a wider gear for a larger frame; skids: the "
+                                     "distance from the centre to a skid's end")
+    skid_length: float = param(1.4, "m", positive,
+                               doc="skids: each tube's length along x, end to end (our "
+                                   "default: the legs' 1.4 m fore and aft)")
 
 
 # vehicle.frame.layout (mjlander.vehicle.frame)
@@ -84,6 +93,12 @@ class Frame:
         doc="custom: each rotor's x (forward) and y (left) from the centre of mass and its "
             "spin: +1 if its drag torque on the body is +z (it turns clockwise seen from "
             "above), -1 if -z")
+    tilt_deg: float = param(0.0, "deg", lambda v: None if -30 <= v <= 30 else
+                            "must be in [-30, 30]",
+                            doc="each rotor's axis canted about its arm, toward the side that "
+                                "adds its lateral thrust's yaw torque to its drag torque (a "
+                                "canted frame's yaw authority; negative: against it); not on "
+                                "the paper's frame")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -109,6 +124,13 @@ class Vehicle:
     rudder: Rudder = section(Rudder)
     gear: Gear = section(Gear)
     frame: Frame = section(Frame)
+    mjcf: str | None = param(
+        None, "-", doc="your own vehicle: an MJCF file (a path) whose one body is the vehicle, "
+                       "with rotor sites rotor1..N, thrust actuators thrust1..N on them (their "
+                       "gear's yaw sign: the spin), sphere feet foot1..4 on sprung slide legs "
+                       "leg1..4 (docs/aircraft.md); its mass and inertia are the file's "
+                       "(vehicle.mass and inertia, if given, must equal them), its gear the "
+                       "file's; frame and gear keys do not apply")
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)

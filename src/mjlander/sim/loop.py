@@ -98,12 +98,13 @@ class BatchSim:
             self.deck.bind(self.plant, self.qpos, self.qvel, self.qfrc_applied, self.active)
         self.wind = wind_field(scenario, self.seeds, var, self.plant, self.deck)
         self.air = np.zeros((n, 3))   # m/s, the air at each vehicle over the last period
-        self.k_d = drag_coefficient(scenario.vehicle, scenario.wind.air_density)
-        self.controller = CascadePID(scenario.controller, scenario.vehicle, n, self.dt,
+        vehicle = self.plant.vehicle   # as flown (a user file's mass and inertia)
+        self.k_d = drag_coefficient(vehicle, scenario.wind.air_density)
+        self.controller = CascadePID(scenario.controller, vehicle, n, self.dt,
                                      gains=gains,
                                      translation_cutoff=var.translation_cutoff[:, None],
                                      gravity=model_mod.gravity(m))
-        self.allocator = Allocator(scenario.vehicle, scenario.controller.mixer)
+        self.allocator = Allocator(vehicle, scenario.controller.mixer)
         self.fault = (RotorFault(scenario, self.seeds, self.allocator)
                       if scenario.faults is not None else None)
         self._all = np.arange(n)

@@ -62,8 +62,9 @@ def linearize(sc: Scenario):
 def output_columns(sc: Scenario, B: np.ndarray, g: float) -> np.ndarray:
     """B for each controller output (u_z, u_theta, u_phi, u_psi) through the real allocator, about
     hover at gravity g m/s^2."""
-    alloc = Allocator(sc.vehicle, sc.controller.mixer)
-    w = sc.vehicle.mass * g
+    vehicle = model_mod.resolve(sc.vehicle)   # as flown (a user file's mass)
+    alloc = Allocator(vehicle, sc.controller.mixer)
+    w = vehicle.mass * g
     u0 = np.array([[w, 0.0, 0.0, 0.0]])
     a0 = alloc.allocate(u0)
     cols = []

@@ -102,7 +102,7 @@ class Limits:
         axis full and the rest stopped (u_theta, u_phi: the smaller axis'), the rotors of one
         spin full (u_psi)."""
         K, w = vehicle.thrust_constant, vehicle.omega_max
-        if vehicle.frame.layout == "paper":
+        if frame.is_paper(vehicle):
             return cls(max_tilt=math.radians(max_tilt_deg), uz_max=4 * K * w,
                        u_rp_max=vehicle.arm_length * K * w,
                        u_psi_max=2 * K * vehicle.torque_constant * w)

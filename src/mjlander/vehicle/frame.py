@@ -29,7 +29,18 @@ opposite):
 * x8: the four arms of quad_x, each with an upper rotor (spin as quad_x's) and a lower one of
   the opposite spin 0.2 m below (a coaxial pair; the lower rotor's loss in the upper's wake is
   not modelled: our simplification);
-* custom: vehicle.frame.rotors, (x, y, spin) each.
+* custom: vehicle.frame.rotors, (x, y, spin) each;
+* a user's file (vehicle.mjcf; mjlander.vehicle.user_mjcf): its rotor sites, their axes and
+  spins.
+
+A rotor whose axis d_k (a unit vector, body axes) is tilted (vehicle.frame.tilt_deg, or a tilted
+site in a user's file) gives the force K w_k d_k at its hub r_k and the torque r_k x K w_k d_k +
+K K_psi s_k w_k d_k; of that wrench the allocation controls the four components above, column k
+
+    B[:, k] = K (d_z, (r x d)_y + K_psi s d_y, (r x d)_x + K_psi s d_x, (r x d)_z + K_psi s d_z)
+
+(d = +z: the column above). The rotors' lateral forces (K w d_x, K w d_y) are left to the
+position loops, as any other disturbance: the tilts of a canted frame cancel in hover.
 """
 
 from __future__ import annotations
@@ -50,9 +61,23 @@ COAX_SPACING = 0.2
 PPNNPN = (1.0, 1.0, -1.0, -1.0, 1.0, -1.0)
 
 
+def is_paper(vehicle: Vehicle) -> bool:
+    """Whether the vehicle is the paper's plus quadrotor with its rudders (eq. 10)."""
+    return vehicle.frame.layout == "paper" and vehicle.mjcf is None
+
+
 def rotors(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
-    """The rotor hubs (N, 3) m in the body frame and their spins (N,) of vehicle.frame."""
+    """The rotor hubs (N, 3) m in the body frame and their spins (N,) of vehicle.frame (or of
+    vehicle.mjcf's file)."""
     f, L = vehicle.frame, vehicle.arm_length
+    if vehicle.mjcf is not None:
+        from mjlander.vehicle import user_mjcf
+
+        user = user_mjcf.read(vehicle.mjcf)
+        return user.hubs.copy(), user.spins.copy()
+    if f.layout == "paper" and f.tilt_deg != 0:
+        raise ConfigError(f"vehicle.frame.tilt_deg [deg]: the paper's frame has upright rotors "
+                          f"and rudders (another layout tilts), got {f.tilt_deg!r}")
     if f.layout != "custom" and f.rotors:
         raise ConfigError(f"vehicle.frame.rotors: only for layout custom (layout is "
                           f"{f.layout!r})")
@@ -86,16 +111,35 @@ def rotors(vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
     return np.column_stack([xy, z]), spin
 
 
+def axes(vehicle: Vehicle) -> np.ndarray:
+    """Each rotor's thrust direction, a unit vector in body axes (N, 3): +z, canted about its
+    arm by vehicle.frame.tilt_deg toward the tangent t = z x r / |r| times its spin (the
+    lateral thrust's yaw torque the drag torque's sign), or a user file's site axes."""
+    if vehicle.mjcf is not None:
+        from mjlander.vehicle import user_mjcf
+
+        return user_mjcf.read(vehicle.mjcf).axes.copy()
+    hubs, spin = rotors(vehicle)
+    out = np.zeros((len(spin), 3))
+    out[:, 2] = 1.0
+    a = np.radians(vehicle.frame.tilt_deg)
+    if a != 0.0:
+        r = np.hypot(hubs[:, 0], hubs[:, 1])
+        t = np.stack([-hubs[:, 1] / r, hubs[:, 0] / r, np.zeros(len(r))], axis=1)
+        out = np.cos(a) * out + (np.sin(a) * spin)[:, None] * t
+    return out
+
+
 def has_rudders(vehicle: Vehicle) -> bool:
     """Whether the frame carries the paper's rudders (its layout only)."""
-    return vehicle.frame.layout == "paper"
+    return is_paper(vehicle)
 
 
 def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
     """B: motor speeds (rad/s, N) -> (u_z N, u_theta N m, u_phi N m, u_psi N m), (4, N); the
     paper's layout literally as eq. (10)."""
     K, L, Kpsi = vehicle.thrust_constant, vehicle.arm_length, vehicle.torque_constant
-    if vehicle.frame.layout == "paper":
+    if is_paper(vehicle):
         return np.array([
             [K, K, K, K],
             [K * L, -K * L, 0.0, 0.0],
@@ -103,9 +147,13 @@ def mixer_matrix(vehicle: Vehicle) -> np.ndarray:
             [K * Kpsi, K * Kpsi, -K * Kpsi, -K * Kpsi],
         ])
     hubs, spin = rotors(vehicle)
-    # + 0.0: a rotor on an axis gives +0.0, not -0.0
-    return K * np.stack([np.ones(len(spin)), -hubs[:, 0] + 0.0, hubs[:, 1] + 0.0,
-                         Kpsi * spin])
+    d = axes(vehicle)
+    if np.all(d[:, 2] == 1.0):
+        # + 0.0: a rotor on an axis gives +0.0, not -0.0
+        return K * np.stack([np.ones(len(spin)), -hubs[:, 0] + 0.0, hubs[:, 1] + 0.0,
+                             Kpsi * spin])
+    tau = np.cross(hubs, d) + Kpsi * spin[:, None] * d
+    return K * np.stack([d[:, 2], tau[:, 1], tau[:, 0], tau[:, 2]])
 
 
 def inverse_mixer(vehicle: Vehicle) -> np.ndarray:
@@ -120,7 +168,9 @@ def inverse_mixer(vehicle: Vehicle) -> np.ndarray:
                           "centre?)")
     Bi = np.linalg.inv(B) if B.shape[1] == 4 else np.linalg.pinv(B)
     c = Bi[:, 0]
-    if np.ptp(c) > 1e-9 * abs(c.mean()):
+    # equal to 1e-6: a file's hubs written to six digits share to 1e-8 (the mixer takes the
+    # first rotor's share for all: a moment of 1e-6 of the thrust times the arm at most)
+    if np.ptp(c) > 1e-6 * abs(c.mean()):
         raise ConfigError("vehicle.frame: the rotors do not share the collective thrust "
                           "equally (the centre of thrust is off the centre of mass): "
                           f"shares {np.round(c / c.sum(), 4).tolist()}")
@@ -128,8 +178,12 @@ def inverse_mixer(vehicle: Vehicle) -> np.ndarray:
 
 
 def hover_speed(vehicle: Vehicle, g: float) -> float:
-    """Each rotor's speed in hover, rad/s (the collective shared equally)."""
-    return vehicle.mass * g / len(rotors(vehicle)[1]) / vehicle.thrust_constant
+    """Each rotor's speed in hover, rad/s (the collective shared equally; a tilted rotor
+    lifts with its axis' z)."""
+    d = axes(vehicle)
+    if np.all(d[:, 2] == 1.0):
+        return vehicle.mass * g / len(d) / vehicle.thrust_constant
+    return vehicle.mass * g / float(d[:, 2].sum()) / vehicle.thrust_constant
 
 
 def span(vehicle: Vehicle) -> float:

@@ -33,7 +33,8 @@ class Plant:
 
     Attributes:
       model: the compiled MjModel.
-      vehicle: the vehicle parameters written into it.
+      vehicle: the vehicle parameters written into it (resolve: a user file's mass and
+        inertia), the ones the controller, allocation and task fly with.
       thrust_ids, rudder_ids: actuator ids, shape (N,) for the N rotors and (4,) for the paper
         frame's rudders, (0,) without rudders.
       body: the vehicle body id.
@@ -42,8 +43,12 @@ class Plant:
       deck_qpos_adr, deck_qvel_adr: start of the deck's joints (x, y, z, yaw, and on a rolling
         deck pitch, roll), or -1.
       deck_joints: how many (4 or 6; 0 without a ship).
-      foot_geoms, deck_geom: geom ids for touchdown analysis (deck_geom -1 without a ship).
-      leg_qpos_adr: qpos address of each leg joint, shape (4,).
+      foot_geoms, deck_geom: each foot's collision geom (a skid's tube for both its ends), the
+        deck's (-1 without a ship).
+      feet: the four foot centres in the vehicle's frame, legs extended, m (4, 3): a leg's
+        sphere, a skid's end (1 front left, 2 rear left, 3 rear right, 4 front right).
+      foot_radius: the feet's radius, m.
+      leg_qpos_adr: qpos address of each leg joint, shape (4,) (two skids: (2,)).
       touch_adr: sensordata address of each foot's touch sensor, shape (4,).
       lock: id of the deck-lock weld equality, or -1.
       rotor_offsets: each rotor hub (its thrust site) in the vehicle's frame, m, (N, 3).
@@ -64,6 +69,8 @@ class Plant:
     deck_qvel_adr: int
     deck_joints: int
     foot_geoms: np.ndarray
+    feet: np.ndarray
+    foot_radius: float
     deck_geom: int
     leg_qpos_adr: np.ndarray
     touch_adr: np.ndarray
@@ -103,6 +110,30 @@ def _check_vehicle(vehicle: Vehicle, leg_mass: float, leg_inertia: np.ndarray, g
                           "rad/s)")
 
 
+def resolve(vehicle: Vehicle) -> Vehicle:
+    """The vehicle as flown: with vehicle.mjcf, its mass and inertia the file's (MuJoCo's
+    compiler's composite about the centre of mass: mjlander.vehicle.user_mjcf); a mass or
+    inertia the scenario gives must then be left at its default or equal the file's (a
+    ConfigError naming the key otherwise). Without a file, the vehicle itself."""
+    if vehicle.mjcf is None:
+        return vehicle
+    from mjlander.vehicle import user_mjcf
+
+    user = user_mjcf.read(vehicle.mjcf)
+    default = Vehicle()
+    for key, unit, value in (("mass", "kg", user.mass), ("inertia", "kg m^2", user.inertia)):
+        given = np.asarray(getattr(vehicle, key), float)
+        if np.array_equal(given, np.asarray(getattr(default, key), float)):
+            continue
+        if not np.allclose(given, value, rtol=1e-9, atol=0.0):
+            shown = f"{value:.6g}" if key == "mass" else np.round(value, 6).tolist()
+            raise ConfigError(f"vehicle.{key} [{unit}]: vehicle.mjcf's vehicle has {shown} "
+                              f"(its inertials); leave vehicle.{key} out or change the file, got "
+                              f"{getattr(vehicle, key)!r}")
+    return dataclasses.replace(vehicle, mass=float(user.mass),
+                               inertia=tuple(float(v) for v in user.inertia))
+
+
 def _rolling_deck(spec: mujoco.MjSpec, lever=None) -> None:
     """The deck for a spectral sea: pitch and roll hinges after the yaw, every rotation about
     the ship's centre of motion (the spot at lever m from it, ship axes: ship.spot, default
@@ -129,6 +160,7 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
     (controller.mixer: ideal) takes the thrust actuators' [0, omega_max] range off;
     rolling_deck: the deck also pitches and rolls (a spectral sea, ship.sea), about the centre
     of motion spot_lever m from the spot (ship.spot; default the frigate's)."""
+    vehicle = resolve(vehicle)
     spec = mujoco.MjSpec.from_file(str(models_dir() / "scene.xml"))
     spec.option.timestep = timestep
     # a flat vehicle sits on the edge of the triangle inequality (J_z = J_x + J_y); the legs'
@@ -137,32 +169,15 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
     L, K, Kpsi = vehicle.arm_length, vehicle.thrust_constant, vehicle.torque_constant
     g = float(-spec.option.gravity[2])   # m/s^2, the scene's
 
-    body = spec.body("quadrotor")
-    legs = [spec.body(f"leg{i}") for i in range(1, 5)]
-    if vehicle.gear.spread is not None:   # the legs on the diagonals at that distance
-        for leg in legs:
-            x, y, z = leg.pos
-            leg.pos = [math.copysign(vehicle.gear.spread / math.sqrt(2.0), x),
-                       math.copysign(vehicle.gear.spread / math.sqrt(2.0), y), z]
-    # the hub carries the vehicle's mass and inertia less the legs', so the total is exact
-    leg_mass = 0.0
-    leg_inertia = np.zeros(3)
-    for leg in legs:
-        p = np.asarray(leg.pos) + np.asarray(leg.ipos)
-        leg.mass = LEG_MASS
-        leg_mass += LEG_MASS
-        leg_inertia += LEG_MASS * np.array([p[1] ** 2 + p[2] ** 2, p[0] ** 2 + p[2] ** 2,
-                                            p[0] ** 2 + p[1] ** 2])
-    _check_vehicle(vehicle, leg_mass, leg_inertia, g)
-    body.mass = vehicle.mass - leg_mass
-    body.inertia = np.asarray(vehicle.inertia) - leg_inertia
-    body.explicitinertial = True
-
     hubs, spins = frame.rotors(vehicle)
-    if vehicle.frame.layout != "paper":
-        _reframe(spec, body, hubs)
+    if vehicle.mjcf is not None:
+        body = _user_vehicle(spec, vehicle, len(spins), g)
+    else:
+        body = _built_vehicle(spec, vehicle, g)
+        if not frame.is_paper(vehicle):
+            _reframe(spec, body, hubs, frame.axes(vehicle))
     for i, s in enumerate(spins, start=1):
-        if vehicle.frame.layout == "paper":
+        if frame.is_paper(vehicle):
             d = ROTOR_DIRECTIONS[i - 1]
             for name in (f"rotor{i}", f"rudder{i}"):
                 site = spec.site(name)
@@ -183,17 +198,18 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
             hover_thrust = vehicle.mass * g / len(spins)
             rud.gainprm[0] = vehicle.rudder.lateral_force_ratio * hover_thrust / dmax
 
-    gear = vehicle.gear
-    for i in range(1, 5):
-        j = spec.joint(f"leg{i}")
-        j.stiffness[0] = gear.stiffness
-        j.damping[0] = gear.damping
-        j.range = [0.0, gear.stroke]
-        spec.geom(f"foot{i}").friction[0] = gear.friction
+    if vehicle.mjcf is None:   # a user's file keeps its own legs
+        gear = vehicle.gear
+        for i in range(1, 3 if gear.kind == "skids" else 5):
+            j = spec.joint(f"leg{i}")
+            j.stiffness[0] = gear.stiffness
+            j.damping[0] = gear.damping
+            j.range = [0.0, gear.stroke]
+            spec.geom(f"foot{i}").friction[0] = gear.friction
 
     key = spec.key("hover")
     n = len(spins)
-    hover = vehicle.mass * g / n / K
+    hover = frame.hover_speed(vehicle, g)
     key.ctrl = [hover] * n + [0.0] * (n if frame.has_rudders(vehicle) else 0)
     if vehicle.motor_time_constant > 0:
         key.act = [hover] * n   # rotors already spinning at hover speed
@@ -209,11 +225,110 @@ def build_spec(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
     return spec
 
 
-def _reframe(spec: mujoco.MjSpec, body, hubs: np.ndarray) -> None:
-    """The MJCF's plus quadrotor made the frame of hubs (N, 3) m: its rudders (actuators,
-    sites, fins) and arms taken off, rotor sites rotor1..N at the hubs with a thrust actuator
-    each (thrust5.. as the MJCF's thrust1, appended after it), a propeller disc and an arm to
-    each hub (visual)."""
+def _built_vehicle(spec: mujoco.MjSpec, vehicle: Vehicle, g: float):
+    """The MJCF's vehicle body with the scenario's mass, inertia and gear (four legs or two
+    skids): the hub carries the vehicle's mass and inertia less the legs', so the total is
+    exact."""
+    body = spec.body("quadrotor")
+    if vehicle.gear.kind == "skids":
+        _skids(spec, vehicle.gear)
+        legs = [spec.body("leg1"), spec.body("leg2")]
+    else:
+        legs = [spec.body(f"leg{i}") for i in range(1, 5)]
+        if vehicle.gear.spread is not None:   # the legs on the diagonals at that distance
+            for leg in legs:
+                x, y, z = leg.pos
+                leg.pos = [math.copysign(vehicle.gear.spread / math.sqrt(2.0), x),
+                           math.copysign(vehicle.gear.spread / math.sqrt(2.0), y), z]
+    leg_mass = 0.0
+    leg_inertia = np.zeros(3)
+    for leg in legs:
+        p = np.asarray(leg.pos) + np.asarray(leg.ipos)
+        leg.mass = LEG_MASS
+        leg_mass += LEG_MASS
+        leg_inertia += LEG_MASS * np.array([p[1] ** 2 + p[2] ** 2, p[0] ** 2 + p[2] ** 2,
+                                            p[0] ** 2 + p[1] ** 2])
+    _check_vehicle(vehicle, leg_mass, leg_inertia, g)
+    body.mass = vehicle.mass - leg_mass
+    body.inertia = np.asarray(vehicle.inertia) - leg_inertia
+    body.explicitinertial = True
+    return body
+
+
+def _skids(spec: mujoco.MjSpec, gear) -> None:
+    """The four legs made two skids: leg1 (left, +y) and leg2 (right) each a tube along x
+    (their foot geoms made capsules of the feet's radius, gear.skid_length end to end) at
+    gear.spread (default the legs' 0.7 m) from the centreline, on the legs' sprung slide
+    joints; legs 3 and 4 taken off. The four touch sites foot1..4 sit at the tubes' ends (1
+    front left, 2 rear left, 3 rear right, 4 front right: the legs' order), so the landing sees
+    four feet, the ends the deck meets."""
+    for k in (3, 4):
+        spec.delete(spec.sensor(f"touch{k}"))
+        spec.delete(spec.body(f"leg{k}"))
+    y = 0.7 if gear.spread is None else gear.spread
+    half = gear.skid_length / 2
+    ends = {1: (1, 2), 2: (4, 3)}              # skid -> (front foot, rear foot)
+    for k, side in ((2, -1.0), (1, 1.0)):      # skid 2 first: its names free foot2, touch2
+        leg = spec.body(f"leg{k}")
+        leg.pos = [0.0, side * y, leg.pos[2]]
+        foot = spec.geom(f"foot{k}")
+        zf = float(foot.pos[2])
+        foot.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+        foot.pos = [0.0, 0.0, 0.0]
+        foot.fromto = [-half, 0.0, zf, half, 0.0, zf]
+        foot.size = [foot.size[0], 0.0, 0.0]
+        front, rear = ends[k]
+        site, sensor = spec.site(f"foot{k}"), spec.sensor(f"touch{k}")
+        site.name, site.pos = f"foot{front}", [half, 0.0, zf]
+        sensor.name, sensor.objname = f"touch{front}", f"foot{front}"
+        leg.add_site(name=f"foot{rear}", pos=[-half, 0.0, zf], size=site.size)
+        spec.add_sensor(name=f"touch{rear}", type=mujoco.mjtSensor.mjSENS_TOUCH,
+                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"foot{rear}")
+
+
+def _user_vehicle(spec: mujoco.MjSpec, vehicle: Vehicle, n: int, g: float):
+    """The scene's vehicle replaced by the user's file (mjlander.vehicle.user_mjcf): its body,
+    named as ours, with a thrust actuator on each of its n rotor sites, a touch sensor on a site
+    around each foot, and the hover keyframe."""
+    from mjlander.vehicle import user_mjcf
+
+    user = user_mjcf.read(vehicle.mjcf)
+    lock = spec.equality("deck_lock")   # the deck lock goes with the body: made again below
+    kept = {k: getattr(lock, k) for k in ("type", "objtype", "name1", "name2", "active",
+                                          "solref", "solimp", "data")}
+    spec.delete(spec.body("quadrotor"))
+    for a in list(spec.actuators):
+        spec.delete(a)
+    for sensor in list(spec.sensors):
+        spec.delete(sensor)
+    spec.delete(spec.key("hover"))
+    body = user_mjcf.attach(spec, user, "quadrotor")
+    if spec.equality("deck_lock") is None:
+        spec.add_equality(name="deck_lock", **kept)
+    hover = frame.hover_speed(vehicle, g)
+    if hover >= vehicle.omega_max:
+        raise ConfigError(f"vehicle.mjcf: its {vehicle.mass:g} kg need {hover:.4g} rad/s per "
+                          f"rotor to hover, not below vehicle.omega_max ({vehicle.omega_max:g} "
+                          "rad/s)")
+    for k in range(1, n + 1):
+        act = spec.add_actuator(name=f"thrust{k}", target=f"rotor{k}",
+                                trntype=mujoco.mjtTrn.mjTRN_SITE)
+        act.gainprm[0] = 1.0
+    for k in range(1, 5):
+        foot = spec.geom(f"foot{k}")
+        foot.parent.add_site(name=f"touch{k}", pos=foot.pos, size=[1.25 * foot.size[0], 0, 0],
+                             group=4)
+        spec.add_sensor(name=f"touch{k}", type=mujoco.mjtSensor.mjSENS_TOUCH,
+                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"touch{k}")
+    spec.add_key(name="hover")
+    return body
+
+
+def _reframe(spec: mujoco.MjSpec, body, hubs: np.ndarray, axes: np.ndarray) -> None:
+    """The MJCF's plus quadrotor made the frame of hubs (N, 3) m and rotor axes (N, 3): its
+    rudders (actuators, sites, fins) and arms taken off, rotor sites rotor1..N at the hubs
+    (their z along the axes) with a thrust actuator each (thrust5.. as the MJCF's thrust1,
+    appended after it), a propeller disc and an arm to each hub (visual)."""
     for i in range(1, 5):
         spec.delete(spec.actuator(f"rudder{i}"))
         spec.delete(spec.site(f"rudder{i}"))
@@ -225,19 +340,35 @@ def _reframe(spec: mujoco.MjSpec, body, hubs: np.ndarray) -> None:
     disc = min(0.55, _spacing(hubs))           # m, the propeller discs drawn, not overlapping
     for k, hub in enumerate(hubs, start=1):
         if k <= 4:
-            spec.site(f"rotor{k}").pos = hub
+            site = spec.site(f"rotor{k}")
+            site.pos = hub
         else:
-            body.add_site(name=f"rotor{k}", pos=hub)
+            site = body.add_site(name=f"rotor{k}", pos=hub)
             act = spec.add_actuator(name=f"thrust{k}", target=f"rotor{k}",
                                     trntype=mujoco.mjtTrn.mjTRN_SITE)
             act.gainprm[0] = template.gainprm[0]
             act.ctrlrange = template.ctrlrange
+        quat = _z_to(axes[k - 1])
+        if quat is not None:
+            site.quat = quat
         body.add_geom(name=f"prop{k}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=hub,
+                      quat=[1, 0, 0, 0] if quat is None else quat,
                       size=[disc, 0.01, 0], rgba=[0.3, 0.5, 0.9, 0.35],
                       contype=0, conaffinity=0, group=2, density=0)
         body.add_geom(name=f"arm{k}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
                       fromto=[0, 0, 0, hub[0], hub[1], 0], size=[0.04, 0, 0],
                       rgba=[0.2, 0.2, 0.2, 1], contype=0, conaffinity=0, group=2, density=0)
+
+
+def _z_to(d: np.ndarray) -> np.ndarray | None:
+    """The quaternion (w, x, y, z) of the shortest rotation from +z to the unit vector d; None
+    for d = +z."""
+    if d[2] == 1.0:
+        return None
+    axis = np.cross([0.0, 0.0, 1.0], d)
+    s = float(np.linalg.norm(axis))
+    angle = math.atan2(s, float(d[2]))
+    return np.concatenate([[math.cos(angle / 2)], math.sin(angle / 2) * axis / s])
 
 
 def _spacing(hubs: np.ndarray) -> float:
@@ -273,6 +404,7 @@ def for_scenario(sc) -> Plant:
 
 
 def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
+    vehicle = resolve(vehicle)
     def aid(name: str) -> int:
         return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
 
@@ -288,9 +420,16 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
     ndeck = int(model.body_jntnum[deck]) if deck >= 0 else 0
     n = len(frame.rotors(vehicle)[1])
     nrud = n if frame.has_rudders(vehicle) else 0
-    feet = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"foot{i}") for i in range(1, 5)]
+    user, skids = vehicle.mjcf is not None, vehicle.gear.kind == "skids"
+    # foot k's collision geom (a skid's tube for both its ends) and the touch site at it
+    feet = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM,
+                              f"foot{(k + 1) // 2 if skids and not user else k}")
+            for k in range(1, 5)]
+    touch = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{'touch' if user else 'foot'}{k}")
+             for k in range(1, 5)]
     legs = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"leg{i}")]
-            for i in range(1, 5)]
+            for i in range(1, 3 if skids and not user else 5)]
+    centres, radius = _feet(model, body, feet, touch, user)
     return Plant(
         model=model,
         vehicle=vehicle,
@@ -304,6 +443,8 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
         deck_qvel_adr=deck_qvel,
         deck_joints=ndeck,
         foot_geoms=np.array(feet),
+        feet=centres,
+        foot_radius=radius,
         deck_geom=deck_geom,
         leg_qpos_adr=np.array(legs, dtype=int),
         touch_adr=np.array([model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR,
@@ -312,6 +453,27 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
         rotor_offsets=_rotor_offsets(model, body, n),
         hangar=_hangar(model),
     )
+
+
+def _feet(model: mujoco.MjModel, body: int, geoms: list, sites: list, user: bool):
+    """The four foot centres in the vehicle's frame with the legs extended, m (4, 3), and the
+    feet's radius, m: the touch sites' places (a leg's sphere foot, a skid's ends) in their
+    legs' bodies; for a user's file MuJoCo's kinematics of its feet at rest (their legs may
+    hang from bodies of their own)."""
+    radius = float(model.geom_size[geoms[0], 0])
+    if not user:
+        sb = model.site_bodyid[sites]
+        return np.ascontiguousarray(model.body_pos[sb] + model.site_pos[sites], dtype=float), \
+            radius
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    R = data.xmat[body].reshape(3, 3)
+    out = (data.geom_xpos[geoms] - data.xpos[body]) @ R
+    sizes = model.geom_size[geoms, 0]
+    if np.ptp(sizes) > 1e-9:
+        raise ConfigError(f"vehicle.mjcf: the four feet must have one radius, got "
+                          f"{sizes.tolist()} m")
+    return np.ascontiguousarray(out), radius
 
 
 def _rotor_offsets(model: mujoco.MjModel, body: int, n: int) -> np.ndarray:

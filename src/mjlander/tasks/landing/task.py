@@ -101,7 +101,6 @@ class ShipLanding(Task):
     # --- the loop's hooks ------------------------------------------------------------------------
     def allocate(self, physics: Physics, nrec: int) -> None:
         p = physics.plant
-        m = p.model
         self.physics = physics
         self.deck = physics.deck
         # the per-simulation state, one row per simulation; the named attributes are views of
@@ -109,10 +108,8 @@ class ShipLanding(Task):
         self.state = initial_state(self.sc, self.variation, self.deck.wave_frequency)
         for name in LANDING_STATE.names:
             setattr(self, name, self.state[name])
-        fb = m.geom_bodyid[p.foot_geoms]
         # foot centres in the vehicle frame (legs extended) and their radius, m
-        self.feet = np.ascontiguousarray(m.body_pos[fb] + m.geom_pos[p.foot_geoms], dtype=float)
-        self.foot_radius = float(m.geom_size[p.foot_geoms[0], 0])
+        self.feet, self.foot_radius = p.feet, p.foot_radius
         self.clearance = float(-self.feet[:, 2].max() + self.foot_radius)
         prm = self.prm[0]
         prm["feet"], prm["foot_radius"], prm["clearance"] = self.feet, self.foot_radius, \
@@ -133,7 +130,7 @@ class ShipLanding(Task):
         self._level = physics.attitude_gains()
         near["level_limit"] = self._level.limit
         self._force = rec.extra["contact_force"]
-        self.monitor = TouchdownMonitor.of(p, self.n, self.sc.vehicle.mass, self.cfg)
+        self.monitor = TouchdownMonitor.of(p, self.n, p.vehicle.mass, self.cfg)
 
     def setpoint(self, t: float, obs: Observation, ends: Ends) -> Setpoint:
         self._euler = obs.euler
