@@ -268,8 +268,9 @@ def test_the_fault_tolerant_hexacopter_lands_with_a_dead_rotor_and_the_others_do
         return json.loads((tmp_path / "o" / "touchdown.json").read_text())
 
     rep = land()
-    assert rep["success"] and rep["fault"] == {"rotor": 1, "time": 90.0, "thrust": 0.0,
-                                               "detected": True, "detection_delay": 0.0}
+    assert rep["success"] and rep["fault"] == {"kind": "thrust", "rotor": 1, "time": 90.0,
+                                               "thrust": 0.0, "detected": True,
+                                               "detection_delay": 0.0}
     # undetected, or on the alternating hexa, the vehicle tumbles: the report says so
     for extra in (["--set", "faults.detected=false"], ["--set", "vehicle.frame.layout=hexa_x"]):
         rep = land(*extra)

@@ -606,12 +606,24 @@ def _open_unit(v: float) -> str | None:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Faults:
-    """A rotor's failure in flight (mjlander.vehicle.faults): from its time on the rotor turns
-    at thrust x its commanded speed (its thrust and drag torque with it: a failing motor or
-    ESC); detected, the allocation re-plans on the rotors left (the demand's pseudo-inverse
-    through them) detection_delay s later."""
+    """A failure in flight (mjlander.vehicle.faults): from its time on a rotor turns at thrust x
+    its commanded speed (kind thrust: its thrust and drag torque with it, a failing motor), or
+    stops for duration s and comes back (kind dropout: an ESC that cuts out and re-arms), or a
+    rudder holds the deflection it had (kind rudder: stuck; the paper's frame). Detected, the
+    allocation re-plans on the rotors left (the demand's pseudo-inverse through them)
+    detection_delay s later."""
 
-    rotor: int = param(1, "-", positive, doc="which rotor, counted from 1 as vehicle.frame's")
+    kind: str = param("thrust", "-", one_of("thrust", "dropout", "rudder"),
+                      doc="thrust: the rotor at a fraction from the fault on; dropout: the rotor "
+                          "dead for duration s, then back; rudder: the rotor's rudder stuck")
+    rotor: int = param(1, "-", positive, doc="which rotor (or its rudder), counted from 1 as "
+                                               "vehicle.frame's")
+    phase: str | None = param(
+        None, "-", one_of("approach", "align", "hold", "descend", "go_around", "touchdown"),
+        doc="landings: time (or time_range) counts from the first entry into this phase, not "
+            "from the start (a phase the run never enters: no fault)")
+    duration: float = param(1.0, "s", positive, doc="dropout: how long the rotor is dead (our "
+                            "default)")
     time: float = param(100.0, "s", nonnegative, doc="when (time_range: drawn per run)")
     time_range: tuple[float, float] | None = param(
         None, "s", _range, all_of(nonnegative),

@@ -19,6 +19,11 @@ never the loop. Every control period the loop calls, in this order:
   finalize(physics, ends)      once, after the last step
   report(i, status, reason)    simulation i's report, as plain data
 
+and, for what a scenario times by the task's progress (faults.phase), the query
+
+  phase_entered(name)          each simulation's first entry into the named phase, s (inf
+                               before), or None if the task has no such phase
+
 A task never steps MuJoCo and never ends a simulation itself: it adds to `ends` what should end,
 with a status and a reason, and the loop ends it. A hook's body may be one fused compiled call:
 that is an implementation of the contract, not a change to it.
@@ -159,6 +164,11 @@ class Task(abc.ABC):
     def report(self, i: int, status: ExitStatus, reason: str) -> dict:
         """Simulation i's outcome as plain data."""
         return {"status": status.name.lower(), "success": bool(status.ok), "reason": reason}
+
+    def phase_entered(self, name: str) -> np.ndarray | None:
+        """Each simulation's first entry into the phase called name, s (nsim,; inf before it);
+        None: the task has no such phase (the default)."""
+        return None
 
 
 # an outside driver of the loop (mjlander.envs) and BatchSim.episode

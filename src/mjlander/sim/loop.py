@@ -21,7 +21,7 @@ import time as _time
 import numpy as np
 from mujoco import batch as mjbatch
 
-from mjlander.config import Scenario
+from mjlander.config import ConfigError, Scenario
 from mjlander.core import interrupt as _interrupt
 from mjlander.core.contract import Ends, ExitStatus, Observation, StepPlan, StepView, Task
 from mjlander.core.limits import check_memory
@@ -219,6 +219,11 @@ class BatchSim:
             deck.drive()
             self.batch.forward()
         task.allocate(physics, nsteps + 1)
+        phase = self.fault.cfg.phase if self.fault is not None else None
+        if phase is not None and task.phase_entered(phase) is None:
+            raise ConfigError(f"faults.phase: this scenario's task has no phase {phase!r} (a "
+                              "landing's phases: approach, align, hold, descend, go_around, "
+                              "touchdown)")
         ends = Ends(self.active)
         pa = self.plant
         div = self.scenario.divergence
@@ -260,6 +265,8 @@ class BatchSim:
             if over is not None and over.motors is not None:
                 set_motors(over.motors, over.motor_rows, aprm, alloc.rows)
             if self.fault is not None:
+                if phase is not None:   # timed from the task's phase (faults.phase)
+                    self.fault.at_phase(task.phase_entered(phase))
                 self.fault.apply(t, cmd.u, alloc)
             actuate(aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc, ids,
                     alloc.rows, fw)

@@ -1,9 +1,16 @@
-"""A rotor's failure in flight (the scenario's faults section) and the allocation that
-re-plans around it.
+"""A failure in flight (the scenario's faults section) and the allocation that re-plans
+around it.
 
 From the fault's time t_f (per run: faults.time, or drawn from faults.time_range with the run's
-own stream "fault") rotor k turns at f x its commanded speed, f = faults.thrust: its thrust and
-drag torque scale with it (the paper's thrust and torque are linear in the speed). Undetected,
+own stream "fault"; with faults.phase counted from the run's first entry into that landing
+phase) rotor k turns at f x its commanded speed, f = faults.thrust (kind thrust): its thrust and
+drag torque scale with it (the paper's thrust and torque are linear in the speed). Kind dropout
+is an ESC that cuts out and re-arms: the rotor gives nothing from t_f to t_f + duration, then
+turns as commanded again (the rotor's spin-up is the motor lag, vehicle.motor_time_constant, if
+any). Kind rudder (the paper's frame): rudder k holds the deflection it had at t_f while the
+allocation goes on commanding the others (its thrust loss stays the shared one the allocation
+computes for the commanded deflection: at most 3.8 % of that rotor's thrust, at full deflection
+against none; our simplification). Undetected,
 the allocation goes on as if all rotors worked (the controller's loops fight the lost thrust
 and torque). Detected (faults.detected, detection_delay s after t_f), the allocation re-plans:
 the effectiveness through the rotors as they are, B' = B diag(1, .., f, .., 1), its
@@ -42,19 +49,38 @@ def fault_times(sc: Scenario, seeds) -> np.ndarray:
 
 
 class RotorFault:
-    """The scenario's rotor fault for a batch (apply, every control step after the allocation).
+    """The scenario's fault for a batch (apply, every control step after the allocation).
 
     Args:
       sc: the scenario (its faults section; None: no fault, apply does nothing).
       seeds: per simulation, (nsim,).
       allocator: the batch's (mjlander.vehicle.actuation.Allocator): its B, omega_max.
+
+    Attributes:
+      times: each run's fault time, s (nsim,); with faults.phase inf until the task reports the
+        phase entered (at_phase).
     """
 
     def __init__(self, sc: Scenario, seeds, allocator):
         f = sc.faults
-        self.times = fault_times(sc, seeds)
+        self.delay = fault_times(sc, seeds)    # after the start, or after the phase's entry
+        self.times = self.delay.copy() if f.phase is None else np.full(len(self.delay), np.inf)
         self.cfg = f
         n = allocator.rotors
+        if f.kind == "rudder":
+            if not allocator.rudders:
+                raise ConfigError("faults.kind: a stuck rudder needs the paper's frame (this "
+                                  "one has no rudders)")
+            if f.rotor > allocator.rudders:
+                raise ConfigError(f"faults.rotor: the frame has {allocator.rudders} rudders "
+                                  f"(counted from 1), got {f.rotor}")
+            if f.detected:
+                raise ConfigError("faults.detected: a stuck rudder is not re-planned (the "
+                                  "other rudders and the rotors fly on as commanded); set "
+                                  "faults.detected false")
+            self.k = f.rotor - 1
+            self.held = np.full(len(self.delay), np.nan)   # rad, each run's stuck deflection
+            return
         if f.rotor > n:
             raise ConfigError(f"faults.rotor: the frame has {n} rotors (counted from 1), got "
                               f"{f.rotor}")
@@ -64,7 +90,7 @@ class RotorFault:
                               "faults.detected false to fly the fault undetected")
         self.k = f.rotor - 1
         scale = np.ones(n)
-        scale[self.k] = f.thrust
+        scale[self.k] = f.thrust if f.kind == "thrust" else 0.0   # a dropout: dead meanwhile
         b = allocator.B * scale                             # the rotors as they are
         self.Binv = np.linalg.pinv(b)
         self.Binv[scale == 0] = 0.0                         # a dead rotor's row, not 1e-16s
@@ -84,23 +110,35 @@ class RotorFault:
         self.omega_max = allocator.omega_max
         self.k_r = allocator.k_r
 
+    def at_phase(self, entered: np.ndarray) -> None:
+        """faults.phase: each run's first entry into the phase, s (nsim,; inf before), from
+        the task; the fault time follows it."""
+        self.times = self.delay + entered
+
     def apply(self, t: float, u: np.ndarray, alloc) -> None:
         """The fault on this control step's allocation alloc (Allocation; its rows changed in
         place) for the demands u (nsim, 4): re-planned where detected, the failed rotor's
-        speed scaled where failed."""
+        speed scaled (or cut, a dropout) where failed, a stuck rudder held."""
         f = self.cfg
         failed = t >= self.times - 1e-9
+        if f.kind == "dropout":
+            failed &= t < self.times + f.duration - 1e-9
         if not failed.any():
             return
+        if f.kind == "rudder":
+            new = failed & np.isnan(self.held)
+            self.held[new] = alloc.rudder[new, self.k]
+            alloc.rudder[failed, self.k] = self.held[failed]
+            return
         if f.detected:
-            rows = np.flatnonzero(t >= self.times + f.detection_delay - 1e-9)
+            rows = np.flatnonzero(failed & (t >= self.times + f.detection_delay - 1e-9))
             if len(rows):
                 demand = np.ascontiguousarray(u[rows], dtype=float)   # a copy (fancy index)
                 demand[:, 3] *= self.k_r                # no rudders: all of k_r u_psi
                 out = np.empty((len(rows), alloc.motor.shape[1]))
                 mix_rows_general(demand, self.Binv, self.omega_max, out)
                 alloc.motor[rows] = out
-        alloc.motor[failed, self.k] *= f.thrust
+        alloc.motor[failed, self.k] *= f.thrust if f.kind == "thrust" else 0.0
 
 
 def _centred(c, null, live):
@@ -195,9 +233,19 @@ def _collective_range(c, rp, s, wmax):
 
 
 def describe(sc: Scenario, t_fault: float) -> dict | None:
-    """The fault as a touchdown report names it (None without one)."""
+    """The fault as a touchdown report names it (None without one): t_fault its time in the
+    run, s (inf: a phase never entered)."""
     f = sc.faults
     if f is None:
         return None
-    return {"rotor": f.rotor, "time": float(t_fault), "thrust": f.thrust,
-            "detected": f.detected, "detection_delay": f.detection_delay}
+    out = {"kind": f.kind, "rotor": f.rotor,
+           "time": round(float(t_fault), 6) if np.isfinite(t_fault) else None}
+    if f.phase is not None:
+        out["phase"] = f.phase
+    if f.kind == "thrust":
+        out["thrust"] = f.thrust
+    if f.kind == "dropout":
+        out["duration"] = f.duration
+    if f.kind != "rudder":
+        out.update(detected=f.detected, detection_delay=f.detection_delay)
+    return out

@@ -107,5 +107,8 @@ def touchdown_report(task, i: int, status: ExitStatus, reason: str) -> dict:
         "lock_time": f(task.locked_at[i]),
     }
     if task.sc.faults is not None:     # the fault the run flew (mjlander.vehicle.faults)
-        report["fault"] = describe(task.sc, fault_times(task.sc, task.seeds[i:i + 1])[0])
+        t_fault = fault_times(task.sc, task.seeds[i:i + 1])[0]
+        if task.sc.faults.phase is not None:   # timed from the run's entry into the phase
+            t_fault = t_fault + task.phase_entered(task.sc.faults.phase)[i]
+        report["fault"] = describe(task.sc, t_fault)
     return report

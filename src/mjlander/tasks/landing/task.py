@@ -76,6 +76,9 @@ class ShipLanding(Task):
         self.phase = np.full(n, APPROACH, dtype=int)
         self.phase_log: list[list[tuple[str, float]]] = [[(KEYS[APPROACH], 0.0)]
                                                          for _ in range(n)]
+        # each phase's first entry per simulation, s (inf before it): phase_entered
+        self.entered = np.full((n, len(KEYS)), np.inf)
+        self.entered[:, APPROACH] = 0.0
         # the deck-motion predictor (predictor: ar), fed every control step from the start
         self.pred_prm = predictor_params(self.cfg.ar, scenario.simulation.control_period)
         self.pred = predictor_state(n)
@@ -271,7 +274,13 @@ class ShipLanding(Task):
             for i in np.flatnonzero(n):
                 for ph in events[i, :n[i]]:
                     self.phase_log[i].append((KEYS[ph], round(t, 3)))
+                    self.entered[i, ph] = min(self.entered[i, ph], t)
             n[:] = 0
+
+    def phase_entered(self, name: str) -> np.ndarray | None:
+        """Each simulation's first entry into the landing phase name (approach, ..., locked),
+        s, inf before it (the contract's query: faults.phase)."""
+        return self.entered[:, KEYS.index(name)] if name in KEYS else None
 
     def _enter(self, mask: np.ndarray, phase: int, t: float) -> None:
         """The simulations in mask into phase (the kernels' enter), logged."""
