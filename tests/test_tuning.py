@@ -77,6 +77,21 @@ def test_acceleration_feedforward_tilts_toward_the_reference_acceleration():
     assert cmd.angle_d[0, 0] == pytest.approx(0.1)
 
 
+def test_tilt_feedforward_off_keeps_the_vertical_feedforward_alone():
+    # the same reference acceleration (0.981 m/s^2 forward, 1 m/s^2 up): the thrust takes m a_z
+    # either way, the tilt a_x / g only with tilt_feedforward
+    acc = np.array([[0.981, 0.0, 1.0]])
+    out = {}
+    for tff in (True, False):
+        pid = cascade(feedforward=True, tilt_feedforward=tff,
+                      gains=config.Gains(x=config.PID(), y=config.PID(), z=config.PID()))
+        cmd = pid(np.zeros((1, 3)), np.zeros((1, 3)), np.zeros((1, 3)), np.zeros(1),
+                  acc_d=acc)
+        out[tff] = (cmd.angle_d[0, 0], cmd.u[0, 0])
+    assert out[True][0] == pytest.approx(0.1) and out[False][0] == 0.0
+    assert out[True][1] == out[False][1] == pytest.approx(100.0 * 1.0)
+
+
 def test_motor_lag_is_a_first_order_filter_with_the_configured_time_constant():
     plant = model.load(config.Vehicle(motor_time_constant=0.1), with_deck=False)
     m = plant.model

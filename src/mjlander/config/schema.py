@@ -235,6 +235,11 @@ class Controller:
     attitude_rate_limit: float = param(0.0, "rad/s", nonnegative,
                                        doc="bound on the attitude demand's rate fed forward; "
                                            "0: none")
+    tilt_feedforward: bool = param(
+        True, "-", doc="with feedforward: the reference's horizontal velocity and acceleration "
+                       "into the tilt and the attitude demand's rate into the attitude loops; "
+                       "false: the vertical feedforward alone (a vehicle of real inertia, whose "
+                       "rotors cannot give the noise's attitude demands: docs/aircraft.md)")
     mixer: str = param("desaturate", "-", one_of(*MIXERS),
                        doc="desaturate: keep roll/pitch, then thrust, give up yaw first; "
                            "clip: each motor clipped to [0, omega_max] (a real ESC; not in the "

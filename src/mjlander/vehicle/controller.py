@@ -83,6 +83,7 @@ CONTROLLER_PARAMS = layout(
     ("j_theta", "f8"), ("j_phi", "f8"),   # kg m^2
     ("t_lag", "f8"),                   # the motors' lag over a period, 1 - exp(-dt / tau)
     ("rate_limit", "f8"),              # rad/s, attitude_rate_limit (0: none)
+    ("tilt_feedforward", "?"),         # feedforward into x, y and the attitude (not z alone)
 )
 
 
@@ -144,7 +145,9 @@ class CascadePID:
     no feed-forward, free integrators. Options (Controller config):
       gravity_feedforward: m g added to u_zb, so the integrator need not hold the weight.
       feedforward: the reference's acceleration into the tilt (a / g) and thrust (m a_z), and,
-        with derivative_on_measurement, its velocity into the derivative term.
+        with derivative_on_measurement, its velocity into the derivative term; tilt_feedforward
+        false keeps only the vertical part (z's acceleration and velocity), no attitude
+        demand's rate either.
       derivative_on_measurement: D acts on -dy/dt (plus the reference velocity), not de/dt: no
         kick when the reference jumps.
       derivative_filter: omega_f of a first-order filter on the derivative, rad/s (0: off).
@@ -225,6 +228,7 @@ class CascadePID:
         p["t1"], p["t2"], p["t3"], p["t_max"] = tob.l1, tob.l2, tob.l3, tob.d_max
         p["j_theta"], p["j_phi"], p["t_lag"] = tob.j_theta, tob.j_phi, tob.lag
         p["rate_limit"] = cfg.attitude_rate_limit
+        p["tilt_feedforward"] = cfg.tilt_feedforward
         self._zero3 = np.zeros((nsim, 3))
 
     def attitude_gains(self) -> tuple[np.ndarray, np.ndarray]:
@@ -284,6 +288,7 @@ def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, state, para
     place (its demand and raw fields), params (CONTROLLER_PARAMS, (1,)) holds the constants."""
     const = params[0]
     ff, dt, mass, g = const.feedforward, const.dt, const.mass, const.gravity
+    tff = ff and const.tilt_feedforward
     max_tilt, uz_max = const.max_tilt, const.uz_max
     e = np.empty(6)
     yv = np.empty(6)
@@ -303,15 +308,16 @@ def _outer(pos, euler, pos_d, psi_d, acc_d, vel_d, has_acc, has_vel, state, para
             ax = ZXY[k]
             yv[k] = pos[i, ax]
             e[k] = pd[ax] - yv[k]
-            vref[k] = vd[ax] if (ff and has_vel) else 0.0
+            vref[k] = vd[ax] if (ff and has_vel and (k == 0 or tff)) else 0.0
         pid3(row, 0, e, yv, vref, ff and has_vel, started, const, out)
         u_zb, u_x, u_y = out[0], out[1], out[2]
         if const.gravity_feedforward:
             u_zb = u_zb + mass * g
         if ff and has_acc:
             u_zb = u_zb + mass * acc_d[i, 2]
-            u_x = u_x + acc_d[i, 0] / g
-            u_y = u_y + acc_d[i, 1] / g
+            if tff:
+                u_x = u_x + acc_d[i, 0] / g
+                u_y = u_y + acc_d[i, 1] / g
         if const.observer:
             observer_update(row.observer, pos[i], started, dt, const.l1, const.l2, const.l3,
                             const.d_max)
@@ -357,7 +363,7 @@ def _inner(euler, demand, state, params, started, cmd):
         # the yaw error the shorter way round, eqs. (33)-(34)
         e[3], e[4], e[5] = theta_d - theta, phi_d - phi, wrap1(psi_d - psi)
         yv[3], yv[4], yv[5] = theta, phi, psi
-        has_aref = ff and dom and started
+        has_aref = ff and dom and started and const.tilt_feedforward
         if ff and dom:
             # the desired attitude's rate into the derivative term (finite difference)
             if started:

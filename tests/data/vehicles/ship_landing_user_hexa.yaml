@@ -12,4 +12,4 @@ vehicle:
   omega_max: 200.0
   rotor_radius: 0.45
   area: 0.4
-controller: {profile: mjlander, feedforward: false}
+controller: {profile: mjlander, tilt_feedforward: false}
