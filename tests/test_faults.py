@@ -91,12 +91,16 @@ def _land(tmp_path, scenario, *sets):
 
 def test_faults_in_landings_end_as_their_reports_say(tmp_path):
     # a rotor lost one second into the descent: the fault's time is the descent's entry + 1 s
-    rep, _ = _land(tmp_path, "ship_landing_hexa_fault", "faults.phase=descend",
-                   "faults.time=1.0")
+    rep, ts = _land(tmp_path, "ship_landing_hexa_fault", "faults.phase=descend",
+                    "faults.time=1.0")
     descend = next(p["t"] for p in rep["phases"] if p["phase"] == "descend")
     assert rep["fault"]["phase"] == "descend"
     assert rep["fault"]["time"] == pytest.approx(descend + 1.0, abs=1e-9)
     assert rep["success"], rep["reason"]
+    # and the rotor did stop then: turning 10 ms before, at 0 rad/s from the fault on
+    motor = ts["motor"][:, 0] if ts["motor"].ndim == 3 else ts["motor"]
+    before, at = np.searchsorted(ts["t"], [descend + 0.99 - 1e-9, descend + 1.0 - 1e-9])
+    assert motor[before, 0] > 0 and np.all(motor[at:at + 200, 0] == 0)
     # a 2 s ESC dropout on the fault-tolerant hexa: re-planned it lands, unplanned it tumbles
     rep, ts = _land(tmp_path, "ship_landing_hexa_fault", "faults.kind=dropout",
                     "faults.duration=2.0")

@@ -90,6 +90,20 @@ def test_tilt_feedforward_off_keeps_the_vertical_feedforward_alone():
         out[tff] = (cmd.angle_d[0, 0], cmd.u[0, 0])
     assert out[True][0] == pytest.approx(0.1) and out[False][0] == 0.0
     assert out[True][1] == out[False][1] == pytest.approx(100.0 * 1.0)
+    # the reference velocity (derivative on measurement): into x's derivative with it, z's
+    # either way; the attitude demand's rate: into the attitude loops only with it
+    vel = np.array([[1.0, 0.0, 1.0]])
+    for tff in (True, False):
+        pid = cascade(feedforward=True, derivative_on_measurement=True, tilt_feedforward=tff,
+                      gains=config.Gains(x=config.PID(kd=0.5), z=config.PID(kd=10.0),
+                                         theta=config.PID(kd=2.0)))
+        zero = np.zeros((1, 3))
+        pid(zero, zero, zero, np.zeros(1), vel_d=vel)
+        cmd = pid(zero, zero, zero, np.zeros(1), vel_d=vel)
+        out[tff] = (cmd.angle_d[0, 0], cmd.u[0, 0], cmd.u[0, 1])
+    assert out[True][0] == pytest.approx(0.5) and out[False][0] == 0.0
+    assert out[True][1] == out[False][1]
+    assert out[False][2] == 0.0 and out[True][2] != 0.0
 
 
 def test_motor_lag_is_a_first_order_filter_with_the_configured_time_constant():

@@ -162,14 +162,17 @@ def test_skids_carry_the_vehicle_on_four_ends():
 
 
 def _scenario_file(tmp=None):
-    """A sea state 5 landing flown by the test folder's hexacopter."""
+    """The Table 5 landing flown by the test folder's hexacopter."""
     return DATA / "ship_landing_user_hexa.yaml"
 
 
 BAD = {
     "two top bodies": (("</worldbody>", '<body name="x"><geom size=".1"/></body></worldbody>'),
                        "one body"),
-    "no rotor5": (('<site name="rotor5"', '<site name="rotorV"'), "thrust actuator|rotor"),
+    "no rotor6": (("rotor6", "rotor7"), "rotor6 is missing"),
+    "a scene's name": (('<geom name="hub"', '<geom name="deck"'), "repeated name 'deck'"),
+    "foot misses the deck": (('name="foot1" class="foot"', 'name="foot1" class="foot" '
+                              'contype="2" conaffinity="2"'), "does not collide with the deck"),
     "no thrust actuator": (('<motor class="rotor" name="thrust3"', '<motor class="rotor" '
                             'name="spin3"'), "thrust3"),
     "no spin": (('site="rotor2" gear="0 0 1 0 0 -0.02"', 'site="rotor2" gear="0 0 1 0 0 0"'),
@@ -197,12 +200,13 @@ def test_each_missing_part_is_one_line(case, tmp_path):
     text = HEXA.read_text()
     assert old in text, case
     path = tmp_path / "vehicle.xml"
-    path.write_text(text.replace(old, new, 1))
+    path.write_text(text.replace(old, new, -1 if case == "no rotor6" else 1))
     sc = load_scenario("hover")
     with pytest.raises(ConfigError, match=message) as e:
         s = override(sc, "vehicle.mjcf", str(path))
         model.resolve(s.vehicle)
         frame.inverse_mixer(s.vehicle)
+        model.load(s.vehicle, with_deck=True)
     assert "\n" not in str(e.value) and str(e.value).startswith("vehicle"), str(e.value)
 
 

@@ -26,7 +26,7 @@ from mjlander.config.schema import (
     Weather,
     Wind,
 )
-from mjlander.resources import gains_dir, models_dir, scenario_path
+from mjlander.resources import gains_dir, models_dir, scenario_path, shipped_scenarios
 
 
 class _Loader(yaml.SafeLoader):
@@ -319,8 +319,9 @@ def _read_yaml(path: Path, seen: tuple = ()) -> Any:
         # a vehicle file beside its scenario: found from the scenario's folder too
         name = vehicle["mjcf"]
         beside = path.parent / name
-        if not Path(name).is_file() and beside.is_file():
-            data["vehicle"] = dict(vehicle, mjcf=str(beside.resolve()))
+        found = Path(name) if Path(name).is_file() else beside if beside.is_file() else None
+        if found is not None:   # written into a run's config.yaml as the file it was
+            data["vehicle"] = dict(vehicle, mjcf=str(found.resolve()))
     if isinstance(data, dict) and "include" in data:
         inc = data.pop("include")
         inc = [inc] if isinstance(inc, str) else inc
@@ -330,8 +331,10 @@ def _read_yaml(path: Path, seen: tuple = ()) -> Any:
         base: dict = {}
         for name in inc:
             p = (path.parent / name).resolve()
-            if not p.is_file() and Path(name).parent == Path("."):
-                p = scenario_path(name).resolve()   # a shipped scenario by name
+            shipped = shipped_scenarios().get(Path(name).stem if Path(name).suffix in
+                                              (".yaml", ".yml") else name)
+            if not p.is_file() and Path(name).parent == Path(".") and shipped is not None:
+                p = Path(shipped).resolve()   # a shipped scenario by name
             if p in seen:
                 raise ConfigError(f"{path}: include: {name} includes itself")
             sub = _read_yaml(p, seen + (p,))

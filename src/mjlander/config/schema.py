@@ -60,8 +60,8 @@ class Gear:
     spread: float | None = param(None, "m", positive,
                                  doc="the four legs' distance from the centre, on the "
                                      "diagonals (default the MJCF's: 0.99 m, 0.7 m on each "
-                                     "axis): a wider gear for a larger frame; skids: the "
-                                     "distance from the centre to a skid's end")
+                                     "axis): a wider gear for a larger frame; skids: each "
+                                     "tube's distance from the centreline (default 0.7 m)")
     skid_length: float = param(1.4, "m", positive,
                                doc="skids: each tube's length along x, end to end (our "
                                    "default: the legs' 1.4 m fore and aft)")

@@ -171,9 +171,11 @@ def inverse_mixer(vehicle: Vehicle) -> np.ndarray:
     # equal to 1e-6: a file's hubs written to six digits share to 1e-8 (the mixer takes the
     # first rotor's share for all: a moment of 1e-6 of the thrust times the arm at most)
     if np.ptp(c) > 1e-6 * abs(c.mean()):
+        why = ("the centre of thrust is off the centre of mass, or the cants' lateral "
+               "thrusts do not cancel" if np.any(axes(vehicle)[:, 2] != 1.0) else
+               "the centre of thrust is off the centre of mass")
         raise ConfigError("vehicle.frame: the rotors do not share the collective thrust "
-                          "equally (the centre of thrust is off the centre of mass): "
-                          f"shares {np.round(c / c.sum(), 4).tolist()}")
+                          f"equally ({why}): shares {np.round(c / c.sum(), 4).tolist()}")
     return Bi
 
 

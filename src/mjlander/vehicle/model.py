@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -316,8 +317,14 @@ def _user_vehicle(spec: mujoco.MjSpec, vehicle: Vehicle, n: int, g: float):
         act.gainprm[0] = 1.0
     for k in range(1, 5):
         foot = spec.geom(f"foot{k}")
-        foot.parent.add_site(name=f"touch{k}", pos=foot.pos, size=[1.25 * foot.size[0], 0, 0],
-                             group=4)
+        try:
+            site = foot.parent.add_site(name=f"touch{k}", pos=foot.pos,
+                                        size=[1.25 * foot.size[0], 0, 0], group=4)
+        except ValueError:
+            raise ConfigError(f"vehicle.mjcf: the loader's touch site touch{k} clashes with the "
+                              "file's; rename the file's") from None
+        if foot.frame is not None:    # a foot placed in a frame: its site in the same frame
+            site.set_frame(foot.frame)
         spec.add_sensor(name=f"touch{k}", type=mujoco.mjtSensor.mjSENS_TOUCH,
                         objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"touch{k}")
     spec.add_key(name="hover")
@@ -387,10 +394,20 @@ def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
                       motor_limits=motor_limits, rolling_deck=rolling_deck,
                       spot_lever=spot_lever)
     try:
-        model = spec.compile()
+        if vehicle.mjcf is None:
+            model = spec.compile()
+        else:                 # a user's vehicle attached without a prefix: MuJoCo warns
+            from mjlander.vehicle.user_mjcf import quiet_attach
+
+            with quiet_attach():
+                model = spec.compile()
     except ValueError as e:   # a value the config's checks let through and MuJoCo refuses
-        raise ConfigError(f"vehicle: MuJoCo cannot compile the model: "
-                          f"{' '.join(str(e).split())}") from None
+        msg = ' '.join(str(e).split())
+        if vehicle.mjcf is not None:   # most likely a name the file shares with the scene
+            raise ConfigError(f"vehicle.mjcf: MuJoCo cannot compile the scene with "
+                              f"{Path(vehicle.mjcf).name}: {msg} (the scene has the deck, "
+                              "bridge, ...: rename the file's)") from None
+        raise ConfigError(f"vehicle: MuJoCo cannot compile the model: {msg}") from None
     return plant_of(model, vehicle)
 
 
@@ -405,6 +422,8 @@ def for_scenario(sc) -> Plant:
 
 def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
     vehicle = resolve(vehicle)
+    if vehicle.mjcf is not None:
+        _check_user_body(model, vehicle)
     def aid(name: str) -> int:
         return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
 
@@ -455,6 +474,18 @@ def plant_of(model: mujoco.MjModel, vehicle: Vehicle) -> Plant:
     )
 
 
+def _check_user_body(model: mujoco.MjModel, vehicle: Vehicle) -> None:
+    """The user's vehicle in the scene weighs what its file alone does (a compiler setting of
+    the file's, settotalmass or fusestatic, does not carry into the scene: refused)."""
+    b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "quadrotor")
+    got = float(model.body_subtreemass[b])
+    if abs(got - vehicle.mass) > 1e-9 * vehicle.mass:
+        raise ConfigError(f"vehicle.mjcf: its vehicle weighs {got:.6g} kg in the scene against "
+                          f"{vehicle.mass:.6g} kg alone: a compiler setting of the file's "
+                          "(settotalmass, boundmass, inertiafromgeom, fusestatic, ...) does not "
+                          "carry into the scene; give the masses in the bodies")
+
+
 def _feet(model: mujoco.MjModel, body: int, geoms: list, sites: list, user: bool):
     """The four foot centres in the vehicle's frame with the legs extended, m (4, 3), and the
     feet's radius, m: the touch sites' places (a leg's sphere foot, a skid's ends) in their
@@ -483,7 +514,8 @@ def _rotor_offsets(model: mujoco.MjModel, body: int, n: int) -> np.ndarray:
     for i in range(n):
         sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"rotor{i + 1}")
         if int(model.site_bodyid[sid]) != body:
-            raise ValueError(f"rotor{i + 1}: its site must belong to the vehicle's body")
+            raise ConfigError(f"rotor{i + 1}: its site must be on the vehicle's body itself (a "
+                              "file's fusestatic does not carry into the scene)")
         out[i] = model.site_pos[sid]
     return out
 

@@ -30,8 +30,11 @@ Each missing or wrong part is a one-line ConfigError naming it.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
+import re
+import warnings
 from pathlib import Path
 
 import mujoco
@@ -43,7 +46,8 @@ KEY = "vehicle.mjcf"
 # the largest product of inertia the controller's diagonal inertia may leave out, a fraction of
 # the largest principal moment (our choice)
 PRODUCTS_TOLERANCE = 0.02
-_PREFIX = "mjlander_user_vehicle/"
+# the deck's contype and conaffinity (models/deck.xml): a foot must share a bit with them
+DECK_BITS = 1
 
 
 @dataclasses.dataclass(frozen=True)
@@ -152,6 +156,12 @@ def _read(path: str, mtime_ns: int, size: int) -> UserVehicle:
         raise ConfigError(f"{KEY}: the vehicle needs rotor sites rotor1, rotor2, ... (at least 4, "
                           f"numbered from 1), found {len(sites)}")
     n = len(sites)
+    later = [int(m.group(1)) for i in range(model.nsite)
+             if (m := re.fullmatch(r"rotor(\d+)", mujoco.mj_id2name(
+                 model, mujoco.mjtObj.mjOBJ_SITE, i) or "")) and int(m.group(1)) > n]
+    if later:
+        raise ConfigError(f"{KEY}: rotor sites must be numbered from 1 without gaps: rotor{n + 1} "
+                          f"is missing (found rotor{min(later)})")
     hubs, axes, spins = np.empty((n, 3)), np.empty((n, 3)), np.empty(n)
     for k, sid in enumerate(sites, start=1):
         if int(model.site_bodyid[sid]) != bid:
@@ -191,8 +201,10 @@ def _read(path: str, mtime_ns: int, size: int) -> UserVehicle:
         if model.geom_type[g] != mujoco.mjtGeom.mjGEOM_SPHERE:
             raise ConfigError(f"{KEY}: foot{k} must be a sphere (the landing's foot), got a "
                               f"{mujoco.mjtGeom(model.geom_type[g]).name[7:].lower()}")
-        if model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0:
-            raise ConfigError(f"{KEY}: foot{k} does not collide (contype and conaffinity 0)")
+        if not (model.geom_contype[g] & DECK_BITS or model.geom_conaffinity[g] & DECK_BITS):
+            raise ConfigError(f"{KEY}: foot{k} does not collide with the deck (contype "
+                              f"{model.geom_contype[g]}, conaffinity {model.geom_conaffinity[g]}: "
+                              f"one of them must have the deck's bit {DECK_BITS})")
         j = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"leg{k}")
         if j < 0 or model.jnt_type[j] != mujoco.mjtJoint.mjJNT_SLIDE:
             raise ConfigError(f"{KEY}: foot{k} needs a sprung leg, a slide joint leg{k} (the "
@@ -215,6 +227,21 @@ def _read(path: str, mtime_ns: int, size: int) -> UserVehicle:
                               f"{model.jnt_range[j].tolist() if model.jnt_limited[j] else 'none'}")
     return UserVehicle(path=Path(path), body=name, com=com, mass=mass,
                        inertia=np.diag(i_com).copy(), hubs=hubs, axes=axes, spins=spins)
+
+
+@contextlib.contextmanager
+def quiet_attach():
+    """MuJoCo's warning that a spec attached without a prefix may not save (at the attach and
+    again at the compile), silenced: the scene is compiled, never saved."""
+    keep = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(lambda msg: None)
+    try:
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="Attaching a spec with an empty prefix",
+                                    category=UserWarning)
+            yield
+    finally:
+        mujoco.set_mju_user_warning(keep)
 
 
 def attach(scene: mujoco.MjSpec, vehicle: UserVehicle, name: str) -> mujoco.MjsBody:
@@ -243,15 +270,16 @@ def attach(scene: mujoco.MjSpec, vehicle: UserVehicle, name: str) -> mujoco.MjsB
         spec.delete(a)
     for s in list(spec.sensors):
         spec.delete(s)
-    # attached under a prefix (MuJoCo warns of an empty one), which is then taken off again:
-    # the convention's names are the plant's
-    new = scene.worldbody.add_frame().attach_body(body, _PREFIX, "")
-    for kind in (mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_JOINT, mujoco.mjtObj.mjOBJ_GEOM,
-                 mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_CAMERA, mujoco.mjtObj.mjOBJ_LIGHT):
-        for el in [new, *new.find_all(kind)] if kind == mujoco.mjtObj.mjOBJ_BODY else \
-                new.find_all(kind):
-            if el.name.startswith(_PREFIX):
-                el.name = el.name[len(_PREFIX):]
+    # attached without a prefix, so that the file's names and its references between them
+    # (excludes, equalities, tendons, camera targets) stay the convention's; MuJoCo warns that
+    # such a spec may not save, which it need not here
+    try:
+        with quiet_attach():
+            new = scene.worldbody.add_frame().attach_body(body, "", "")
+    except ValueError as e:   # a name the scene has too (deck, bridge, ...)
+        raise ConfigError(f"{KEY}: {vehicle.path.name} cannot join the scene: "
+                          f"{' '.join(str(e).split())} (the scene's names: the deck, bridge, "
+                          "sun, ...; rename the file's)") from None
     new.name = name
     new.pos, new.quat = [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]   # at rest where ours stands
     if not any(cam.name == "track" for cam in new.cameras):
