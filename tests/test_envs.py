@@ -121,6 +121,52 @@ def test_vector_rows_equal_single_environments_also_after_autoreset():
     single.close()
 
 
+def test_same_step_autoreset_is_what_stable_baselines3_takes():
+    """autoreset_mode same_step: a finished row starts its next episode in the step that ended
+    it; through sb3_step (mjlander.envs.sb3, Stable-Baselines3's VecEnv contract, checked here
+    without the library) the row's info holds the finished episode's last observation, and
+    every episode equals a single environment of its seed, bit for bit (float32 as SB3 keeps)."""
+    from mjlander.envs.sb3 import sb3_step
+
+    n, steps, base = 4, 400, 20
+    vec = MjlanderVectorEnv(n, scenario="hover", autoreset_mode="same_step")
+    acts = _actions_for(n, steps, 1)
+    obs, _ = vec.reset(seed=base)
+    rows = [[[obs[i]]] for i in range(n)]
+    fed = [[[]] for _ in range(n)]
+    ends = 0
+    for k in range(steps):
+        o, rew, te, tr, info = vec.step(acts[k])
+        obs32, rew32, dones, infos = sb3_step(o, rew, te, tr, info, n)
+        assert obs32.dtype == np.float32 and len(infos) == n
+        for i in range(n):
+            fed[i][-1].append(acts[k, i])
+            if dones[i]:
+                ends += 1
+                last = infos[i]["terminal_observation"]
+                assert infos[i]["TimeLimit.truncated"] is False   # random actions: a tumble
+                assert infos[i]["episode_report"]["seed"] == base + i + (len(rows[i]) - 1) * n
+                rows[i][-1].append(np.append(info["final_obs"][i], rew[i]))
+                assert np.array_equal(last, info["final_obs"][i].astype(np.float32))
+                rows[i].append([o[i]])                 # the next episode's first observation
+                fed[i].append([])
+            else:
+                assert not infos[i]
+                rows[i][-1].append(np.append(o[i], rew[i]))
+    assert ends >= 3
+    single = MjlanderEnv("hover")
+    for i in range(n):
+        for e, episode in enumerate(rows[i][:-1]):
+            want = _episode(single, base + i + e * n, fed[i][e])
+            assert len(want) == len(episode)
+            for x, y in zip(want, episode):
+                assert np.array_equal(x, y), (i, e)
+    vec.close()
+    single.close()
+    with pytest.raises(ValueError, match="autoreset_mode"):
+        MjlanderVectorEnv(1, scenario="hover", autoreset_mode="disabled")
+
+
 def test_vector_landing_rows_equal_single_landings():
     n, steps = 3, 120
     vec = gymnasium.make_vec("mjlander/ShipLanding-v0", num_envs=n,
@@ -227,3 +273,38 @@ def test_rgb_array_frames_only_read_the_state(env_id):
         warnings.simplefilter("ignore")
         assert silent.render() is None
     silent.close()
+
+
+def test_train_without_the_training_extra_is_one_line(tmp_path, capsys):
+    # the test install has no Stable-Baselines3: the command says how to get it, exit code 2
+    pytest.importorskip("gymnasium")
+    try:
+        import stable_baselines3  # noqa: F401
+        pytest.skip("the training extra is installed here")
+    except ImportError:
+        pass
+    from mjlander.app.cli import main
+
+    assert main(["train", "hover", "--timesteps", "100", "--out", str(tmp_path / "t")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "pip install 'mjlander[train]'" in err[0], err
+    assert not (tmp_path / "t").exists()            # checked before any work or folder
+
+
+def test_attitude_offset_centres_the_action_on_the_hover_and_hover_pays_its_error():
+    # zeros: the weight, level, the reference's heading; the reward on a path: the distance
+    # closed, less 0.1 per second and less 1.0 per m of true error per second
+    env = MjlanderEnv("hover", action="attitude_offset")
+    env.reset(seed=4)
+    ep = env._episodes
+    over = ep.space.override(np.zeros((1, 4)), ep.view)
+    np.testing.assert_allclose(over.attitude[0], [100.0 * 9.81, 0.0, 0.0, 0.0], atol=1e-9)
+    over = ep.space.override(np.array([[1.0, -1.0, 0.5, 1.0]]), ep.view)
+    np.testing.assert_allclose(over.attitude[0], [1.5 * 981.0, -0.25, 0.125, 0.5], atol=1e-9)
+    for _ in range(100):
+        before = ep._progress[0]
+        obs, r, te, tr, _ = env.step(np.zeros(4))
+        after = ep._progress[0]
+        assert r == pytest.approx(after - before - 0.1 * 0.01 + 1.0 * 0.01 * after, abs=1e-12)
+        assert not (te or tr)
+    env.close()

@@ -91,6 +91,19 @@ def test_wheel_carries_every_package_of_the_checkout(installed):
     assert modules == {n for n in names if n.endswith(".py")}
 
 
+def test_wheel_declares_the_training_extra(installed):
+    """``pip install 'mjlander[train]'`` from the wheel brings Stable-Baselines3 (and its torch;
+    not installed here: the suite stays small) beside Gymnasium."""
+    wheel, _, _ = installed
+    zf = zipfile.ZipFile(wheel)
+    (meta,) = [n for n in zf.namelist() if n.endswith(".dist-info/METADATA")]
+    text = zf.read(meta).decode()
+    assert "Provides-Extra: train" in text
+    reqs = [line for line in text.splitlines() if line.startswith("Requires-Dist:")
+            and 'extra == "train"' in line]
+    assert any("stable-baselines3" in r for r in reqs) and any("gymnasium" in r for r in reqs)
+
+
 def test_installed_wheel_makes_and_steps_a_gymnasium_environment(installed):
     """What the README advertises for RL users, from the wheel: ``mjlander[rl]`` declares
     Gymnasium, and ``import mjlander.envs`` registers environments that make, reset and step."""

@@ -30,7 +30,13 @@ from mjlander.app.commands import (
     cmd_view,
 )
 from mjlander.app.ship_commands import add_ship_commands
-from mjlander.app.study_commands import cmd_envelope, cmd_montecarlo, cmd_sweep, cmd_tune
+from mjlander.app.study_commands import (
+    cmd_envelope,
+    cmd_montecarlo,
+    cmd_sweep,
+    cmd_train,
+    cmd_tune,
+)
 from mjlander.config import ConfigError
 from mjlander.config.schema import MIXERS
 from mjlander.core import interrupt
@@ -221,6 +227,25 @@ def _add_study_commands(sub) -> None:
     tu.add_argument("--set", action="append", metavar="KEY=VALUE")
     _force(tu)
     tu.set_defaults(func=cmd_tune)
+
+    tr = sub.add_parser("train", help="PPO on a scenario's environment (Stable-Baselines3; "
+                                      "pip install 'mjlander[train]')")
+    tr.add_argument("scenario", help="a path scenario (Hover-v0's hover) or a landing")
+    tr.add_argument("--out", required=True, help="folder for the policy, log, curve, evaluation")
+    tr.add_argument("--timesteps", type=int, default=1_000_000,
+                    help="control steps over all sub-environments (default 1e6)")
+    tr.add_argument("--num-envs", type=int, default=16, help="sub-environments (default 16)")
+    tr.add_argument("--seed", type=_seed, default=0)
+    tr.add_argument("--action", choices=["thrust_attitude", "attitude_offset", "motors"],
+                    default="attitude_offset")
+    tr.add_argument("--n-steps", type=int, default=256,
+                    help="PPO's rollout per sub-environment (default 256)")
+    tr.add_argument("--batch-size", type=int, default=1024, help="PPO's minibatch (default 1024)")
+    tr.add_argument("--eval-seeds", type=int, default=4,
+                    help="held-out seeds the policy is scored on (default 4)")
+    tr.add_argument("--set", action="append", metavar="KEY=VALUE")
+    _force(tr)
+    tr.set_defaults(func=cmd_train)
 
     t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
     t.add_argument("--seeds", type=_count, default=3, help="seeds per case (default 3)")

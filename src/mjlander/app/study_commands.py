@@ -249,3 +249,25 @@ def _bandwidths(items: list[str] | None, control_period: float) -> dict[str, flo
             raise ConfigError(f"--bandwidth {item!r} [rad/s]: must be > 0 and <= {top:.3g} (a "
                               f"quarter of pi / control_period), got {v}")
     return bw
+
+
+def cmd_train(args) -> int:
+    from mjlander.studies.train import _require, train
+
+    sc = _load(args.scenario, args.set)
+    for name, low in (("timesteps", 1), ("num_envs", 1), ("n_steps", 2), ("batch_size", 2),
+                      ("eval_seeds", 1)):
+        if not low <= getattr(args, name) <= 10 ** 9:
+            raise ConfigError(f"--{name.replace('_', '-')}: must be {low} to 1e9, got "
+                              f"{getattr(args, name)}")
+    if args.batch_size > args.n_steps * args.num_envs:
+        raise ConfigError(f"--batch-size: at most --n-steps x --num-envs "
+                          f"({args.n_steps * args.num_envs}), got {args.batch_size}")
+    _require()
+    out = Outputs("train", force=args.force).folder(args.out, "--out")
+    train(sc, Path(out), timesteps=args.timesteps, num_envs=args.num_envs, seed=args.seed,
+          action=args.action, n_steps=args.n_steps, batch_size=args.batch_size,
+          eval_seeds=args.eval_seeds)
+    print(f"wrote {out}: policy.zip, vecnormalize.pkl, progress.csv, learning_curve.png, "
+          "evaluation.json, checkpoints/")
+    return EXIT_OK

@@ -63,7 +63,7 @@ class Episodes:
         ignored). Returns (obs, reward, terminated, truncated, ended): (n, obs dim) and (n,)
         each; ended marks the rows that ended in this step."""
         action = np.clip(np.asarray(action, dtype=float).reshape(self.n, -1), -1.0, 1.0)
-        over = self.space.override(action)
+        over = self.space.override(action, self.view)
         if over.motors is not None:
             over.motor_rows = self._flying()
         if self.result is None:
@@ -79,7 +79,8 @@ class Episodes:
         progress = self.space.progress(self.view, self.task)
         # nothing for the rows that had ended before this step
         reward = np.where(self.done & ~ended, 0.0,
-                          progress - self._progress - self.space.time_cost)
+                          progress - self._progress - self.space.time_cost
+                          + self.space.track_cost * progress)   # progress: -distance
         self._progress = progress
         terminated = np.zeros(self.n, bool)
         truncated = np.zeros(self.n, bool)

@@ -13,6 +13,13 @@ Actions (all in [-1, 1], float64):
     built-in controller fed back as a policy flies exactly as `mjlander land` (a map centred
     on the hover, u = m g + a S, would round near the ends, and one ulp is enough to move a
     landing's discrete decisions).
+  attitude_offset (4): the same demand about the hover, for learning: u_z = m g (1 + a0 / 2)
+    N (half to one and a half the weight), theta_d = a1 OFFSET_TILT and phi_d = a2 OFFSET_TILT
+    rad (0.25 rad: 14 deg), psi_d = the reference's yaw + a3 OFFSET_YAW rad (0.5 rad); an
+    action of zeros hovers level on the reference's heading. Our choice, after PPO on
+    thrust_attitude learnt nothing in 434,000 steps (docs/envs.md: its Gaussian start, centred
+    on zero thrust with +-1 rad of tilt, tumbled within a second). Not bit for bit with the
+    autopilot (the map is not a power of two).
   motors (5; N + 1, or N without rudders, for another frame): the rotor speeds omega_k =
     (a_k + 1) / 2 omega_max rad/s (eq. 10's numbering; vehicle.frame's) and the rudders'
     deflection a_N delta_max (the thrust loss and side force as the allocator's), bypassing the
@@ -41,7 +48,10 @@ rad; 9-11 the observer's estimate, m/s^2; 12 time over duration; 13 the referenc
 
 Reward per control step: progress, the decrease of the true distance (MuJoCo's state, not the
 filtered one) from the vehicle to its goal, in m (a potential-based shaping: it sums to the
-distance closed), less TIME_COST per simulated second; at termination TERMINAL_REWARD of the
+distance closed), less TIME_COST per simulated second, and on a path (Hover) less TRACK_COST
+times that distance per simulated second (a hover that starts on its reference closes nothing:
+without it the return rewards surviving, not holding the point; our choice, since issue 33's
+first training); at termination TERMINAL_REWARD of the
 outcome: +100 a landing that meets every success criterion (landing.success), -100 any failure
 (crashed, tipped over, slid off, diverged, tumbled, unstable, gave up); a time limit truncates
 with nothing added. The goal: a landing's spot raised by the gear's clearance, a hover's
@@ -60,17 +70,19 @@ from mjlander.core.jit import kernel, wrap1
 from mjlander.vehicle import frame
 from mjlander.vehicle.controller import Limits
 
-ACTIONS = ("thrust_attitude", "motors")
+ACTIONS = ("thrust_attitude", "attitude_offset", "motors")
 
 
 def action_dim(vehicle, action: str) -> int:
     """The action vector's length: 4 (thrust_attitude), or the frame's rotors and, where it
     has them, the rudders' deflection (motors: 5 for the paper's quadrotor)."""
-    if action == "thrust_attitude":
+    if action in ("thrust_attitude", "attitude_offset"):
         return 4
     return len(frame.rotors(vehicle)[1]) + (1 if frame.has_rudders(vehicle) else 0)
 YAW_SCALE = 4.0                     # rad per unit of the yaw action (a power of two above pi)
 TIME_COST = 0.1                     # reward per simulated second
+TRACK_COST = 1.0                    # reward per m of the true error and simulated second (paths)
+OFFSET_TILT, OFFSET_YAW = 0.25, 0.5   # rad per unit of attitude_offset's tilt and yaw actions
 TERMINAL_REWARD = {ExitStatus.LANDED: 100.0}
 FAILURE_REWARD = -100.0
 LANDING_OBS, HOVER_OBS = 21, 14
@@ -105,14 +117,18 @@ class Spaces:
         self.duration = scenario.simulation.duration
         self.dt = sim.dt
         self.time_cost = TIME_COST * sim.dt
+        self.track_cost = 0.0 if landing else TRACK_COST * sim.dt
+        v = sim.plant.vehicle
+        self.weight = v.mass * float(-sim.plant.model.opt.gravity[2])   # N
         self.obs_dim = LANDING_OBS if landing else HOVER_OBS
         self.rotors = sim.allocator.rotors
         self.action_dim = action_dim(scenario.vehicle, action)
         self._prev_pos = None
 
     # --- actions ------------------------------------------------------------------------------
-    def override(self, a: np.ndarray) -> Override:
-        """The loop's Override for actions a (n, action_dim) in [-1, 1]."""
+    def override(self, a: np.ndarray, view=None) -> Override:
+        """The loop's Override for actions a (n, action_dim) in [-1, 1] (view: the loop's
+        StepView, whose setpoint's yaw attitude_offset turns about)."""
         if self.action == "motors":
             n = self.rotors
             m = np.empty((len(a), self.action_dim))
@@ -120,6 +136,12 @@ class Spaces:
             m[:, n:] = a[:, n:]
             return Override(motors=m)
         d = np.empty((len(a), 4))
+        if self.action == "attitude_offset":
+            d[:, 0] = self.weight * (1.0 + 0.5 * a[:, 0])
+            d[:, 1] = a[:, 1] * OFFSET_TILT
+            d[:, 2] = a[:, 2] * OFFSET_TILT
+            d[:, 3] = _wrap(np.broadcast_to(view.setpoint.psi, (len(a),)) + a[:, 3] * OFFSET_YAW)
+            return Override(attitude=d)
         d[:, 0] = a[:, 0] * self.thrust_scale
         d[:, 1] = a[:, 1] * self.tilt_scale
         d[:, 2] = a[:, 2] * self.tilt_scale

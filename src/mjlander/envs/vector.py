@@ -7,6 +7,11 @@ share one: the environments whose episodes start at the same step form a cohort,
 (one Batch.step for all when they started together, as after reset()). A cohort ends when all
 its rows have. Sub-environment i's episode e flies seed s + i + e num_envs after reset(seed=s),
 and equals MjlanderEnv reset with that seed, bit for bit.
+
+autoreset_mode "same_step" (gymnasium's AutoresetMode.SAME_STEP, which Stable-Baselines3's
+VecEnv contract wants: mjlander.envs.sb3) starts a finished row's next episode in the step that
+ended it: the step returns the new episode's first observation, and the finished episode's last
+observation and report under infos["final_obs"] and infos["final_info"].
 """
 
 from __future__ import annotations
@@ -26,9 +31,18 @@ class MjlanderVectorEnv(VectorEnv):
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
     def __init__(self, num_envs: int = 1, scenario="ship_landing",
-                 action: str = "thrust_attitude", set=None, render_mode=None):
+                 action: str = "thrust_attitude", set=None, render_mode=None,
+                 autoreset_mode="next_step"):
         if render_mode is not None:
             raise ValueError(f"render_mode: none is supported, got {render_mode!r}")
+        modes = {"next_step": AutoresetMode.NEXT_STEP, "same_step": AutoresetMode.SAME_STEP,
+                 AutoresetMode.NEXT_STEP: AutoresetMode.NEXT_STEP,
+                 AutoresetMode.SAME_STEP: AutoresetMode.SAME_STEP}
+        mode = modes.get(autoreset_mode)
+        if mode is None:
+            raise ValueError(f"autoreset_mode: next_step or same_step, got {autoreset_mode!r}")
+        self.metadata = dict(self.metadata, autoreset_mode=mode)
+        self._same_step = mode == AutoresetMode.SAME_STEP
         if int(num_envs) < 1:
             raise ValueError(f"num_envs: must be >= 1, got {num_envs}")
         self.num_envs = int(num_envs)
@@ -44,7 +58,7 @@ class MjlanderVectorEnv(VectorEnv):
         self._autoreset = np.zeros(self.num_envs, bool)
 
     def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
+        super().reset(seed=None if np.ndim(seed) else seed)   # a seed per row: given as is
         if seed is None:
             seed = int(self.np_random.integers(2 ** 31))
         seeds = (np.asarray(seed, np.int64) if np.ndim(seed)
@@ -65,24 +79,45 @@ class MjlanderVectorEnv(VectorEnv):
         infos: dict = {}
         restart = np.flatnonzero(self._autoreset)
         live = []
+        finished = []
         for ep, envs in self._cohorts:
             was = ~ep.done
             o, r, te, tr, ended = ep.step(actions[envs])
             e = envs[was]
             obs[e], rew[e], term[e], trunc[e] = o[was], r[was], te[was], tr[was]
             for row in np.flatnonzero(ended):
-                infos = self._add_info(infos, ep.report(row), int(envs[row]))
-            self._autoreset[envs[ended]] = True
+                env = int(envs[row])
+                if self._same_step:
+                    infos = self._add_info(infos, {"final_obs": o[row].copy(),
+                                                   "final_info": ep.report(row)}, env)
+                    finished.append(env)
+                else:
+                    infos = self._add_info(infos, ep.report(row), env)
+            if not self._same_step:
+                self._autoreset[envs[ended]] = True
             if ep.done.all():
                 ep.close()
             else:
                 live.append((ep, envs))
         self._cohorts = live
-        if len(restart):   # next-step autoreset: these return their new episode's start
+        if self._same_step and finished:   # their next episodes start now
+            restart = np.array(sorted(finished))
+        if len(restart):   # these return their new episode's start
             self._autoreset[restart] = False
             ep = self._start(restart)
             obs[restart] = ep.obs
         return obs, rew, term, trunc, infos
+
+    def true_error(self) -> np.ndarray:
+        """Each sub-environment's vehicle less its reference position now, m (num_envs, 3), from
+        MuJoCo's state, not the sensors (NaN for one about to reset): what a metric scores."""
+        out = np.full((self.num_envs, 3), np.nan)
+        for ep, envs in self._cohorts:
+            keep = ~ep.done
+            a = ep.sim.plant.qpos_adr
+            err = ep.sim.qpos[:, a:a + 3] - ep.view.setpoint.pos
+            out[envs[keep]] = err[keep]
+        return out
 
     def autopilot_action(self) -> np.ndarray:
         """The cascade's position loops' demand now, as thrust_attitude actions (num_envs, 4)
