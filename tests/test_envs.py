@@ -293,7 +293,7 @@ def test_train_without_the_training_extra_is_one_line(tmp_path, capsys):
 
 def test_attitude_offset_centres_the_action_on_the_hover_and_hover_pays_its_error():
     # zeros: the weight, level, the reference's heading; the reward on a path: the distance
-    # closed, less 0.1 per second and less 1.0 per m of true error per second
+    # closed, less 0.1 per second, plus 1 per second times max(0, 1 - error / 1 m)
     env = MjlanderEnv("hover", action="attitude_offset")
     env.reset(seed=4)
     ep = env._episodes
@@ -305,6 +305,7 @@ def test_attitude_offset_centres_the_action_on_the_hover_and_hover_pays_its_erro
         before = ep._progress[0]
         obs, r, te, tr, _ = env.step(np.zeros(4))
         after = ep._progress[0]
-        assert r == pytest.approx(after - before - 0.1 * 0.01 + 1.0 * 0.01 * after, abs=1e-12)
+        assert r == pytest.approx(after - before - 0.1 * 0.01 + 0.01 * max(0.0, 1.0 + after),
+                                  abs=1e-12)
         assert not (te or tr)
     env.close()

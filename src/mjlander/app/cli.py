@@ -241,6 +241,9 @@ def _add_study_commands(sub) -> None:
     tr.add_argument("--n-steps", type=int, default=256,
                     help="PPO's rollout per sub-environment (default 256)")
     tr.add_argument("--batch-size", type=int, default=1024, help="PPO's minibatch (default 1024)")
+    tr.add_argument("--raw-obs", action="store_true",
+                    help="observations as they are (m, m/s, rad), not VecNormalize's running "
+                         "mean and variance")
     tr.add_argument("--eval-seeds", type=int, default=4,
                     help="held-out seeds the policy is scored on (default 4)")
     tr.add_argument("--set", action="append", metavar="KEY=VALUE")

@@ -267,7 +267,7 @@ def cmd_train(args) -> int:
     out = Outputs("train", force=args.force).folder(args.out, "--out")
     train(sc, Path(out), timesteps=args.timesteps, num_envs=args.num_envs, seed=args.seed,
           action=args.action, n_steps=args.n_steps, batch_size=args.batch_size,
-          eval_seeds=args.eval_seeds)
+          eval_seeds=args.eval_seeds, normalize_obs=not args.raw_obs)
     print(f"wrote {out}: policy.zip, vecnormalize.pkl, progress.csv, learning_curve.png, "
           "evaluation.json, checkpoints/")
     return EXIT_OK

@@ -80,7 +80,8 @@ class Episodes:
         # nothing for the rows that had ended before this step
         reward = np.where(self.done & ~ended, 0.0,
                           progress - self._progress - self.space.time_cost
-                          + self.space.track_cost * progress)   # progress: -distance
+                          + self.space.track_reward * np.maximum(
+                              0.0, 1.0 + progress / spaces.TRACK_SCALE))   # progress: -distance
         self._progress = progress
         terminated = np.zeros(self.n, bool)
         truncated = np.zeros(self.n, bool)

@@ -48,10 +48,12 @@ rad; 9-11 the observer's estimate, m/s^2; 12 time over duration; 13 the referenc
 
 Reward per control step: progress, the decrease of the true distance (MuJoCo's state, not the
 filtered one) from the vehicle to its goal, in m (a potential-based shaping: it sums to the
-distance closed), less TIME_COST per simulated second, and on a path (Hover) less TRACK_COST
-times that distance per simulated second (a hover that starts on its reference closes nothing:
-without it the return rewards surviving, not holding the point; our choice, since issue 33's
-first training); at termination TERMINAL_REWARD of the
+distance closed), less TIME_COST per simulated second, and on a path (Hover) plus
+TRACK_REWARD per simulated second times max(0, 1 - distance / TRACK_SCALE) (a hover that starts
+on its reference closes nothing: without it the return paid surviving, not holding the point;
+a cost per m of error instead taught PPO to end its episodes, a failure's -100 being cheaper
+than drifting: docs/envs.md; our choices, since issue 33's first trainings); at termination
+TERMINAL_REWARD of the
 outcome: +100 a landing that meets every success criterion (landing.success), -100 any failure
 (crashed, tipped over, slid off, diverged, tumbled, unstable, gave up); a time limit truncates
 with nothing added. The goal: a landing's spot raised by the gear's clearance, a hover's
@@ -81,7 +83,8 @@ def action_dim(vehicle, action: str) -> int:
     return len(frame.rotors(vehicle)[1]) + (1 if frame.has_rudders(vehicle) else 0)
 YAW_SCALE = 4.0                     # rad per unit of the yaw action (a power of two above pi)
 TIME_COST = 0.1                     # reward per simulated second
-TRACK_COST = 1.0                    # reward per m of the true error and simulated second (paths)
+TRACK_REWARD = 1.0                  # reward per simulated second on the reference (paths)
+TRACK_SCALE = 1.0                   # m of true error at which it falls to nothing
 OFFSET_TILT, OFFSET_YAW = 0.25, 0.5   # rad per unit of attitude_offset's tilt and yaw actions
 TERMINAL_REWARD = {ExitStatus.LANDED: 100.0}
 FAILURE_REWARD = -100.0
@@ -117,7 +120,7 @@ class Spaces:
         self.duration = scenario.simulation.duration
         self.dt = sim.dt
         self.time_cost = TIME_COST * sim.dt
-        self.track_cost = 0.0 if landing else TRACK_COST * sim.dt
+        self.track_reward = 0.0 if landing else TRACK_REWARD * sim.dt
         v = sim.plant.vehicle
         self.weight = v.mass * float(-sim.plant.model.opt.gravity[2])   # N
         self.obs_dim = LANDING_OBS if landing else HOVER_OBS

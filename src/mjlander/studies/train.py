@@ -48,7 +48,7 @@ def _require():
 
 def train(sc: Scenario, out: Path, *, timesteps: int, num_envs: int = 16, seed: int = 0,
           action: str = "attitude_offset", n_steps: int = 256, batch_size: int = 1024,
-          eval_seeds: int = 4, log=print) -> dict:
+          eval_seeds: int = 4, normalize_obs: bool = True, log=print) -> dict:
     """Train PPO on the scenario's environment (a landing or a path); returns the evaluation."""
     _require()
     import torch
@@ -63,7 +63,7 @@ def train(sc: Scenario, out: Path, *, timesteps: int, num_envs: int = 16, seed: 
     out.mkdir(parents=True, exist_ok=True)
     venv = vec_env(num_envs, sc, action)
     venv.seed(seed)
-    venv = VecNormalize(VecMonitor(venv), norm_obs=True, norm_reward=True)
+    venv = VecNormalize(VecMonitor(venv), norm_obs=normalize_obs, norm_reward=True)
     model = PPO("MlpPolicy", venv, seed=seed, n_steps=n_steps, batch_size=batch_size,
                 device="cpu", verbose=0)
     model.set_logger(configure(str(out), ["csv"]))
@@ -75,10 +75,10 @@ def train(sc: Scenario, out: Path, *, timesteps: int, num_envs: int = 16, seed: 
     venv.save(str(out / "vecnormalize.pkl"))
     venv.close()
     curve(out / "progress.csv", out / "learning_curve.png", title=sc.name)
-    result = evaluate(sc, model, venv.obs_rms, venv.clip_obs, venv.epsilon, action,
-                      seeds=EVAL_SEED + np.arange(eval_seeds))
+    result = evaluate(sc, model, venv.obs_rms if normalize_obs else None, venv.clip_obs,
+                      venv.epsilon, action, seeds=EVAL_SEED + np.arange(eval_seeds))
     result.update(timesteps=int(model.num_timesteps), num_envs=num_envs, seed=seed,
-                  n_steps=n_steps, batch_size=batch_size)
+                  n_steps=n_steps, batch_size=batch_size, normalize_obs=normalize_obs)
     (out / "evaluation.json").write_text(json.dumps(result, indent=2))
     med = result["mean_error_median"]
     log(f"trained {model.num_timesteps} steps; evaluation on {eval_seeds} held-out seeds: "
@@ -105,7 +105,8 @@ def evaluate(sc: Scenario, model, obs_rms, clip_obs: float, epsilon: float, acti
     status = [""] * n
     k = 0
     while alive.any():
-        norm = np.clip((obs - obs_rms.mean) / np.sqrt(obs_rms.var + epsilon), -clip_obs, clip_obs)
+        norm = obs if obs_rms is None else \
+            np.clip((obs - obs_rms.mean) / np.sqrt(obs_rms.var + epsilon), -clip_obs, clip_obs)
         act, _ = model.predict(norm.astype(np.float32), deterministic=True)
         obs, _, te, tr, info = vec.step(act)
         k += 1
