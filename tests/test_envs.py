@@ -18,7 +18,7 @@ from mjlander.tasks.landing import run_landing  # noqa: E402
 
 
 @pytest.mark.parametrize("env_id", ["mjlander/ShipLanding-v0", "mjlander/Hover-v0"])
-@pytest.mark.parametrize("action", ["thrust_attitude", "motors"])
+@pytest.mark.parametrize("action", ["thrust_attitude", "residual", "motors"])
 def test_gymnasium_check_env_passes(env_id, action):
     from gymnasium.utils.env_checker import check_env
 
@@ -30,7 +30,7 @@ def test_gymnasium_check_env_passes(env_id, action):
         check_env(env.unwrapped)
     n_obs = LANDING_OBS if "Ship" in env_id else HOVER_OBS
     assert env.observation_space.shape == (n_obs,)
-    assert env.action_space.shape == ((4,) if action == "thrust_attitude" else (5,))
+    assert env.action_space.shape == ((5,) if action == "motors" else (4,))
     env.close()
 
 
@@ -78,6 +78,23 @@ def test_the_autopilot_through_the_environment_lands_seed_3_as_mjlander_land():
     closed = env.unwrapped._episodes._progress[0] - p0
     assert closed > 100.0
     assert ret == pytest.approx(closed - 0.1 * steps * 0.01 + 100.0, abs=1e-6)
+    env.close()
+
+
+def test_a_zero_residual_held_five_periods_lands_seed_3_as_mjlander_land():
+    # the residual corrects the cascade's demand of every control period: zeros fly the
+    # autopilot bit for bit, also with the action held over five periods
+    env = MjlanderEnv("ship_landing", action="residual", action_repeat=5)
+    env.reset(seed=3)
+    steps = 0
+    while True:
+        obs, r, te, tr, info = env.step(np.zeros(4))
+        steps += 1
+        if te or tr:
+            break
+    res, task = run_landing(load_scenario("ship_landing"), [3], lean=True)
+    assert info["touchdown"] == task.report(0, res.status[0], res.reason[0])
+    assert info["status"] == "landed" and steps == -(-(res.end_step[0] + 1) // 5)
     env.close()
 
 
@@ -293,19 +310,160 @@ def test_train_without_the_training_extra_is_one_line(tmp_path, capsys):
 
 def test_attitude_offset_centres_the_action_on_the_hover_and_hover_pays_its_error():
     # zeros: the weight, level, the reference's heading; the reward on a path: the distance
-    # closed, less 0.1 per second, plus 1 per second times max(0, 1 - error / 1 m)
+    # closed, less 0.1 per second, plus 1 per second times exp(-error / 1 m)
     env = MjlanderEnv("hover", action="attitude_offset")
     env.reset(seed=4)
     ep = env._episodes
     over = ep.space.override(np.zeros((1, 4)), ep.view)
     np.testing.assert_allclose(over.attitude[0], [100.0 * 9.81, 0.0, 0.0, 0.0], atol=1e-9)
     over = ep.space.override(np.array([[1.0, -1.0, 0.5, 1.0]]), ep.view)
-    np.testing.assert_allclose(over.attitude[0], [1.5 * 981.0, -0.25, 0.125, 0.5], atol=1e-9)
+    np.testing.assert_allclose(over.attitude[0], [2.0 * 981.0, -math.pi / 4, math.pi / 8, 0.5],
+                               atol=1e-9)   # twice the weight, Table 2's 45 deg tilt limit
     for _ in range(100):
         before = ep._progress[0]
         obs, r, te, tr, _ = env.step(np.zeros(4))
         after = ep._progress[0]
-        assert r == pytest.approx(after - before - 0.1 * 0.01 + 0.01 * max(0.0, 1.0 + after),
+        assert r == pytest.approx(after - before - 0.1 * 0.01 + 0.01 * math.exp(after),
                                   abs=1e-12)
         assert not (te or tr)
     env.close()
+
+
+@pytest.mark.parametrize("vector", [False, True])
+def test_action_repeat_holds_the_action_and_sums_the_rewards(vector):
+    # 23 control periods: four steps of 5 and a last of 3, truncated where the periods' own
+    # episode is; every step's observation is its last period's, its reward their sum
+    sets = {"simulation.duration": 0.23}
+    one = MjlanderEnv("hover_wind", action="attitude_offset", set=sets)
+    if vector:
+        rep = MjlanderVectorEnv(2, "hover_wind", action="attitude_offset", set=sets,
+                                action_repeat=5)
+        obs_r, _ = rep.reset(seed=[7, 7])
+    else:
+        rep = MjlanderEnv("hover_wind", action="attitude_offset", set=sets, action_repeat=5)
+        obs_r, _ = rep.reset(seed=7)
+    obs1, _ = one.reset(seed=7)
+    np.testing.assert_array_equal(np.atleast_2d(obs_r)[0], obs1)
+    rng = np.random.default_rng(0)
+    steps = 0
+    while True:
+        a = rng.uniform(-0.3, 0.3, 4)
+        total, k = 0.0, 0
+        while k < 5:
+            obs1, r1, te1, tr1, _ = one.step(a)
+            total, k = total + r1, k + 1
+            if te1 or tr1:
+                break
+        if vector:
+            o, r, te, tr, _ = rep.step(np.stack([a, a]))
+            o, r, te, tr = o[0], r[0], te[0], tr[0]
+        else:
+            o, r, te, tr, _ = rep.step(a)
+        steps += 1
+        np.testing.assert_array_equal(o, obs1)
+        assert r == pytest.approx(total, abs=1e-12)
+        assert (te, tr) == (te1, tr1)
+        if te or tr:
+            break
+    assert steps == 5 and k == 3 and tr
+    one.close()
+    rep.close()
+
+
+def test_action_repeat_must_be_a_positive_integer():
+    with pytest.raises(ValueError, match="action_repeat"):
+        MjlanderEnv("hover", action_repeat=0)
+
+
+def test_aligned_resets_start_every_episode_together_again():
+    # sub-environment 1 falls (half the weight) and ends 5 cm off, restarting alone; when the
+    # others reach the 0.5 s duration, its episode is cut (a time limit: truncated, its last
+    # observation kept) and all three start again in one batch
+    sets = {"simulation.duration": 0.5, "divergence.max_error": 0.05}
+    a = np.zeros((3, 4))
+    a[1, 0] = -1.0
+    for aligned in (False, True):
+        venv = MjlanderVectorEnv(3, "hover", action="attitude_offset", set=sets,
+                                 autoreset_mode="same_step", aligned_resets=aligned)
+        venv.reset(seed=0)
+        ends = []
+        for k in range(1, 51):
+            obs, _, te, tr, info = venv.step(a)
+            for i in np.flatnonzero(te | tr):
+                ends.append((k, i, bool(te[i]), info["final_info"]["status"][i]))
+        if aligned:
+            assert len(venv._cohorts) == 1
+            cut = [e for e in ends if e[0] == 50 and e[1] == 1]
+            assert cut == [(50, 1, False, "interrupted")]
+            assert info["_final_obs"][1]
+        else:
+            assert len(venv._cohorts) == 2
+        assert ends[0][1:] == (1, True, "diverged")             # the fall, some steps in
+        assert {(k, i) for k, i, _, s in ends if s == "completed"} == {(50, 0), (50, 2)}
+        venv.close()
+    with pytest.raises(ValueError, match="same_step"):
+        MjlanderVectorEnv(2, "hover", aligned_resets=True)
+
+
+def test_the_landing_evaluation_scores_a_zero_residual_as_the_autopilot():
+    # mjlander train's landing evaluation (no Stable-Baselines3 needed): a policy of zeros
+    # on the residual is the autopilot, run for run; seed 3 lands as `mjlander land` does
+    from mjlander.studies.train import evaluate_landing
+
+    class Zeros:
+        def predict(self, obs, deterministic=True):
+            assert obs.dtype == np.float32 and obs.shape == (1, LANDING_OBS)
+            return np.zeros((len(obs), 4), np.float32), None
+
+    out = evaluate_landing(load_scenario("ship_landing"), Zeros(), None, 10.0, 1e-8,
+                           "residual", [3], action_repeat=5)
+    assert out["policy"] == out["autopilot"]
+    res, task = run_landing(load_scenario("ship_landing"), [3], lean=True)
+    ref = task.report(0, res.status[0], res.reason[0])
+    pol = out["policy"]
+    assert pol["landed"] == 1 and pol["failures"] == {}
+    assert pol["median_position_error"] == ref["position_error"]
+    assert pol["median_sink_rate"] == ref["sink_rate_deck_normal"]
+
+
+def test_the_hover_evaluation_scores_the_policy_beside_the_cascade():
+    # mjlander train's path evaluation (no Stable-Baselines3 needed), over 10-40 s of the
+    # windy hover: the cascade holds the point within 0.15 m (0.08 m here, still settling
+    # from the wind's onset; Table 4's 0.02-0.03 m over 30-120 s); a level hover drifts off
+    from mjlander.studies.train import evaluate
+
+    class Level:
+        def predict(self, obs, deterministic=True):
+            return np.zeros((len(obs), 4), np.float32), None
+
+    sc = load_scenario("hover_wind")
+    import dataclasses
+    sc = dataclasses.replace(sc, simulation=dataclasses.replace(sc.simulation, duration=40.0))
+    out = evaluate(sc, Level(), None, 10.0, 1e-8, "attitude_offset", [0, 1], action_repeat=5)
+    assert out["completed"] == 2 and out["cascade"]["completed"] == 2
+    assert out["cascade"]["mean_error_median"] < 0.15
+    assert out["mean_error_median"] > 10 * out["cascade"]["mean_error_median"]
+
+
+def test_a_landing_report_reaches_stable_baselines3_nested():
+    # the touchdown report is a dict in the info dict (gymnasium nests it, with its own masks):
+    # sb3_step hands each finished sub-environment its own, whole
+    from mjlander.envs.sb3 import sb3_step
+
+    n = 3
+    vec = MjlanderVectorEnv(n, scenario="ship_landing", autoreset_mode="same_step")
+    vec.reset(seed=0)
+    acts = _actions_for(n, 400, 2)
+    for k in range(400):
+        o, rew, te, tr, info = vec.step(acts[k])
+        _, _, dones, infos = sb3_step(o, rew, te, tr, info, n)
+        if dones.any():
+            i = int(np.flatnonzero(dones)[0])
+            rep = infos[i]["episode_report"]
+            assert rep["status"] == info["final_info"]["status"][i] != "landed"
+            assert isinstance(rep["touchdown"], dict) and rep["touchdown"]["success"] is False
+            assert rep["touchdown"]["status"] == rep["status"]
+            break
+    else:
+        raise AssertionError("no random landing ended in 4 s")
+    vec.close()

@@ -233,10 +233,11 @@ def _add_study_commands(sub) -> None:
     tr.add_argument("scenario", help="a path scenario (Hover-v0's hover) or a landing")
     tr.add_argument("--out", required=True, help="folder for the policy, log, curve, evaluation")
     tr.add_argument("--timesteps", type=int, default=1_000_000,
-                    help="control steps over all sub-environments (default 1e6)")
+                    help="policy steps over all sub-environments (default 1e6)")
     tr.add_argument("--num-envs", type=int, default=16, help="sub-environments (default 16)")
     tr.add_argument("--seed", type=_seed, default=0)
-    tr.add_argument("--action", choices=["thrust_attitude", "attitude_offset", "motors"],
+    tr.add_argument("--action", choices=["thrust_attitude", "attitude_offset", "residual",
+                                         "motors"],
                     default="attitude_offset")
     tr.add_argument("--n-steps", type=int, default=256,
                     help="PPO's rollout per sub-environment (default 256)")
@@ -244,9 +245,21 @@ def _add_study_commands(sub) -> None:
     tr.add_argument("--raw-obs", action="store_true",
                     help="observations as they are (m, m/s, rad), not VecNormalize's running "
                          "mean and variance")
+    tr.add_argument("--minutes", type=float, default=None,
+                    help="a wall-clock budget for the learning, minutes (then the evaluation)")
+    tr.add_argument("--gamma", type=float, default=0.99,
+                    help="PPO's discount per policy step (default 0.99)")
+    tr.add_argument("--action-repeat", type=int, default=1,
+                    help="control periods each action is held for (default 1: 100 Hz)")
+    tr.add_argument("--log-std-init", type=float, default=0.0,
+                    help="the Gaussian policy's initial log standard deviation (default 0: "
+                         "std 1 in action units)")
     tr.add_argument("--eval-seeds", type=int, default=4,
                     help="held-out seeds the policy is scored on (default 4)")
     tr.add_argument("--set", action="append", metavar="KEY=VALUE")
+    tr.add_argument("--train-set", action="append", metavar="KEY=VALUE",
+                    help="an override for the training episodes only (the evaluation flies "
+                         "the scenario as given), e.g. divergence.max_error=5")
     _force(tr)
     tr.set_defaults(func=cmd_train)
 

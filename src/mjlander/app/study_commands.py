@@ -255,11 +255,19 @@ def cmd_train(args) -> int:
     from mjlander.studies.train import _require, train
 
     sc = _load(args.scenario, args.set)
+    train_sc = _load(args.scenario, (args.set or []) + args.train_set) if args.train_set \
+        else None
     for name, low in (("timesteps", 1), ("num_envs", 1), ("n_steps", 2), ("batch_size", 2),
-                      ("eval_seeds", 1)):
+                      ("eval_seeds", 1), ("action_repeat", 1)):
         if not low <= getattr(args, name) <= 10 ** 9:
             raise ConfigError(f"--{name.replace('_', '-')}: must be {low} to 1e9, got "
                               f"{getattr(args, name)}")
+    if not -5.0 <= args.log_std_init <= 1.0:
+        raise ConfigError(f"--log-std-init: -5 to 1, got {args.log_std_init}")
+    if args.minutes is not None and not 0.0 < args.minutes <= 10 ** 6:
+        raise ConfigError(f"--minutes: a wall-clock budget, > 0 min, got {args.minutes}")
+    if not 0.0 < args.gamma <= 1.0:
+        raise ConfigError(f"--gamma: PPO's discount, in (0, 1], got {args.gamma}")
     if args.batch_size > args.n_steps * args.num_envs:
         raise ConfigError(f"--batch-size: at most --n-steps x --num-envs "
                           f"({args.n_steps * args.num_envs}), got {args.batch_size}")
@@ -267,7 +275,9 @@ def cmd_train(args) -> int:
     out = Outputs("train", force=args.force).folder(args.out, "--out")
     train(sc, Path(out), timesteps=args.timesteps, num_envs=args.num_envs, seed=args.seed,
           action=args.action, n_steps=args.n_steps, batch_size=args.batch_size,
-          eval_seeds=args.eval_seeds, normalize_obs=not args.raw_obs)
+          eval_seeds=args.eval_seeds, normalize_obs=not args.raw_obs, gamma=args.gamma,
+          action_repeat=args.action_repeat, log_std_init=args.log_std_init,
+          train_sc=train_sc, minutes=args.minutes)
     print(f"wrote {out}: policy.zip, vecnormalize.pkl, progress.csv, learning_curve.png, "
           "evaluation.json, checkpoints/")
     return EXIT_OK

@@ -17,7 +17,7 @@ from mjlander.core.contract import ExitStatus
 from mjlander.envs import spaces
 from mjlander.sim.loop import BatchSim
 from mjlander.tasks import is_landing, task_for
-from mjlander.tasks.landing.phases import TOUCHDOWN
+from mjlander.tasks.landing.phases import HOLD, TOUCHDOWN
 
 # the statuses of an episode that ended by a time limit (gymnasium's truncated), and those
 # still running
@@ -31,12 +31,16 @@ class Episodes:
       scenario: the validated scenario; a landing scenario (ship and landing sections) runs
         ShipLanding, any other its reference path (PathTask).
       seeds: one seed per episode, (n,).
-      action: "thrust_attitude" or "motors" (mjlander.envs.spaces.ACTIONS).
+      action: one of mjlander.envs.spaces.ACTIONS.
       plant: the scenario's compiled model (mjlander.vehicle.model.for_scenario), to build once for
         many batches.
+      action_repeat: control periods one step() holds its action for (the rewards summed, the
+        observation the last period's); 1: every period.
     """
 
-    def __init__(self, scenario: Scenario, seeds, action: str, plant=None):
+    def __init__(self, scenario: Scenario, seeds, action: str, plant=None,
+                 action_repeat: int = 1):
+        self.repeat = int(action_repeat)   # checked by the environments (single._repeat)
         self.scenario, self.action = scenario, action
         self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
         self.n = len(self.seeds)
@@ -59,10 +63,32 @@ class Episodes:
         return self.space.normalise_demand(self.view.demand)
 
     def step(self, action: np.ndarray):
-        """One control period with action (n, action dim) in [-1, 1] (rows already ended are
-        ignored). Returns (obs, reward, terminated, truncated, ended): (n, obs dim) and (n,)
-        each; ended marks the rows that ended in this step."""
+        """action_repeat control periods with action (n, action dim) in [-1, 1] (rows already
+        ended are ignored). Returns (obs, reward, terminated, truncated, ended): (n, obs dim)
+        and (n,) each; ended marks the rows that ended in this step, whose obs is their last
+        period's and whose reward sums the periods up to their end."""
         action = np.clip(np.asarray(action, dtype=float).reshape(self.n, -1), -1.0, 1.0)
+        if self.repeat == 1:
+            return self._period(action)
+        obs = None
+        reward = np.zeros(self.n)
+        terminated, truncated, ended = (np.zeros(self.n, bool) for _ in range(3))
+        for _ in range(self.repeat):
+            o, r, te, tr, e = self._period(action)
+            obs = o.copy() if obs is None else np.where((~ended)[:, None], o, obs)
+            reward += r
+            terminated |= te
+            truncated |= tr
+            ended |= e
+            if self.done.all():
+                break
+        self.obs = obs
+        return obs, reward, terminated, truncated, ended
+
+    def _period(self, action: np.ndarray):
+        """One control period (step's returns for it)."""
+        if self.action == "residual" and self.landing:   # the autopilot's alone till the hold
+            action = np.where(self._correcting()[:, None], action, 0.0)
         over = self.space.override(action, self.view)
         if over.motors is not None:
             over.motor_rows = self._flying()
@@ -80,8 +106,8 @@ class Episodes:
         # nothing for the rows that had ended before this step
         reward = np.where(self.done & ~ended, 0.0,
                           progress - self._progress - self.space.time_cost
-                          + self.space.track_reward * np.maximum(
-                              0.0, 1.0 + progress / spaces.TRACK_SCALE))   # progress: -distance
+                          + self.space.track_reward * np.exp(
+                              progress / spaces.TRACK_SCALE))   # progress: -distance
         self._progress = progress
         terminated = np.zeros(self.n, bool)
         truncated = np.zeros(self.n, bool)
@@ -121,6 +147,11 @@ class Episodes:
     def close(self) -> None:
         """Stop the loop (the generator) if it is still running."""
         self._steps.close()
+
+    def _correcting(self) -> np.ndarray:
+        """The rows a landing's residual corrects: from the hold over the spot until weight on
+        gear (the approach is the autopilot's; mjlander.envs.spaces)."""
+        return (self.task.phase >= HOLD) & (self.task.phase < TOUCHDOWN)
 
     def _flying(self) -> np.ndarray:
         """The rows the agent's motors command: all in a path task; a landing's until weight

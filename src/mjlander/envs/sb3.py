@@ -40,12 +40,19 @@ def sb3_step(obs, rewards, terminated, truncated, infos, num_envs):
                              "(autoreset_mode='same_step')")
         out[i]["terminal_observation"] = np.asarray(final[i], np.float32)
         out[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
-        out[i]["episode_report"] = {k: v[i] for k, v in report.items()
-                                    if not k.startswith("_") and report[f"_{k}"][i]}
+        out[i]["episode_report"] = _row(report, i)
     return (np.asarray(obs, np.float32), np.asarray(rewards, np.float32), dones, out)
 
 
-def vec_env(num_envs: int, scenario="hover", action: str = "thrust_attitude", set=None):
+def _row(info: dict, i: int) -> dict:
+    """Sub-environment i's entries of a vector environment's info dict (gymnasium's: arrays
+    with a "_key" mask each; a landing's touchdown report nested as such a dict)."""
+    return {k: _row(v, i) if isinstance(v, dict) else v[i] for k, v in info.items()
+            if not k.startswith("_") and info[f"_{k}"][i]}
+
+
+def vec_env(num_envs: int, scenario="hover", action: str = "thrust_attitude", set=None,
+            action_repeat: int = 1, aligned_resets: bool = False):
     """A Stable-Baselines3 VecEnv of num_envs sub-environments of MjlanderVectorEnv (its
     arguments), resetting in the same step."""
     try:
@@ -60,7 +67,9 @@ def vec_env(num_envs: int, scenario="hover", action: str = "thrust_attitude", se
 
         def __init__(self):
             self.venv = MjlanderVectorEnv(num_envs, scenario=scenario, action=action, set=set,
-                                          autoreset_mode="same_step")
+                                          autoreset_mode="same_step",
+                                          action_repeat=action_repeat,
+                                          aligned_resets=aligned_resets)
             super().__init__(num_envs, self.venv.single_observation_space,
                              self.venv.single_action_space)
             self._actions = None

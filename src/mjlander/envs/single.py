@@ -36,8 +36,17 @@ def boxes(sc, action: str) -> tuple[gymnasium.spaces.Box, gymnasium.spaces.Box]:
             gymnasium.spaces.Box(-1.0, 1.0, (n_act,), np.float64))
 
 
+def _repeat(action_repeat) -> int:
+    if isinstance(action_repeat, bool) or int(action_repeat) != action_repeat \
+            or action_repeat < 1:
+        raise ValueError(f"action_repeat: control periods per step, an integer >= 1, got "
+                         f"{action_repeat!r}")
+    return int(action_repeat)
+
+
 class MjlanderEnv(gymnasium.Env):
-    """A scenario's episode, one control period (the scenario's, 10 ms) per step.
+    """A scenario's episode, one control period (the scenario's, 10 ms) per step (or
+    action_repeat of them).
 
     Episode e after reset(seed=s) flies the scenario's seed s + e (e = 0 for the reset with the
     seed, then one more per reset without one), so reset(seed=s) reproduces `mjlander land
@@ -55,27 +64,31 @@ class MjlanderEnv(gymnasium.Env):
         before mujoco is first imported (importing mjlander.envs first sets it).
       width, height: pixels of render()'s frames.
       camera: "chase" or "wide".
+      action_repeat: control periods each step holds its action for (rewards summed; 1: a
+        step is one control period). A policy at 20 Hz on the 100 Hz loop: 5.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 
     def __init__(self, scenario="ship_landing", action: str = "thrust_attitude", set=None,
-                 render_mode=None, width: int = 640, height: int = 360, camera: str = "chase"):
+                 render_mode=None, width: int = 640, height: int = 360, camera: str = "chase",
+                 action_repeat: int = 1):
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode: None or one of {self.metadata['render_modes']}, "
                              f"got {render_mode!r}")
         self.render_mode = render_mode
         self.scenario = load(scenario, set)
         self.action = action
+        self.action_repeat = _repeat(action_repeat)
         self._plant = for_scenario(self.scenario)   # compiled once, for every episode
         self.observation_space, self.action_space = boxes(self.scenario, action)
         self._base: int | None = None
         self._count = 0
         self._episodes: Episodes | None = None
         self._frame_size, self._camera, self._view = (width, height), camera, None
-        # one frame per control period plays in real time
-        self.metadata = dict(self.metadata,
-                             render_fps=round(1.0 / self.scenario.simulation.control_period))
+        # one frame per step plays in real time
+        self.metadata = dict(self.metadata, render_fps=round(
+            1.0 / (self.scenario.simulation.control_period * self.action_repeat)))
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
@@ -88,7 +101,8 @@ class MjlanderEnv(gymnasium.Env):
         if self._episodes is not None:
             self._episodes.close()
         s = self._base + self._count
-        self._episodes = Episodes(self.scenario, [s], self.action, self._plant)
+        self._episodes = Episodes(self.scenario, [s], self.action, self._plant,
+                                  self.action_repeat)
         if self._view is not None:   # a new episode: a new camera, the new seed's sea
             self._view.close()
             self._view = None

@@ -13,13 +13,24 @@ Actions (all in [-1, 1], float64):
     built-in controller fed back as a policy flies exactly as `mjlander land` (a map centred
     on the hover, u = m g + a S, would round near the ends, and one ulp is enough to move a
     landing's discrete decisions).
-  attitude_offset (4): the same demand about the hover, for learning: u_z = m g (1 + a0 / 2)
-    N (half to one and a half the weight), theta_d = a1 OFFSET_TILT and phi_d = a2 OFFSET_TILT
-    rad (0.25 rad: 14 deg), psi_d = the reference's yaw + a3 OFFSET_YAW rad (0.5 rad); an
-    action of zeros hovers level on the reference's heading. Our choice, after PPO on
-    thrust_attitude learnt nothing in 434,000 steps (docs/envs.md: its Gaussian start, centred
-    on zero thrust with +-1 rad of tilt, tumbled within a second). Not bit for bit with the
-    autopilot (the map is not a power of two).
+  attitude_offset (4): the same demand about the hover, for learning: u_z = m g (1 + a0) N
+    (none to twice the weight), theta_d = a1 max_tilt and phi_d = a2 max_tilt rad (the
+    controller's tilt limit, Table 2's 45 deg), psi_d = the reference's yaw + a3 OFFSET_YAW
+    rad (0.5 rad); an action of zeros hovers level on the reference's heading. Our choice,
+    after PPO on thrust_attitude learnt nothing in 434,000 steps (docs/envs.md: its Gaussian
+    start, centred on zero thrust with +-1 rad of tilt, tumbled within a second); a first
+    version's +-0.25 rad of tilt and half to one and a half the weight could not fly the
+    hover wind's gusts (the cascade demands up to 0.56 rad at its 99th percentile, and from
+    no thrust to 1.63 times the weight). Not bit for bit with the autopilot (the map is not a
+    power of two).
+  residual (4): a correction to the cascade's own demand (its position loops' output this
+    step, as `mjlander land` flies it): u_z + a0 RESIDUAL_THRUST m g N, theta_d + a1
+    RESIDUAL_TILT, phi_d + a2 RESIDUAL_TILT and psi_d + a3 RESIDUAL_YAW rad (0.2 of the
+    weight, 0.1 rad, 0.1 rad; our choices); an action of zeros flies the autopilot bit for bit
+    (its demand plus zero). The attitude loops clip to the limits. On a landing the residual
+    acts from the hold over the spot until weight on gear: the approach, a long cruise behind
+    the ship, is the autopilot's alone (our choice: a correction learnt for the descent has no
+    business in a cruise hundreds of m away, states it never trained on).
   motors (5; N + 1, or N without rudders, for another frame): the rotor speeds omega_k =
     (a_k + 1) / 2 omega_max rad/s (eq. 10's numbering; vehicle.frame's) and the rudders'
     deflection a_N delta_max (the thrust loss and side force as the allocator's), bypassing the
@@ -49,10 +60,12 @@ rad; 9-11 the observer's estimate, m/s^2; 12 time over duration; 13 the referenc
 Reward per control step: progress, the decrease of the true distance (MuJoCo's state, not the
 filtered one) from the vehicle to its goal, in m (a potential-based shaping: it sums to the
 distance closed), less TIME_COST per simulated second, and on a path (Hover) plus
-TRACK_REWARD per simulated second times max(0, 1 - distance / TRACK_SCALE) (a hover that starts
+TRACK_REWARD per simulated second times exp(-distance / TRACK_SCALE) (a hover that starts
 on its reference closes nothing: without it the return paid surviving, not holding the point;
 a cost per m of error instead taught PPO to end its episodes, a failure's -100 being cheaper
-than drifting: docs/envs.md; our choices, since issue 33's first trainings); at termination
+than drifting; a term that vanished beyond 1 m, max(0, 1 - distance / 1 m), left a policy
+parked 1.8 m off with nothing to climb: docs/envs.md; our choices, since issue 33's
+trainings); at termination
 TERMINAL_REWARD of the
 outcome: +100 a landing that meets every success criterion (landing.success), -100 any failure
 (crashed, tipped over, slid off, diverged, tumbled, unstable, gave up); a time limit truncates
@@ -72,20 +85,22 @@ from mjlander.core.jit import kernel, wrap1
 from mjlander.vehicle import frame
 from mjlander.vehicle.controller import Limits
 
-ACTIONS = ("thrust_attitude", "attitude_offset", "motors")
+ACTIONS = ("thrust_attitude", "attitude_offset", "residual", "motors")
 
 
 def action_dim(vehicle, action: str) -> int:
     """The action vector's length: 4 (thrust_attitude), or the frame's rotors and, where it
     has them, the rudders' deflection (motors: 5 for the paper's quadrotor)."""
-    if action in ("thrust_attitude", "attitude_offset"):
+    if action in ("thrust_attitude", "attitude_offset", "residual"):
         return 4
     return len(frame.rotors(vehicle)[1]) + (1 if frame.has_rudders(vehicle) else 0)
 YAW_SCALE = 4.0                     # rad per unit of the yaw action (a power of two above pi)
 TIME_COST = 0.1                     # reward per simulated second
 TRACK_REWARD = 1.0                  # reward per simulated second on the reference (paths)
-TRACK_SCALE = 1.0                   # m of true error at which it falls to nothing
-OFFSET_TILT, OFFSET_YAW = 0.25, 0.5   # rad per unit of attitude_offset's tilt and yaw actions
+TRACK_SCALE = 1.0                   # m of true error over which it falls by e
+OFFSET_YAW = 0.5                    # rad per unit of attitude_offset's yaw action
+RESIDUAL_THRUST = 0.2               # weights per unit of the residual's thrust action
+RESIDUAL_TILT, RESIDUAL_YAW = 0.1, 0.1   # rad per unit of the residual's attitude actions
 TERMINAL_REWARD = {ExitStatus.LANDED: 100.0}
 FAILURE_REWARD = -100.0
 LANDING_OBS, HOVER_OBS = 21, 14
@@ -131,7 +146,8 @@ class Spaces:
     # --- actions ------------------------------------------------------------------------------
     def override(self, a: np.ndarray, view=None) -> Override:
         """The loop's Override for actions a (n, action_dim) in [-1, 1] (view: the loop's
-        StepView, whose setpoint's yaw attitude_offset turns about)."""
+        StepView, whose setpoint's yaw attitude_offset turns about and whose demand the
+        residual corrects)."""
         if self.action == "motors":
             n = self.rotors
             m = np.empty((len(a), self.action_dim))
@@ -139,10 +155,17 @@ class Spaces:
             m[:, n:] = a[:, n:]
             return Override(motors=m)
         d = np.empty((len(a), 4))
+        if self.action == "residual":
+            base = view.demand
+            d[:, 0] = base[:, 0] + a[:, 0] * (RESIDUAL_THRUST * self.weight)
+            d[:, 1] = base[:, 1] + a[:, 1] * RESIDUAL_TILT
+            d[:, 2] = base[:, 2] + a[:, 2] * RESIDUAL_TILT
+            d[:, 3] = base[:, 3] + a[:, 3] * RESIDUAL_YAW
+            return Override(attitude=d)
         if self.action == "attitude_offset":
-            d[:, 0] = self.weight * (1.0 + 0.5 * a[:, 0])
-            d[:, 1] = a[:, 1] * OFFSET_TILT
-            d[:, 2] = a[:, 2] * OFFSET_TILT
+            d[:, 0] = self.weight * (1.0 + a[:, 0])
+            d[:, 1] = a[:, 1] * self.limits.max_tilt
+            d[:, 2] = a[:, 2] * self.limits.max_tilt
             d[:, 3] = _wrap(np.broadcast_to(view.setpoint.psi, (len(a),)) + a[:, 3] * OFFSET_YAW)
             return Override(attitude=d)
         d[:, 0] = a[:, 0] * self.thrust_scale

@@ -12,6 +12,15 @@ autoreset_mode "same_step" (gymnasium's AutoresetMode.SAME_STEP, which Stable-Ba
 VecEnv contract wants: mjlander.envs.sb3) starts a finished row's next episode in the step that
 ended it: the step returns the new episode's first observation, and the finished episode's last
 observation and report under infos["final_obs"] and infos["final_info"].
+
+aligned_resets (same_step only; for training): a sub-environment that restarts alone is a
+cohort of one, stepped alone ever after, so that a batch whose early episodes fail at random
+steps ends up as num_envs batches of one (PPO's throughput fell to a third: docs/envs.md).
+With aligned_resets, every episode still running when the episodes started at reset() (or at
+the last alignment) reach the scenario's duration is cut there (truncated, status
+"interrupted", reason "aligned reset"), and all sub-environments start their next episodes
+together, in one batch. A cut episode is a time limit to a learner (its value bootstrapped);
+an episode that starts at an alignment flies the whole duration.
 """
 
 from __future__ import annotations
@@ -21,7 +30,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from mjlander.envs.episodes import Episodes
-from mjlander.envs.single import boxes, load
+from mjlander.envs.single import _repeat, boxes, load
 from mjlander.vehicle.model import for_scenario
 
 
@@ -32,7 +41,8 @@ class MjlanderVectorEnv(VectorEnv):
 
     def __init__(self, num_envs: int = 1, scenario="ship_landing",
                  action: str = "thrust_attitude", set=None, render_mode=None,
-                 autoreset_mode="next_step"):
+                 autoreset_mode="next_step", action_repeat: int = 1,
+                 aligned_resets: bool = False):
         if render_mode is not None:
             raise ValueError(f"render_mode: none is supported, got {render_mode!r}")
         modes = {"next_step": AutoresetMode.NEXT_STEP, "same_step": AutoresetMode.SAME_STEP,
@@ -43,11 +53,15 @@ class MjlanderVectorEnv(VectorEnv):
             raise ValueError(f"autoreset_mode: next_step or same_step, got {autoreset_mode!r}")
         self.metadata = dict(self.metadata, autoreset_mode=mode)
         self._same_step = mode == AutoresetMode.SAME_STEP
+        if aligned_resets and not self._same_step:
+            raise ValueError("aligned_resets: needs autoreset_mode 'same_step'")
+        self.aligned_resets = bool(aligned_resets)
         if int(num_envs) < 1:
             raise ValueError(f"num_envs: must be >= 1, got {num_envs}")
         self.num_envs = int(num_envs)
         self.scenario = load(scenario, set)
         self.action = action
+        self.action_repeat = _repeat(action_repeat)
         self._plant = for_scenario(self.scenario)   # compiled once, for every episode
         self.render_mode = None
         self.single_observation_space, self.single_action_space = boxes(self.scenario, action)
@@ -56,6 +70,11 @@ class MjlanderVectorEnv(VectorEnv):
         self._cohorts: list[tuple[Episodes, np.ndarray]] = []   # (batch, its rows' envs)
         self._seed = np.zeros(self.num_envs, np.int64)         # the next episode's seed
         self._autoreset = np.zeros(self.num_envs, bool)
+        # steps from one alignment to the next: an aligned episode's own time limit
+        periods = int(round(self.scenario.simulation.duration
+                            / self.scenario.simulation.control_period))
+        self._align_every = -(-periods // self.action_repeat)
+        self._since_align = 0
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=None if np.ndim(seed) else seed)   # a seed per row: given as is
@@ -68,6 +87,7 @@ class MjlanderVectorEnv(VectorEnv):
         self._autoreset[:] = False
         envs = np.arange(self.num_envs)
         self._start(envs)
+        self._since_align = 0
         return self._cohorts[0][0].obs.copy(), {"seed": seeds.copy()}
 
     def step(self, actions):
@@ -99,6 +119,20 @@ class MjlanderVectorEnv(VectorEnv):
                 ep.close()
             else:
                 live.append((ep, envs))
+        self._since_align += 1
+        if self.aligned_resets and self._since_align >= self._align_every:
+            for ep, envs in live:   # cut: all start again together
+                for row in np.flatnonzero(~ep.done):
+                    env = int(envs[row])
+                    trunc[env] = True
+                    report = {"status": "interrupted", "reason": "aligned reset",
+                              "seed": int(ep.seeds[row]), "sim_time": float(ep.view.t)}
+                    infos = self._add_info(infos, {"final_obs": ep.obs[row].copy(),
+                                                   "final_info": report}, env)
+                    finished.append(env)
+                ep.close()
+            live = []
+            self._since_align = 0
         self._cohorts = live
         if self._same_step and finished:   # their next episodes start now
             restart = np.array(sorted(finished))
@@ -132,7 +166,8 @@ class MjlanderVectorEnv(VectorEnv):
         self._close_cohorts()
 
     def _start(self, envs: np.ndarray) -> Episodes:
-        ep = Episodes(self.scenario, self._seed[envs], self.action, self._plant)
+        ep = Episodes(self.scenario, self._seed[envs], self.action, self._plant,
+                      self.action_repeat)
         self._seed[envs] += self.num_envs
         self._cohorts.append((ep, envs))
         return ep
