@@ -461,9 +461,21 @@ def test_a_landing_report_reaches_stable_baselines3_nested():
             i = int(np.flatnonzero(dones)[0])
             rep = infos[i]["episode_report"]
             assert rep["status"] == info["final_info"]["status"][i] != "landed"
-            assert isinstance(rep["touchdown"], dict) and rep["touchdown"]["success"] is False
+            assert isinstance(rep["touchdown"], dict) and not rep["touchdown"]["success"]
             assert rep["touchdown"]["status"] == rep["status"]
             break
     else:
         raise AssertionError("no random landing ended in 4 s")
     vec.close()
+
+
+@pytest.mark.parametrize("bad", [["--action-repeat", "0"], ["--gamma", "1.5"],
+                                 ["--minutes", "0"], ["--log-std-init", "3"],
+                                 ["--train-set", "divergence.max_error=-1"]])
+def test_train_options_are_checked_before_any_work(tmp_path, capsys, bad):
+    from mjlander.app.cli import main
+
+    assert main(["train", "hover", "--out", str(tmp_path / "t"), *bad]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and (bad[0] in err[0] or "max_error" in err[0]), err
+    assert not (tmp_path / "t").exists()
