@@ -39,8 +39,8 @@ def main() -> None:
             rates.append(args.timesteps / (time.perf_counter() - t0))
     print(f"PPO on hover_wind, {args.num_envs} environments, {args.timesteps} policy steps of "
           f"{args.action_repeat} control periods: {statistics.median(rates):,.0f} policy steps "
-          f"per wall second (median of {args.repeats}; each run includes a 120 s evaluation "
-          "flight)")
+          f"per wall second (median of {args.repeats}; each run includes the 120 s "
+          "evaluation flights of the policy and of the cascade)")
 
 
 if __name__ == "__main__":
