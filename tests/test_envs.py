@@ -98,6 +98,20 @@ def test_a_zero_residual_held_five_periods_lands_seed_3_as_mjlander_land():
     env.close()
 
 
+def _assert_single_episodes(rows, fed, base, n):
+    """Every finished episode of a hover vector environment's rows (rows[i][e]: its first
+    observation, then observation and reward per step; fed[i][e]: the actions) equals a single
+    environment's of its seed, base + i + e n, bit for bit."""
+    single = MjlanderEnv("hover")
+    for i in range(n):
+        for e, episode in enumerate(rows[i][:-1]):     # the finished episodes
+            want = _episode(single, base + i + e * n, fed[i][e])
+            assert len(want) == len(episode)
+            for x, y in zip(want, episode):
+                assert np.array_equal(x, y), (i, e)
+    single.close()
+
+
 def _actions_for(n, steps, seed):
     return np.random.default_rng(seed).uniform(-1.0, 1.0, (steps, n, 4))
 
@@ -127,15 +141,8 @@ def test_vector_rows_equal_single_environments_also_after_autoreset():
                 assert info["_status"][i]
                 pending[i] = True
     assert sum(len(r) for r in rows) >= n + 3          # at least three autoresets happened
-    single = MjlanderEnv("hover")
-    for i in range(n):
-        for e, episode in enumerate(rows[i][:-1]):     # the finished episodes
-            want = _episode(single, base + i + e * n, fed[i][e])
-            assert len(want) == len(episode)
-            for x, y in zip(want, episode):
-                assert np.array_equal(x, y), (i, e)
+    _assert_single_episodes(rows, fed, base, n)
     vec.close()
-    single.close()
 
 
 def test_same_step_autoreset_is_what_stable_baselines3_takes():
@@ -171,15 +178,8 @@ def test_same_step_autoreset_is_what_stable_baselines3_takes():
                 assert not infos[i]
                 rows[i][-1].append(np.append(o[i], rew[i]))
     assert ends >= 3
-    single = MjlanderEnv("hover")
-    for i in range(n):
-        for e, episode in enumerate(rows[i][:-1]):
-            want = _episode(single, base + i + e * n, fed[i][e])
-            assert len(want) == len(episode)
-            for x, y in zip(want, episode):
-                assert np.array_equal(x, y), (i, e)
+    _assert_single_episodes(rows, fed, base, n)
     vec.close()
-    single.close()
     with pytest.raises(ValueError, match="autoreset_mode"):
         MjlanderVectorEnv(1, scenario="hover", autoreset_mode="disabled")
 

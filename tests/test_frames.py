@@ -17,6 +17,7 @@ from mjlander.config import ConfigError
 from mjlander.vehicle import frame, model
 from mjlander.vehicle.actuation import Allocator
 from mjlander.vehicle.controller import Limits
+from tests.conftest import actuator_wrench
 
 LAYOUTS = ("quad_x", "hexa_x", "octo_x", "x8")
 COUNT = {"quad_x": 4, "hexa_x": 6, "octo_x": 8, "x8": 8}
@@ -24,17 +25,6 @@ COUNT = {"quad_x": 4, "hexa_x": 6, "octo_x": 8, "x8": 8}
 
 def _vehicle(layout, **kw):
     return config.Vehicle(arm_length=1.0, frame=config.Frame(layout=layout, **kw))
-
-
-def _wrench(plant, motor):
-    """(F_z N, tau_y, tau_x, tau_z N m) of MuJoCo's qfrc_actuator, the vehicle at rest, level,
-    and its sideways force (2,)."""
-    m = plant.model
-    d = mujoco.MjData(m)
-    d.ctrl[plant.thrust_ids] = motor
-    mujoco.mj_forward(m, d)
-    f = d.qfrc_actuator[plant.qvel_adr:plant.qvel_adr + 6]
-    return np.array([f[2], f[4], f[3], f[5]]), f[:2]
 
 
 @pytest.mark.parametrize("layout", LAYOUTS)
@@ -51,12 +41,12 @@ def test_each_mixer_column_is_the_wrench_mujoco_applies(layout):
     np.testing.assert_allclose(np.hypot(hubs[:, 0], hubs[:, 1]), 1.0, rtol=1e-12)
     assert spin.sum() == 0
     hover = np.full(n, 100.0 * 9.81 / n)
-    base, side = _wrench(plant, hover)
+    base, side = actuator_wrench(plant, hover)
     np.testing.assert_allclose(base, [981.0, 0.0, 0.0, 0.0], atol=1e-9)
     for j, size in enumerate([100.0, 50.0, 50.0, 20.0]):
         demand = np.zeros(4)
         demand[j] = size
-        w, side = _wrench(plant, hover + Bi[:, j] * size)
+        w, side = actuator_wrench(plant, hover + Bi[:, j] * size)
         np.testing.assert_allclose(w - base, demand, atol=1e-9)
         np.testing.assert_allclose(side, 0.0, atol=1e-9)
 

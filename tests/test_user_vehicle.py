@@ -15,20 +15,10 @@ import pytest
 from mjlander import config
 from mjlander.config import ConfigError, load_scenario, override
 from mjlander.vehicle import frame, model, user_mjcf
+from tests.conftest import actuator_wrench
 
 DATA = Path(__file__).parent / "data" / "vehicles"
 HEXA = DATA / "hexa_canted.xml"
-
-
-def _wrench(plant, motor):
-    """(F_z N, tau_y, tau_x, tau_z N m) of MuJoCo's qfrc_actuator about the vehicle's origin,
-    at rest and level, and its sideways force (2,)."""
-    m = plant.model
-    d = mujoco.MjData(m)
-    d.ctrl[plant.thrust_ids] = motor
-    mujoco.mj_forward(m, d)
-    f = d.qfrc_actuator[plant.qvel_adr:plant.qvel_adr + 6]
-    return np.array([f[2], f[4], f[3], f[5]]), f[:2]
 
 
 def _composite(path):
@@ -103,7 +93,7 @@ def test_each_mixer_column_is_the_wrench_through_tilted_rotors(kind):
     B, Bi = frame.mixer_matrix(v), frame.inverse_mixer(v)
     n = B.shape[1]
     hover = np.full(n, frame.hover_speed(v, 9.81))
-    base, side = _wrench(plant, hover)
+    base, side = actuator_wrench(plant, hover)
     # the file's hubs and axes are written to six digits: its cants cancel to 5e-6 N
     tol = 1e-4 if kind == "user" else 1e-9
     np.testing.assert_allclose(base, [v.mass * 9.81, 0, 0, 0], atol=tol)
@@ -111,12 +101,12 @@ def test_each_mixer_column_is_the_wrench_through_tilted_rotors(kind):
     for k in range(n):
         w = np.zeros(n)
         w[k] = 10.0
-        got, _ = _wrench(plant, hover + w)
+        got, _ = actuator_wrench(plant, hover + w)
         np.testing.assert_allclose(got - base, B[:, k] * 10.0, atol=1e-9)
     for j, size in enumerate([100.0, 50.0, 50.0, 20.0]):
         demand = np.zeros(4)
         demand[j] = size
-        got, _ = _wrench(plant, hover + Bi[:, j] * size)
+        got, _ = actuator_wrench(plant, hover + Bi[:, j] * size)
         np.testing.assert_allclose(got - base, demand, atol=1e-9)
 
 
