@@ -72,7 +72,9 @@ def train(sc: Scenario, out: Path, *, timesteps: int, num_envs: int = 16, seed: 
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from mjlander.envs.sb3 import vec_env
+    from mjlander.tasks import is_landing
 
+    landing = is_landing(sc)
     torch.set_num_threads(1)     # the batch has the cores; the small MLP does not need them
     out.mkdir(parents=True, exist_ok=True)
     venv = vec_env(num_envs, train_sc or sc, action, action_repeat=action_repeat,
@@ -86,6 +88,7 @@ def train(sc: Scenario, out: Path, *, timesteps: int, num_envs: int = 16, seed: 
     every = max(1, timesteps // (5 * num_envs))
     ckpt = CheckpointCallback(save_freq=every, save_path=str(out / "checkpoints"),
                               name_prefix="policy", save_vecnormalize=True)
+
     class WallClock(BaseCallback):
         def _on_training_start(self):
             self.t0 = time.perf_counter()
@@ -101,9 +104,7 @@ def train(sc: Scenario, out: Path, *, timesteps: int, num_envs: int = 16, seed: 
     venv.save(str(out / "vecnormalize.pkl"))
     venv.close()
     curve(out / "progress.csv", out / "learning_curve.png", title=sc.name)
-    from mjlander.tasks import is_landing
-
-    score = evaluate_landing if is_landing(sc) else evaluate
+    score = evaluate_landing if landing else evaluate
     result = score(sc, model, venv.obs_rms if normalize_obs else None, venv.clip_obs,
                    venv.epsilon, action, seeds=EVAL_SEED + np.arange(eval_seeds),
                    action_repeat=action_repeat)
@@ -114,10 +115,11 @@ def train(sc: Scenario, out: Path, *, timesteps: int, num_envs: int = 16, seed: 
     if train_sc is not None:
         result["trained_on"] = _diff(sc, train_sc)
     (out / "evaluation.json").write_text(json.dumps(result, indent=2))
-    if is_landing(sc):
-        pol, auto = result["policy"], result["autopilot"]
+    if landing:
+        auto = result.get("autopilot")   # a residual's only
         log(f"trained {model.num_timesteps} steps; evaluation on {eval_seeds} held-out seeds: "
-            f"the policy landed {pol['landed']}, the autopilot {auto['landed']}")
+            f"the policy landed {result['policy']['landed']}"
+            + (f", the autopilot {auto['landed']}" if auto else ""))
         return result
     med = result["mean_error_median"]
     casc = result["cascade"]["mean_error_median"]
@@ -142,7 +144,7 @@ def evaluate_landing(sc: Scenario, model, obs_rms, clip_obs: float, epsilon: flo
     bit for bit): for each, the landings within the success criteria (with a Wilson 95 %
     interval), the medians of the position error m, the sink rate normal to the deck m/s and
     the deck's roll at contact deg (over the runs that touched down), and the failures'
-    statuses; every run's touchdown report under "runs"."""
+    reasons; every run's outcome under "per_run"."""
     from mjlander.envs.episodes import Episodes
     from mjlander.vehicle.model import for_scenario
 
@@ -170,16 +172,15 @@ def summary(runs: list[dict]) -> dict:
     """Landing reports (Episodes.report) summarised as evaluate_landing says."""
     from collections import Counter
 
-    from mjlander.studies.stats import wilson
+    from mjlander.studies.stats import distribution, wilson
 
     td = [r["touchdown"] for r in runs]
     ok = [bool(t.get("success")) for t in td]
-    touched = [t for t in td if t.get("first_contact_time") is not None
-               and math.isfinite(t.get("first_contact_time") or math.nan)]
+    touched = [t for t in td if math.isfinite(t.get("first_contact_time") or math.nan)]
 
     def med(key):
-        v = [abs(float(t[key])) for t in touched if t.get(key) is not None]
-        return float(np.median(v)) if v else None
+        d = distribution(abs(t[key]) for t in touched if t.get(key) is not None)
+        return d and d["median"]
 
     lo, hi = wilson(sum(ok), len(ok))
     return {"landed": int(sum(ok)), "runs": len(ok), "ci95": [lo, hi],
