@@ -36,16 +36,20 @@ class Episodes:
         many batches.
       action_repeat: control periods one step() holds its action for (the rewards summed, the
         observation the last period's); 1: every period.
+      pool: a mjlander.sim.pool.BatchPool of plant's model: the batch comes from it and goes
+        back to it at close() (an environment's episodes reuse their batches).
     """
 
     def __init__(self, scenario: Scenario, seeds, action: str, plant=None,
-                 action_repeat: int = 1):
+                 action_repeat: int = 1, pool=None):
         self.repeat = int(action_repeat)   # checked by the environments (single._repeat)
         self.scenario, self.action = scenario, action
         self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
         self.n = len(self.seeds)
-        self.sim = sim = BatchSim(scenario, self.seeds, nthread=1 if self.n == 1 else None,
-                                  plant=plant)
+        nthread = 1 if self.n == 1 else None
+        self._pool = pool
+        self.sim = sim = BatchSim(scenario, self.seeds, nthread=nthread, plant=plant,
+                                  batch=None if pool is None else pool.take(self.n, nthread))
         self.landing = is_landing(scenario)
         self.task = task_for(scenario, sim)
         self.space = spaces.Spaces(scenario, sim, self.landing, action)
@@ -145,8 +149,13 @@ class Episodes:
         return st
 
     def close(self) -> None:
-        """Stop the loop (the generator) if it is still running."""
+        """Stop the loop (the generator) if it is still running; the batch goes back to the
+        pool (then nothing of this object may be read: its state arrays are the next
+        episode's)."""
         self._steps.close()
+        if self._pool is not None:
+            self._pool.give(self.sim.batch)
+            self._pool = None
 
     def _correcting(self) -> np.ndarray:
         """The rows a landing's residual corrects: from the hold over the spot until weight on

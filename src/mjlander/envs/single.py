@@ -7,6 +7,7 @@ import numpy as np
 
 from mjlander.envs import spaces
 from mjlander.envs.episodes import Episodes
+from mjlander.sim.pool import BatchPool
 from mjlander.tasks import is_landing
 from mjlander.vehicle.model import for_scenario
 
@@ -81,6 +82,7 @@ class MjlanderEnv(gymnasium.Env):
         self.action = action
         self.action_repeat = _repeat(action_repeat)
         self._plant = for_scenario(self.scenario)   # compiled once, for every episode
+        self._pool = BatchPool(self._plant.model, keep=1)   # and its batch reused
         self.observation_space, self.action_space = boxes(self.scenario, action)
         self._base: int | None = None
         self._count = 0
@@ -102,7 +104,7 @@ class MjlanderEnv(gymnasium.Env):
             self._episodes.close()
         s = self._base + self._count
         self._episodes = Episodes(self.scenario, [s], self.action, self._plant,
-                                  self.action_repeat)
+                                  self.action_repeat, self._pool)
         if self._view is not None:   # a new episode: a new camera, the new seed's sea
             self._view.close()
             self._view = None

@@ -31,6 +31,7 @@ from gymnasium.vector.utils import batch_space
 
 from mjlander.envs.episodes import Episodes
 from mjlander.envs.single import _repeat, boxes, load
+from mjlander.sim.pool import BatchPool
 from mjlander.vehicle.model import for_scenario
 
 
@@ -63,6 +64,8 @@ class MjlanderVectorEnv(VectorEnv):
         self.action = action
         self.action_repeat = _repeat(action_repeat)
         self._plant = for_scenario(self.scenario)   # compiled once, for every episode
+        # and batches reused: at most num_envs / nsim of a size are running at once
+        self._pool = BatchPool(self._plant.model, keep=self.num_envs)
         self.render_mode = None
         self.single_observation_space, self.single_action_space = boxes(self.scenario, action)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
@@ -167,7 +170,7 @@ class MjlanderVectorEnv(VectorEnv):
 
     def _start(self, envs: np.ndarray) -> Episodes:
         ep = Episodes(self.scenario, self._seed[envs], self.action, self._plant,
-                      self.action_repeat)
+                      self.action_repeat, self._pool)
         self._seed[envs] += self.num_envs
         self._cohorts.append((ep, envs))
         return ep

@@ -15,7 +15,6 @@ bit-identical to one MjData per simulation.
 
 from __future__ import annotations
 
-import os
 import time as _time
 
 import numpy as np
@@ -28,6 +27,7 @@ from mjlander.core.limits import check_memory
 from mjlander.sim.checks import FAR, NONFINITE, TILT, WARNING, check_state
 from mjlander.sim.deck import Deck
 from mjlander.sim.physics import AttitudeGains, Physics
+from mjlander.sim.pool import threads
 from mjlander.sim.recording import BatchResult, Recording
 from mjlander.sim.stepping import FLIGHT_PHYSICS, coarse_groups, flight_flags
 from mjlander.sim.variation import draw
@@ -57,11 +57,14 @@ class BatchSim:
       overrides: per-simulation values by scenario key (mjlander.sim.variation.VECTOR_KEYS),
         {key: (nsim,)}: a sweep's.
       gains: per-simulation controller gains, {"kp"|"ki"|"kd": (nsim, 6)} (the tuner's search).
+      batch: a mujoco.batch.Batch of nsim simulations on plant's model to run on instead of a
+        new one (mjlander.sim.pool.BatchPool, whose batches come back as new); its state is
+        reset here.
     """
 
     def __init__(self, scenario: Scenario, seeds, *, nthread: int | None = None,
                  plant: model_mod.Plant | None = None, overrides: dict | None = None,
-                 gains: dict | None = None):
+                 gains: dict | None = None, batch: mjbatch.Batch | None = None):
         self.scenario = scenario
         self.seeds = np.atleast_1d(np.asarray(seeds, dtype=np.int64))
         self.nsim = n = len(self.seeds)
@@ -70,9 +73,12 @@ class BatchSim:
         self.substeps = sim.substeps
         self.plant = plant or model_mod.for_scenario(scenario)
         m = self.plant.model
-        if nthread is None:
-            nthread = max(1, min(n, os.cpu_count() or 1))
-        self.batch = mjbatch.Batch(m, n, nthread)
+        if batch is None:
+            batch = mjbatch.Batch(m, n, threads(n, nthread))
+        elif batch.model is not m or batch.nsim != n:
+            raise ValueError(f"batch: {batch.nsim} simulations of another model; this batch "
+                             f"needs {n} of the plant's")
+        self.batch = batch
         b = self.batch
         self.qpos, self.qvel = b.bind("qpos"), b.bind("qvel")
         self.ctrl, self.xfrc = b.bind("ctrl"), b.bind("xfrc_applied")

@@ -6,11 +6,28 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import mmap
 from pathlib import Path
 
 import numpy as np
 
 from mjlander.config import ConfigError, Scenario
+
+# records at least this large are mapped rather than allocated (zeros)
+_MAPPED = 1 << 16   # bytes
+
+
+def zeros(shape, dtype=np.float64) -> np.ndarray:
+    """np.zeros(shape, dtype) for a record: a large one on anonymous memory of its own, whose
+    pages the OS maps zeroed when first written. A run's records are sized for its whole
+    duration (600 s of a landing: 60,001 rows) and mostly left unwritten by an episode that ends
+    early; np.zeros zeroed them in full (its heap reuses freed blocks), about a quarter of a
+    vector environment's episode start (issue 31)."""
+    dtype = np.dtype(dtype)
+    nbytes = math.prod(shape) * dtype.itemsize
+    if nbytes < _MAPPED:
+        return np.zeros(shape, dtype)
+    return np.frombuffer(mmap.mmap(-1, nbytes), dtype).reshape(shape)
 
 
 @dataclasses.dataclass
@@ -65,7 +82,7 @@ class Recording:
                  rotors: int = 4) -> Recording:
         """Zeroed records for n control steps (rotors: the motors'); lean: the fields not in
         LEAN get no rows."""
-        return cls(**{k: np.zeros(s) for k, s in cls._shapes(n, nsim, nq, nv, lean,
+        return cls(**{k: zeros(s) for k, s in cls._shapes(n, nsim, nq, nv, lean,
                                                              rotors).items()}, lean=lean)
 
     def write(self, k: int, pairs, active: np.ndarray | None) -> None:

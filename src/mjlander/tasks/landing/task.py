@@ -16,6 +16,7 @@ from mjlander.core.geometry import rownorm
 from mjlander.sim.deck import DeckPose
 from mjlander.sim.loop import BatchSim
 from mjlander.sim.physics import Physics
+from mjlander.sim.recording import zeros
 from mjlander.sim.variation import draw
 from mjlander.tasks.landing.contact import (
     NEAR_DECK_PARAMS,
@@ -118,7 +119,7 @@ class ShipLanding(Task):
         prm["feet"], prm["foot_radius"], prm["clearance"] = self.feet, self.foot_radius, \
             self.clearance
         rec = physics.recording
-        rec.extra.update({k: np.zeros(shape, dtype) for k, (shape, dtype) in
+        rec.extra.update({k: zeros(shape, dtype) for k, (shape, dtype) in
                           recording_channels(nrec, self.n, rec.lean, self.sc.rolls).items()})
         self._target = rec.extra["target"]
         self.lock = DeckLock(physics)
