@@ -120,6 +120,7 @@ class BatchSim:
         self._steps = (sim.timestep, sim.flight_step, sim.locked_step)   # s, read every step
         self._timestep = b.expand("opt.timestep") \
             if self._flight_substeps or self._locked_substeps else None
+        self._groups = (np.zeros((3, n), np.int64), np.zeros(3, np.int64))   # coarse_groups'
         p = self.plant
         self._pos = slice(p.qpos_adr, p.qpos_adr + 3)
         self._quat = slice(p.qpos_adr + 3, p.qpos_adr + 7)
@@ -184,6 +185,8 @@ class BatchSim:
 
     def end(self, ends: Ends, step: int) -> None:
         """End what a task asked to end (Ends), at recorded step `step`."""
+        if not ends.items:   # nothing asked: clearing would only drop its cached alive mask
+            return
         for mask, status, reason in ends.items:
             self.finish(mask, status, reason, step)
         ends.clear()
@@ -288,7 +291,10 @@ class BatchSim:
                          (rec.rudder, alloc.rudder[:, 0] if self.allocator.rudders else
                           self._no_rudder))
             rec.write(k, pairs, None if k == 0 or self.nactive == self.nsim else self.active)
-            self.end_step[self.active] = k
+            if self.nactive == self.nsim:
+                self.end_step[:] = k
+            else:
+                self.end_step[self.active] = k
             if k == nsteps:
                 break
             if deck is not None:
@@ -332,18 +338,18 @@ class BatchSim:
 
     def _multirate(self, plan: StepPlan, k: int) -> None:
         """The coarse simulations of plan: those in flight physics at flight_timestep, the
-        locked ones at locked_timestep, the others at timestep."""
-        ts = self._timestep   # timestep everywhere outside this call
+        locked ones at locked_timestep, the others at timestep (every simulation's step set
+        in opt.timestep, timestep for those stepped one physics step at a time)."""
         h, h_flight, h_locked = self._steps
-        far, locked, rest = coarse_groups(
-            plan.rows, plan.flight is not None and self._flight_substeps > 0,
-            self._locked_substeps > 0, ts, h_flight, h_locked)
-        self.step(far, self._flight_substeps, k)
-        self.step(locked, self._locked_substeps, k)
-        self.step(rest, self.substeps, k)
-        for ids in (far, locked):
-            if len(ids):
-                ts[ids] = h
+        ids, count = self._groups
+        coarse_groups(plan.rows, plan.flight is not None and self._flight_substeps > 0,
+                      self._locked_substeps > 0, self._timestep, h, h_flight, h_locked, ids,
+                      count)
+        for g, nstep in enumerate((self._flight_substeps, self._locked_substeps,
+                                   self.substeps)):
+            c = count[g]
+            if c:
+                self.step(self._all if c == self.nsim else ids[g, :c], nstep, k)
 
     def _advance(self, task: Task, plan: StepPlan | None, t: float, k: int) -> None:
         """One control period of physics as the task's plan says (None: all coarsely)."""
@@ -358,7 +364,7 @@ class BatchSim:
                     self.scenario.simulation.flight_physics]
             flight_flags(self._flags, self._flags_base, self._flags_flight, plan.flight)
         ncoarse, nfine, nwatch = plan.counts
-        if ncoarse and self._timestep is not None:
+        if self._timestep is not None:   # also with none coarse: it sets every step
             self._multirate(plan, k)
         elif ncoarse:
             self.step(self._all if ncoarse == self.nsim else np.flatnonzero(plan.coarse),

@@ -31,15 +31,16 @@ FLIGHT_PHYSICS = {"off": 0, "contact": int(mujoco.mjtDisableBit.mjDSBL_CONTACT),
 
 
 @kernel
-def coarse_groups(plan, use_flight, use_locked, ts, h_flight, h_locked):
-    """The coarse simulations of a plan (STEP_PLAN rows) by their physics step: in flight
-    physics (if use_flight) at h_flight s, locked (if use_locked) at h_locked s, and the rest;
-    the first two groups' steps written into ts (opt.timestep per simulation). Returns the
-    three groups' ids."""
-    ids = np.empty((3, plan.shape[0]), np.int64)   # row g: group g's ids, count[g] of them
-    count = np.zeros(3, np.int64)
+def coarse_groups(plan, use_flight, use_locked, ts, h, h_flight, h_locked, ids, count):
+    """The coarse simulations of a plan (STEP_PLAN rows) by their physics step, into ids (3,
+    nsim) (row g: group g's ids, count[g] of them): 0 in flight physics (if use_flight) at
+    h_flight s, 1 locked (if use_locked) at h_locked s, 2 the rest; every simulation's physics
+    step written into ts (opt.timestep per simulation): its group's, h for the rest and for the
+    simulations not stepped coarsely (stepped one physics step at a time, or ended)."""
+    count[:] = 0
     for i in range(plan.shape[0]):
         p = plan[i]
+        ts[i] = h
         if not p.coarse:
             continue
         if use_flight and p.flight:
@@ -50,7 +51,6 @@ def coarse_groups(plan, use_flight, use_locked, ts, h_flight, h_locked):
             g = 2
         ids[g, count[g]] = i
         count[g] += 1
-    return ids[0, :count[0]], ids[1, :count[1]], ids[2, :count[2]]
 
 
 @kernel
