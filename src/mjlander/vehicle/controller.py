@@ -194,6 +194,7 @@ class CascadePID:
         for name in CONTROLLER_STATE.names:
             setattr(self, name if name in _PUBLIC_STATE else "_" + name, self.state[name])
         self.started = False
+        self._cmd = Command(nsim)   # inner's outputs
         self.dom = cfg.derivative_on_measurement
         # filter_reference: the reference position and velocity through LowPass(omega_c)
         wc = 13.0 if translation_cutoff is None else translation_cutoff
@@ -270,8 +271,10 @@ class CascadePID:
         """The attitude loops, eqs. (30)-(34), on demand (nsim, 4: u_z N, theta_d, phi_d,
         psi_d rad; default the position loops' ``self.demand``; an outside driver such as
         mjlander.envs passes its own). u_z is clipped to [0, uz_max], the angles to the tilt
-        limit, as the position loops' are."""
-        cmd = Command(len(euler))
+        limit, as the position loops' are. The Command returned is the controller's own,
+        overwritten by the next call (a new one cost a tenth of the Python of a control step
+        for one simulation)."""
+        cmd = self._cmd   # every field of every row written by _inner
         d = self.demand if demand is None else np.asarray(demand, float)
         _inner(np.asarray(euler, float), d, self.state, self.prm, self.started, cmd.rows)
         self.started = True

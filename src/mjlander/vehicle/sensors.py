@@ -58,9 +58,11 @@ class HeldNoise:
         self.value = np.zeros((len(np.atleast_1d(seeds)), dim))
 
     def __call__(self, t: float) -> np.ndarray:
+        """The sample held at t, (nsim, dim) (this object's array, overwritten at the next
+        sample)."""
         # a new sample at every multiple of sample_time (tolerant of float drift)
         while t >= self._next - 1e-9:
-            self.value = self.std * self._stream.next()
+            np.multiply(self.std, self._stream.next(), out=self.value)
             self._next += self.sample_time
         return self.value
 

@@ -100,6 +100,7 @@ class ShipLanding(Task):
         self._sp = Setpoint.empty(n)
         self._plan = StepPlan(n, flight=self.cull)
         self._log_rows = np.zeros(n, PHASE_LOG)   # phase changes in kernels, for phase_log
+        self._log_n = self._log_rows["n"]         # their count (a view)
         self._guard = (np.zeros(n, bool), np.zeros(n, bool))   # grounded, lock_due: (nsim,)
 
     # --- the loop's hooks ------------------------------------------------------------------------
@@ -269,8 +270,8 @@ class ShipLanding(Task):
     # --- the phase log ------------------------------------------------------------------------
     def _log(self, t: float) -> None:
         """Phase changes the kernels made this step into phase_log."""
-        n = self._log_rows["n"]
-        if np.count_nonzero(n):
+        n = self._log_n
+        if n.any():
             events = self._log_rows["events"]
             for i in np.flatnonzero(n):
                 for ph in events[i, :n[i]]:
