@@ -24,8 +24,7 @@ from mujoco import batch as mjbatch  # noqa: E402
 
 from mjlander import config  # noqa: E402
 from mjlander.sim import deck as deck_mod  # noqa: E402
-from mjlander.sim import loop  # noqa: E402
-from mjlander.sim import recording  # noqa: E402
+from mjlander.sim import loop, recording  # noqa: E402
 from mjlander.sim.loop import BatchSim  # noqa: E402
 from mjlander.tasks import task_for  # noqa: E402
 from mjlander.vehicle import controller, sensors  # noqa: E402

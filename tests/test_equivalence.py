@@ -56,3 +56,49 @@ def test_mjlander_compare_writes_the_table_it_prints(tmp_path, capsys):
     assert main(["compare", str(tmp_path / "ref"), str(tmp_path / "new"), "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert out.read_text() == printed and "the same outcome on 20 of 20 seeds" in printed
+
+
+def test_the_verdict_names_each_criterion_a_study_misses():
+    from mjlander.studies.equivalence import verdict
+
+    rng = np.random.default_rng(1)
+    e = rng.normal(0.09, 0.02, 200)
+    ok = [True] * 200
+    assert verdict(compare(_rows(e, ok), _rows(e, ok))) == []
+    # 1.5 mm in the median and 1.5 mm/s in the sink rate: inside the tolerances, and the KS
+    # test cannot tell 200 draws apart
+    assert verdict(compare(_rows(e, ok), _rows(e + 0.0015, ok))) == []
+    fails = verdict(compare(_rows(e, ok), _rows(e + 0.01, ok[:-1] + [False])))
+    text = " | ".join(fails)
+    assert "outcome differs on 1 of 200 seeds" in text
+    assert "touchdown error, m: KS p" in text and "median moved +0.0100" in text
+    assert "sink rate, m/s: median moved" in text   # sink = 1 + error in _rows
+
+
+def test_mjlander_equivalence_flies_both_sides_and_judges_them(tmp_path, capsys):
+    import json
+
+    from mjlander.equivalence import main as module_main
+
+    out = tmp_path / "eq"
+    short = ["simulation.duration=1.0"]   # no landing: the outcome (timed out) alone
+    code = module_main(["--scenarios", "ship_landing", "--n", "2", "--out", str(out),
+                        "--set", short[0], "--reference-set", short[0],
+                        "--reference-set", "simulation.flight_timestep=0.001"])
+    assert code == 0, capsys.readouterr()
+    doc = json.loads((out / "equivalence.json").read_text())
+    assert doc["verdicts"] == {"ship_landing": []} and doc["n"] == 2
+    assert doc["results"]["ship_landing"]["same_outcome"] == 2
+    for side in ("reference", "new"):
+        assert (out / "ship_landing" / side / "runs.csv").is_file()
+    assert "## ship_landing: equivalent" in (out / "equivalence.md").read_text()
+
+
+def test_mjlander_equivalence_refuses_bad_input_before_flying(tmp_path, capsys):
+    for argv, says in ((["--set", "simulation.nonsense=1"], "nonsense"),
+                       (["--scenarios", "no_such_scenario"], "no_such_scenario"),
+                       (["--reference-set", "flight_timestep"], "KEY=VALUE")):
+        code = main(["equivalence", "--out", str(tmp_path / "x"), *argv])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert code == 2 and len(err) == 1 and says in err[0], (argv, err)
+        assert not (tmp_path / "x").exists()

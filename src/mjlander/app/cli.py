@@ -32,6 +32,7 @@ from mjlander.app.commands import (
 from mjlander.app.ship_commands import add_ship_commands
 from mjlander.app.study_commands import (
     cmd_envelope,
+    cmd_equivalence,
     cmd_montecarlo,
     cmd_sweep,
     cmd_train,
@@ -262,6 +263,26 @@ def _add_study_commands(sub) -> None:
                          "the scenario as given), e.g. divergence.max_error=5")
     _force(tr)
     tr.set_defaults(func=cmd_train)
+
+    eq = sub.add_parser("equivalence", help="a speed setting against the reference physics: "
+                        "Monte Carlos of both, the same result?")
+    eq.add_argument("--scenarios", nargs="+", metavar="SCENARIO",
+                    help="default: ship_landing ship_landing_heavy ship_landing_ss5 "
+                    "ship_landing_envelope")
+    eq.add_argument("--n", type=_count, default=200, help="runs per scenario and side "
+                    "(default 200)")
+    eq.add_argument("--seed", type=_seed, default=0, help="first seed (default 0)")
+    eq.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="the new side's overrides (default: none, the scenario's defaults)")
+    eq.add_argument("--reference-set", action="append", metavar="KEY=VALUE",
+                    help="the reference side's (default: simulation.flight_timestep=0.001 "
+                    "simulation.locked_timestep=0.001, 1 ms physics everywhere)")
+    eq.add_argument("--out", help="output directory (default out/equivalence)")
+    eq.add_argument("--chunk", type=_count, help="simulations per batch")
+    eq.add_argument("--workers", type=_count, help="local worker processes (default: cores)")
+    eq.add_argument("--scheduler", help="Dask scheduler address: run the chunks there")
+    _force(eq)
+    eq.set_defaults(func=cmd_equivalence)
 
     t = sub.add_parser("table4", help="the paper's Table 4 next to ours, as Markdown")
     t.add_argument("--seeds", type=_count, default=3, help="seeds per case (default 3)")

@@ -281,3 +281,60 @@ def cmd_train(args) -> int:
     print(f"wrote {out}: policy.zip, vecnormalize.pkl, progress.csv, learning_curve.png, "
           "evaluation.json, checkpoints/")
     return EXIT_OK
+
+
+def cmd_equivalence(args) -> int:
+    """Each scenario's Monte Carlo at the reference physics and as configured, judged by
+    mjlander.studies.equivalence's criteria: exit 0 if every pair is equivalent, 1 if not."""
+    import json
+
+    from mjlander.app.commands import _parse_set
+    from mjlander.studies import equivalence as eq
+    from mjlander.studies.montecarlo import monte_carlo
+    from mjlander.studies.records import read_csv
+
+    try:
+        import scipy.stats  # noqa: F401
+    except ImportError as e:
+        raise ConfigError(f"equivalence needs SciPy's two-sample KS test (pip install "
+                          f"'mjlander[stats]'): {e}") from None
+    run_count(args.n, "--n")
+    seed_range(args.seed, args.n)
+    ref_sets = args.reference_set if args.reference_set is not None else \
+        [f"{k}={v}" for k, v in eq.REFERENCE]
+    _parse_set(ref_sets)
+    pairs = {}
+    for name in args.scenarios or eq.SCENARIOS:   # every scenario and override checked first
+        pairs[name] = (_load(name, ref_sets), _load(name, args.set))
+    out = Path(args.out or "out/equivalence")
+    outs = Outputs("equivalence", force=args.force)
+    outs.folder(out, "--out")
+    for name in pairs:
+        for side in ("reference", "new"):
+            outs.folder(out / name / side, "--out")
+    executor = _executor(args)
+    results, finished = {}, True
+    with _writing(outs), _closing(executor):
+        for name, (ref, new) in pairs.items():
+            for side, sc in (("reference", ref), ("new", new)):
+                s = monte_carlo(sc, args.n, args.seed, out / name / side, executor=executor,
+                                chunk=args.chunk)
+                if s["interrupted"]:
+                    finished = False
+                    break
+            if not finished:
+                break
+            results[name] = eq.compare(read_csv(out / name / "reference" / "runs.csv"),
+                                       read_csv(out / name / "new" / "runs.csv"))
+            fails = eq.verdict(results[name])
+            print(f"{name}: {'equivalent' if not fails else 'NOT equivalent: ' + '; '.join(fails)}")
+        text = eq.report(results, ref_sets, args.set or [])
+        atomic_write(out / "equivalence.md", text + "\n")
+        atomic_write(out / "equivalence.json", json.dumps(
+            {"reference": ref_sets, "new": args.set or [], "n": args.n, "seed": args.seed,
+             "results": results, "verdicts": {k: eq.verdict(c) for k, c in results.items()}},
+            indent=2))
+    if not finished:
+        return _finished(out, "equivalence.md (the scenarios finished)", True)
+    print(f"  wrote {out}/equivalence.md, equivalence.json")
+    return EXIT_OK if not any(eq.verdict(c) for c in results.values()) else 1

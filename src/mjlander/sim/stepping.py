@@ -7,7 +7,6 @@ has the measurements behind each choice.
 from __future__ import annotations
 
 import mujoco
-import numpy as np
 
 from mjlander.core.jit import kernel
 
