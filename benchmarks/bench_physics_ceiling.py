@@ -3,8 +3,11 @@ ceiling of any closed loop built on it (issue 18).
 
   .venv/bin/python benchmarks/bench_physics_ceiling.py [--nsim 1024] [--repeats 2]
 
-For the scene as flown (vehicle, legs, deck, visual geoms), the scene without the deck and the
-visual geoms, and the bare vehicle (its free body and 8 site actuators, no legs, no geoms): one
+For the scene as flown (vehicle, legs, deck, visual geoms), a flight model (no deck, the legs
+rigid: their joints removed, their bodies welded on, so the mass and inertia are the same;
+visual geoms kept: nv 6, what issue 31's flight model for rows far from the deck would step),
+the scene without the deck and the visual geoms, and the bare vehicle (its free body and 8 site
+actuators, no legs, no geoms): one
 mj_step at the 10 ms flight step (us), and mujoco.batch.Batch.step of nsim worlds on every core
 in the loop's flight physics (contacts and limits off), as simulated seconds per wall second.
 Alternates the three, repeats times, and prints every measurement.
@@ -29,8 +32,14 @@ STEP = 0.01   # s, the flight step: one physics step per control period
 
 
 def variants(vehicle) -> dict[str, mujoco.MjModel]:
-    def compiled(with_deck: bool, visual: bool, legs: bool) -> mujoco.MjModel:
+    def compiled(with_deck: bool, visual: bool, legs: bool,
+                 leg_joints: bool = True) -> mujoco.MjModel:
         spec = model.build_spec(vehicle, with_deck=with_deck, timestep=STEP)
+        if not leg_joints:
+            for i in range(1, 5):
+                spec.delete(spec.joint(f"leg{i}"))
+            key = spec.key("hover")
+            key.qpos = list(key.qpos)[:7]
         if not visual:
             for g in list(spec.geoms):
                 if g.group == 2:
@@ -45,6 +54,7 @@ def variants(vehicle) -> dict[str, mujoco.MjModel]:
         return m
 
     return {"as flown (legs, deck, visual geoms)": compiled(True, True, True),
+            "flight model (no deck, legs rigid)": compiled(False, True, True, False),
             "no deck, no visual geoms": compiled(False, False, True),
             "bare vehicle (free body, actuators)": compiled(False, False, False)}
 
