@@ -1,7 +1,7 @@
 """Benchmark (not a test): batched closed-loop throughput of the Table 5 landing.
 
   .venv/bin/python benchmarks/bench_batch.py [--seconds 5] [--sizes 1 64 1024] [--full]
-      [--timestep 0.001] [--flight-timestep 0.001] [--locked-timestep 0.001]
+      [--timestep 0.001] [--flight-timestep 0.001] [--locked-timestep 0.001] [--flight-model]
 
 For each nsim, simulated seconds per wall second of the closed loop (sensing, landing logic,
 controller, mixer, wind in compiled kernels between Batch.step calls; recording lean, as a
@@ -45,6 +45,9 @@ def main() -> None:
     ap.add_argument("--locked-timestep", type=float, default=None,
                     help="physics step once locked to the deck, s (simulation.locked_timestep; "
                          "default the scenario's)")
+    ap.add_argument("--flight-model", action="store_true",
+                    help="simulation.flight_model: the rows far from the deck on the vehicle "
+                         "alone (the physics limit then times the vehicle alone)")
     ap.add_argument("--landings", type=int, default=0,
                     help="also fly this many whole landings in one batch (a Monte Carlo chunk): "
                          "simulated s per wall s and the time inside Batch.step")
@@ -56,6 +59,8 @@ def main() -> None:
         sc = config.override(sc, "simulation.flight_timestep", args.flight_timestep)
     if args.locked_timestep is not None:
         sc = config.override(sc, "simulation.locked_timestep", args.locked_timestep)
+    if args.flight_model:
+        sc = config.override(sc, "simulation.flight_model", True)
     short = config.override(sc, "simulation.duration", args.seconds)
     cores = os.cpu_count()
     sim = sc.simulation
@@ -71,11 +76,13 @@ def main() -> None:
     print(f"{'nsim':>6s} {'closed loop sim-s/s':>20s} {'Batch.step sim-s/s':>20s} {'ratio':>7s}"
           f" {'Batch.step, no culling':>23s}")
     plant = model.load(sc.vehicle, with_deck=True, timestep=flight_dt)
+    physics_model = (model.flight_model(sc, model.for_scenario(sc)) if args.flight_model
+                     else plant.model)
     nctrl = int(round(args.seconds / sc.simulation.control_period))
 
     def physics(n, cull, nctrl=nctrl):
         """Batch.step alone, fixed controls from the hover keyframe: wall seconds."""
-        b = mjbatch.Batch(plant.model, n, min(n, cores))
+        b = mjbatch.Batch(physics_model, n, min(n, cores))
         b.reset(keyframe=np.zeros(n, np.int32))
         b.expand("opt.disableflags")[:] |= FLIGHT_PHYSICS[cull]
         t0 = time.perf_counter()

@@ -75,17 +75,22 @@ def test_the_verdict_names_each_criterion_a_study_misses():
     assert "sink rate, m/s: median moved" in text   # sink = 1 + error in _rows
 
 
-def test_mjlander_equivalence_flies_both_sides_and_judges_them(tmp_path, capsys):
+def test_mjlander_equivalence_flies_both_sides_and_judges_them(tmp_path):
     import json
-
-    from mjlander.equivalence import main as module_main
+    import os
+    import subprocess
+    import sys
 
     out = tmp_path / "eq"
-    short = ["simulation.duration=1.0"]   # no landing: the outcome (timed out) alone
-    code = module_main(["--scenarios", "ship_landing", "--n", "2", "--out", str(out),
-                        "--set", short[0], "--reference-set", short[0],
-                        "--reference-set", "simulation.flight_timestep=0.001"])
-    assert code == 0, capsys.readouterr()
+    short = "simulation.duration=1.0"   # no landing: the outcome (timed out) alone
+    # as a user runs it, on two worker processes (chunks of one): a worker imports the main
+    # module, which must not run the command again
+    run = subprocess.run(
+        [sys.executable, "-m", "mjlander.equivalence", "--scenarios", "ship_landing", "--n", "2",
+         "--chunk", "1", "--workers", "2", "--out", str(out), "--set", short,
+         "--reference-set", short, "--reference-set", "simulation.flight_timestep=0.001"],
+        capture_output=True, text=True, env=dict(os.environ, MUJOCO_GL="osmesa"), timeout=300)
+    assert run.returncode == 0, run.stdout + run.stderr
     doc = json.loads((out / "equivalence.json").read_text())
     assert doc["verdicts"] == {"ship_landing": []} and doc["n"] == 2
     assert doc["results"]["ship_landing"]["same_outcome"] == 2

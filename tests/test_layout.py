@@ -28,6 +28,7 @@ FLOORS = (
     "mjlander.studies",
     "mjlander.studies.paper",
     "mjlander.app",
+    "mjlander.equivalence",   # python -m mjlander.equivalence: the app's command of that name
 )
 PUBLIC_API = "mjlander"   # the package's __init__: above every floor
 

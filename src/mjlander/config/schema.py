@@ -147,6 +147,12 @@ class Simulation:
         doc="landings, where flight physics applies: the physics step there, a whole number of "
             "timesteps that divides control_period; 0: control_period (one step per control "
             "step); the reference (every step at timestep): timestep (docs/speed.md)")
+    flight_model: bool = param(
+        False, "-",
+        doc="landings, where flight physics applies at flight_timestep: step those simulations "
+            "on a model of the vehicle alone (no deck, its legs' joints removed and their bodies "
+            "fused into it: the same mass and inertia), the state handed over every control "
+            "step, both ways (docs/speed.md; issue 31)")
     locked_timestep: float = param(
         0.002, "s", positive,
         doc="landings, the vehicle welded to the deck (locked): the physics step there (not "

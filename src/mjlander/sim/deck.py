@@ -216,16 +216,16 @@ class Deck:
         self._qpos_adr, self._qvel_adr = p.deck_qpos_adr, p.deck_qvel_adr
         self._joints = p.deck_joints
 
-    def drive(self) -> None:
-        """Write the ship's state now into the deck joints of the active simulations, and its
-        acceleration as a force."""
+    def drive(self, rows: np.ndarray | None = None) -> None:
+        """Write the ship's state now into the deck joints of the active simulations (or of
+        rows, a mask (nsim,)), and its acceleration as a force."""
+        rows = self._active if rows is None else rows
         if self._joints == 6:
             _drive_rolling(self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr,
-                           self._mass, self._inertia, self.ship.lever, self.state().rows,
-                           self._active)
+                           self._mass, self._inertia, self.ship.lever, self.state().rows, rows)
             return
         _drive(self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr, self._mass,
-               self.state().rows, self._active)
+               self.state().rows, rows)
 
     def advance(self, dt: float) -> None:
         """Move the ship on by dt s."""

@@ -5,8 +5,9 @@ paper's sensor sample time) it checks and reads MuJoCo's state, runs sensing, as
 its setpoint (mjlander.core.contract: the hooks and their order), runs the controller and the
 allocator for all simulations at once (compiled kernels, mjlander.core.jit), writes controls,
 actuator parameters and the wind force, and advances the active simulations by ``control_period /
-timestep`` physics steps with ``Batch.step(nstep=)``, or as the task's StepPlan says. Wind force
-and actuator commands are held over the substeps.
+timestep`` physics steps with ``Batch.step(nstep=)``, or as the task's StepPlan says (those in
+flight physics at the flight step, on the vehicle alone with simulation.flight_model:
+mjlander.sim.flight). Wind force and actuator commands are held over the substeps.
 
 Simulation i of a batch with seed s is bit-identical to a run of that seed alone: every random
 stream is per simulation (mjlander.core.rng), the kernels compute row by row, and mujoco.batch is
@@ -121,6 +122,12 @@ class BatchSim:
         self._timestep = b.expand("opt.timestep") \
             if self._flight_substeps or self._locked_substeps else None
         self._groups = (np.zeros((3, n), np.int64), np.zeros(3, np.int64))   # coarse_groups'
+        # the vehicle alone for the simulations in flight physics (simulation.flight_model)
+        self._flight = None
+        if sim.flight_model and scenario.ship is not None and self._flight_substeps:
+            from mjlander.sim.flight import FlightBatch
+
+            self._flight = FlightBatch(scenario, self.plant, b, self.gear, self.gain)
         p = self.plant
         self._pos = slice(p.qpos_adr, p.qpos_adr + 3)
         self._quat = slice(p.qpos_adr + 3, p.qpos_adr + 7)
@@ -159,18 +166,24 @@ class BatchSim:
     def angvel(self) -> np.ndarray:
         return self.qvel[:, self._angvel]
 
-    def step(self, ids: np.ndarray, nstep: int, k: int) -> None:
-        """Advance simulations ids by nstep physics steps; a MuJoCo error ends those that raised."""
+    def step(self, ids: np.ndarray, nstep: int, k: int, flight: bool = False) -> None:
+        """Advance simulations ids by nstep physics steps (flight: on the vehicle alone,
+        simulation.flight_model); a MuJoCo error ends those that raised."""
         if len(ids) == 0:
             return
+        # None: all of them, without mujoco.batch's validation of the ids
+        which = None if len(ids) == self.nsim else ids
         try:
-            # None: all of them, without mujoco.batch's validation of the ids
-            self.batch.step(ids=None if len(ids) == self.nsim else ids, nstep=nstep)
+            if flight:
+                self._flight.step(which, nstep)
+            else:
+                self.batch.step(ids=which, nstep=nstep)
         except mjbatch.SimulationError as e:
             failed = np.zeros(self.nsim, dtype=bool)
             failed[e.ids] = True
+            batch = self._flight.batch if flight else self.batch
             self.finish(failed, ExitStatus.UNSTABLE,
-                        f"MuJoCo error: {self.batch.error(int(e.ids[0]))}", k)
+                        f"MuJoCo error: {batch.error(int(e.ids[0]))}", k)
 
     def finish(self, mask: np.ndarray, status: ExitStatus, reason: str, step: int) -> None:
         """End the active simulations in mask with a status."""
@@ -250,7 +263,8 @@ class BatchSim:
             found = 0
             if k > 0:
                 found = check_state(qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error,
-                               cos_tilt, warning, code)
+                               cos_tilt, warning if self._flight is None
+                               else self._flight.warnings(warning), code)
                 if found & NONFINITE:
                     qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
                 self._end_failed(found & (NONFINITE | WARNING), code, k - 1)
@@ -305,6 +319,9 @@ class BatchSim:
                 deck.advance(self.dt)
             task.after_step(t + self.dt, physics, ends)
             self.end(ends, k)
+            if self._flight is not None and self._flight.flown.any():
+                deck.drive(self._flight.flown)   # their deck joints were not stepped
+                self._flight.flown[:] = False
             if progress is not None:
                 progress(k + 1, nsteps)
             if not self.nactive:
@@ -349,7 +366,8 @@ class BatchSim:
                                    self.substeps)):
             c = count[g]
             if c:
-                self.step(self._all if c == self.nsim else ids[g, :c], nstep, k)
+                self.step(self._all if c == self.nsim else ids[g, :c], nstep, k,
+                          flight=g == 0 and self._flight is not None)
 
     def _advance(self, task: Task, plan: StepPlan | None, t: float, k: int) -> None:
         """One control period of physics as the task's plan says (None: all coarsely)."""

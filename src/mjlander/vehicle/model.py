@@ -411,6 +411,75 @@ def load(vehicle: Vehicle, *, with_deck: bool, timestep: float = 0.001,
     return plant_of(model, vehicle)
 
 
+def flight_model(sc, plant: Plant) -> mujoco.MjModel:
+    """The vehicle alone, for simulations far from the deck (simulation.flight_model): the
+    scenario's scene without the deck and without geoms (nothing touches in flight; a user's
+    file keeps its geoms, whose masses may be its vehicle's), the legs' (or skids') joints
+    removed and every body without a joint fused into the vehicle body (MuJoCo's fusestatic),
+    so its mass, centre of mass and inertia are those of the whole vehicle of plant as flown
+    (checked here, to 1e-9); stepped at simulation.flight_step in flight physics. Its actuators
+    are plant's, in plant's order (checked)."""
+    v = sc.vehicle
+    spec = build_spec(v, with_deck=False, timestep=sc.simulation.flight_step,
+                      motor_limits=sc.controller.mixer != "ideal")
+    legs = [j for j in spec.joints if j.name.startswith("leg")]
+    for j in legs:
+        spec.delete(j)
+    if v.mjcf is None:   # nothing touches in flight; our bodies' masses are explicit (checked)
+        for g in list(spec.geoms):   # (a user's file may take its masses from its geoms)
+            spec.delete(g)
+    spec.compiler.fusestatic = True
+    key = spec.key("hover")
+    key.qpos = list(key.qpos)[:7]   # the free joint's: the legs' are gone
+    # MuJoCo's implicitfast integrates a lone free body's rotation with its gyroscopic
+    # derivative, which it leaves out for the vehicle on its damped legs: at the 10 ms flight
+    # step the two differed by up to 0.75 rad/s in a step of violent manoeuvres (Table 1's small
+    # inertia; RK4 at 0.1 ms is as far from either). The full model's body steps as
+    # semi-implicit Euler does (1.3e-7 rad/s over 256 such states: tests/test_flight_model.py),
+    # so the vehicle alone is stepped with Euler
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    if v.mjcf is None:
+        m = spec.compile()
+    else:
+        from mjlander.vehicle.user_mjcf import quiet_attach
+
+        with quiet_attach():
+            m = spec.compile()
+    full = plant.model
+    if m.nu != full.nu or any(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
+                              != mujoco.mj_id2name(full, mujoco.mjtObj.mjOBJ_ACTUATOR, i)
+                              for i in range(m.nu)):
+        raise ConfigError("simulation.flight_model: the vehicle's actuators differ without "
+                          "the deck (a user file's names?)")
+    name = mujoco.mj_id2name(full, mujoco.mjtObj.mjOBJ_BODY, plant.body)
+    whole = _composite(full, plant.body)
+    alone = _composite(m, mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name))
+    if m.nv != 6 or not np.allclose(whole, alone, rtol=1e-9, atol=1e-12):
+        raise ConfigError(f"simulation.flight_model: the vehicle alone does not keep its "
+                          f"degrees of freedom, mass and inertia (nv {m.nv}; {alone} against "
+                          f"{whole})")
+    return m
+
+
+def _composite(m: mujoco.MjModel, root: int) -> np.ndarray:
+    """The subtree of body root at qpos0: mass kg, centre of mass in the root's frame m, and
+    inertia about it in the root's frame kg m^2 (3 x 3), flattened."""
+    d = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    bodies = [b for b in range(m.nbody) if m.body_rootid[b] == root and b != 0]
+    R0, x0 = d.xmat[root].reshape(3, 3), d.xpos[root]
+    total = sum(m.body_mass[b] for b in bodies)
+    c = sum(m.body_mass[b] * d.xipos[b] for b in bodies) / total
+    inertia = np.zeros((3, 3))
+    for b in bodies:
+        R = d.ximat[b].reshape(3, 3)
+        r = d.xipos[b] - c
+        inertia += R @ np.diag(m.body_inertia[b]) @ R.T + m.body_mass[b] * (
+            np.dot(r, r) * np.eye(3) - np.outer(r, r))
+    return np.concatenate([[total], R0.T @ (c - x0), (R0.T @ inertia @ R0).ravel()])
+
+
 def for_scenario(sc) -> Plant:
     """The plant a scenario flies: its vehicle, the deck if it has a ship (rolling in a spectral
     sea), its physics step, motor limits unless the mixer is ideal."""

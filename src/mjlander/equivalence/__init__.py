@@ -11,7 +11,3 @@ def main(argv: list[str] | None = None) -> int:
     from mjlander.app import cli
 
     return cli.main(["equivalence", *(sys.argv[1:] if argv is None else argv)])
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
