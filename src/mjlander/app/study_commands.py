@@ -288,7 +288,6 @@ def cmd_equivalence(args) -> int:
     mjlander.studies.equivalence's criteria: exit 0 if every pair is equivalent, 1 if not."""
     import json
 
-    from mjlander.app.commands import _parse_set
     from mjlander.studies import equivalence as eq
     from mjlander.studies.montecarlo import monte_carlo
     from mjlander.studies.records import read_csv
@@ -302,7 +301,6 @@ def cmd_equivalence(args) -> int:
     seed_range(args.seed, args.n)
     ref_sets = args.reference_set if args.reference_set is not None else \
         [f"{k}={v}" for k, v in eq.REFERENCE]
-    _parse_set(ref_sets)
     pairs = {}
     for name in args.scenarios or eq.SCENARIOS:   # every scenario and override checked first
         pairs[name] = (_load(name, ref_sets), _load(name, args.set))
@@ -313,7 +311,7 @@ def cmd_equivalence(args) -> int:
         for side in ("reference", "new"):
             outs.folder(out / name / side, "--out")
     executor = _executor(args)
-    results, finished = {}, True
+    results, verdicts, finished = {}, {}, True
     with _writing(outs), _closing(executor):
         for name, (ref, new) in pairs.items():
             for side, sc in (("reference", ref), ("new", new)):
@@ -326,15 +324,15 @@ def cmd_equivalence(args) -> int:
                 break
             results[name] = eq.compare(read_csv(out / name / "reference" / "runs.csv"),
                                        read_csv(out / name / "new" / "runs.csv"))
-            fails = eq.verdict(results[name])
+            fails = verdicts[name] = eq.verdict(results[name])
             print(f"{name}: {'equivalent' if not fails else 'NOT equivalent: ' + '; '.join(fails)}")
         text = eq.report(results, ref_sets, args.set or [])
         atomic_write(out / "equivalence.md", text + "\n")
         atomic_write(out / "equivalence.json", json.dumps(
             {"reference": ref_sets, "new": args.set or [], "n": args.n, "seed": args.seed,
-             "results": results, "verdicts": {k: eq.verdict(c) for k, c in results.items()}},
+             "results": results, "verdicts": verdicts},
             indent=2))
     if not finished:
         return _finished(out, "equivalence.md (the scenarios finished)", True)
     print(f"  wrote {out}/equivalence.md, equivalence.json")
-    return EXIT_OK if not any(eq.verdict(c) for c in results.values()) else 1
+    return EXIT_OK if not any(verdicts.values()) else 1

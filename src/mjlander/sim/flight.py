@@ -61,6 +61,8 @@ def state_columns(full: mujoco.MjModel, flight: mujoco.MjModel, plant) -> np.nda
     the actuators' activations and controls (the same actuators in the same order); the applied
     wrench on the world and on the vehicle's body. A component the vehicle alone has that the
     full model does not (or of another size) raises ValueError."""
+    if flight.nbody != 2:
+        raise ValueError(f"flight model: {flight.nbody - 1} bodies, expected 1")
     a, b = _layout(full), _layout(flight)
     cols = np.empty(mujoco.mj_stateSize(flight, int(mujoco.mjtState.mjSTATE_INTEGRATION)),
                     np.int64)
@@ -77,8 +79,6 @@ def state_columns(full: mujoco.MjModel, flight: mujoco.MjModel, plant) -> np.nda
         elif name == "mjSTATE_XFRC_APPLIED":   # (nbody, 6): the world's and the vehicle's
             for body, full_body in ((0, 0), (fbody, plant.body)):
                 cols[at + 6 * body:at + 6 * body + 6] = src + 6 * full_body + np.arange(6)
-            if flight.nbody != 2:
-                raise ValueError(f"flight model: {flight.nbody - 1} bodies, expected 1")
         elif name in ("mjSTATE_TIME", "mjSTATE_ACT", "mjSTATE_CTRL") and size == full_size:
             cols[at:at + size] = src + np.arange(size)
         else:
@@ -87,20 +87,15 @@ def state_columns(full: mujoco.MjModel, flight: mujoco.MjModel, plant) -> np.nda
     return cols
 
 
-# the vehicle alone compiled once per plant and settings (an environment starts many batches):
-# {id(plant): (a weak reference to it, {settings: model})}
-_MODELS: dict[int, tuple[weakref.ref, dict]] = {}
+# the vehicle alone compiled once per full model and settings (an environment starts many
+# batches on one plant)
+_MODELS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _model(scenario, plant) -> mujoco.MjModel:
     sim = scenario.simulation
     key = (sim.flight_step, sim.flight_physics, scenario.controller.mixer)
-    ref, models = _MODELS.get(id(plant), (None, None))
-    if ref is None or ref() is not plant:
-        for k in [k for k, (r, _) in _MODELS.items() if r() is None]:   # plants gone
-            del _MODELS[k]
-        models = {}
-        _MODELS[id(plant)] = (weakref.ref(plant), models)
+    models = _MODELS.setdefault(plant.model, {})
     if key not in models:
         m = model_mod.flight_model(scenario, plant)
         m.opt.disableflags |= FLIGHT_PHYSICS[sim.flight_physics]

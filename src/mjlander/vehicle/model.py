@@ -461,23 +461,15 @@ def flight_model(sc, plant: Plant) -> mujoco.MjModel:
     return m
 
 
-def _composite(m: mujoco.MjModel, root: int) -> np.ndarray:
-    """The subtree of body root at qpos0: mass kg, centre of mass in the root's frame m, and
-    inertia about it in the root's frame kg m^2 (3 x 3), flattened."""
+def _composite(m: mujoco.MjModel, body: int) -> np.ndarray:
+    """The subtree of body at qpos0 as MuJoCo's composite rigid body algorithm has it (mj_crb):
+    its inertia about the subtree's centre of mass, the mass-weighted offset and the mass (crb),
+    and that centre from the body's origin, m (world axes)."""
     d = mujoco.MjData(m)
     mujoco.mj_kinematics(m, d)
     mujoco.mj_comPos(m, d)
-    bodies = [b for b in range(m.nbody) if m.body_rootid[b] == root and b != 0]
-    R0, x0 = d.xmat[root].reshape(3, 3), d.xpos[root]
-    total = sum(m.body_mass[b] for b in bodies)
-    c = sum(m.body_mass[b] * d.xipos[b] for b in bodies) / total
-    inertia = np.zeros((3, 3))
-    for b in bodies:
-        R = d.ximat[b].reshape(3, 3)
-        r = d.xipos[b] - c
-        inertia += R @ np.diag(m.body_inertia[b]) @ R.T + m.body_mass[b] * (
-            np.dot(r, r) * np.eye(3) - np.outer(r, r))
-    return np.concatenate([[total], R0.T @ (c - x0), (R0.T @ inertia @ R0).ravel()])
+    mujoco.mj_crb(m, d)
+    return np.concatenate([d.crb[body], d.subtree_com[body] - d.xpos[body]])
 
 
 def for_scenario(sc) -> Plant:
