@@ -21,3 +21,17 @@ def test_a_block_stream_gives_each_simulation_its_own_draws_alone_or_in_a_batch(
     mine = np.array([alone.next()[0].copy() for _ in range(10)])
     assert np.array_equal(rows, mine)
     assert np.all((rows >= -1) & (rows < 1))
+
+
+def test_a_block_stream_draws_numpys_numbers_from_each_generator():
+    """Block after block, each simulation's column is numpy's draws from its own generator in
+    numpy's order (the paper's runs keep their draws whatever serves them)."""
+    seeds, dim, block = [0, 3, 77], 3, 5
+    for kind in ("normal", "uniform"):
+        stream = BlockStream(seeds, "position_noise", dim, kind=kind, block=block)
+        got = np.array([stream.next().copy() for _ in range(3 * block + 2)])   # 4 refills
+        for j, s in enumerate(seeds):
+            g = generators(s, "position_noise")
+            want = (g.standard_normal((4 * block, dim)) if kind == "normal"
+                    else g.uniform(-1.0, 1.0, (4 * block, dim)))
+            assert np.array_equal(got[:, j], want[:3 * block + 2]), (kind, s)

@@ -71,11 +71,18 @@ class MotionReferenceUnit:
         self.spot_std, self.attitude_std = spot_std(scenario), attitude_std(scenario)
         self.rows = np.zeros(len(seeds), MEASUREMENT)
 
+    def draws(self) -> tuple[np.ndarray, np.ndarray]:
+        """This control step's standard normal draws: the spot's and heading's (nsim, 7), the
+        attitude's (nsim, 4; zeros on a flat deck, which draws none)."""
+        att = self.attitude_noise.next() if self.rolls else self._still
+        return self.spot_noise.next(), att
+
     def measure(self, deck: np.ndarray) -> np.ndarray:
         """This control step's measurement of the true deck (DECK_STATE rows): MEASUREMENT rows
-        (self.rows, overwritten)."""
-        att = self.attitude_noise.next() if self.rolls else self._still
-        _measure(deck, self.spot_noise.next(), self.spot_std, att, self.attitude_std, self.rows)
+        (self.rows, overwritten). ShipLanding makes it inside its fused setpoint_step
+        (landing.step) from the same draws."""
+        spot, att = self.draws()
+        _measure(deck, spot, self.spot_std, att, self.attitude_std, self.rows)
         return self.rows
 
 

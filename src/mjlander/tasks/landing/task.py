@@ -32,7 +32,6 @@ from mjlander.tasks.landing.guidance import (
     LANDING_PARAMS,
     LANDING_STATE,
     PREDICT_AR,
-    guidance_step,
 )
 from mjlander.tasks.landing.judge import judge, touchdown_report
 from mjlander.tasks.landing.mru import MotionReferenceUnit
@@ -47,7 +46,8 @@ from mjlander.tasks.landing.phases import (
     lock_due_rows,
 )
 from mjlander.tasks.landing.predictor import initial_state as predictor_state
-from mjlander.tasks.landing.predictor import predictor_params, predictor_update
+from mjlander.tasks.landing.predictor import predictor_params
+from mjlander.tasks.landing.step import after_step_step, setpoint_step
 from mjlander.tasks.landing.touchdown import Body, TouchdownMonitor, deck_frame
 
 
@@ -123,6 +123,9 @@ class ShipLanding(Task):
         rec.extra.update({k: zeros(shape, dtype) for k, (shape, dtype) in
                           recording_channels(nrec, self.n, rec.lean, self.sc.rolls).items()})
         self._target = rec.extra["target"]
+        x = rec.extra   # the deck's track records, in after_step_step's order
+        self._track = (x["phase"], x["deck_pos"], x["deck_vel"], x["deck_yaw"],
+                       x.get("deck_pitch", x["deck_yaw"]), x.get("deck_roll", x["deck_yaw"]))
         self.lock = DeckLock(physics)
         # radius of the sphere about the vehicle's origin that holds every foot, any attitude
         self.reach = float(np.linalg.norm(self.feet, axis=1).max() + self.foot_radius)
@@ -139,18 +142,18 @@ class ShipLanding(Task):
 
     def setpoint(self, t: float, obs: Observation, ends: Ends) -> Setpoint:
         self._euler = obs.euler
-        meas = self.mru.measure(self.deck.state().rows)
-        if self.predicts:
-            predictor_update(t, meas, self.pred_prm, self.pred)
-        nabort = guidance_step(t, obs.pos, obs.euler, meas, self._started, self.prm, self.state,
-                               self.phase, self.physics.active, self._log_rows, self._sp.rows,
-                               self.pred)
-        self._started = True
-        self._log(t)
+        mru, truth = self.mru, self.deck.state()
+        spot_noise, att_noise = mru.draws()
+        # one compiled call (landing.step): the deck measured, the predictor fed, guidance, and
         # what the vehicle should be at, truly: the deck's spot and the planned height (no lag)
-        k, truth = int(round(t / self.physics.dt)), self.deck.state()
-        self._target[k, :, :2] = truth.pos[:, :2]
-        self._target[k, :, 2] = self.state["target_z"]
+        nabort, nlog = setpoint_step(
+            t, int(round(t / self.physics.dt)), obs.pos, obs.euler, truth.rows, spot_noise,
+            mru.spot_std, att_noise, mru.attitude_std, mru.rows, self.predicts, self.pred_prm,
+            self.pred, self._started, self.prm, self.state, self.phase, self.physics.active,
+            self._log_rows, self._sp.rows, self._target)
+        self._started = True
+        if nlog:
+            self._log(t)
         if nabort:
             ends.add(self.gave_up == GAVE_UP_GO_AROUNDS, ExitStatus.ABORTED,
                      f"gave up after {self.cfg.max_go_arounds} go-arounds")
@@ -193,24 +196,17 @@ class ShipLanding(Task):
         self.monitor.update(ids, t, dt, f, vehicle, deck, self.deck.attitude_from_joints(q, qd))
 
     def after_step(self, t: float, sim: Physics, ends: Ends) -> None:
-        cfg = self.cfg
         k = int(round(t / sim.dt)) - 1    # the control step just taken
-        rec = sim.recording.extra
         st = self.deck.truth      # the deck at the step's start, t - dt (the loop has moved the
                                   # ship on; its state is computed anew when next asked for)
-        if not sim.recording.lean:
-            rec["phase"][k] = self.phase
-            rec["deck_pos"][k] = st.pos
-            rec["deck_vel"][k] = st.vel
-            rec["deck_yaw"][k] = st.yaw
-            if "deck_roll" in rec:
-                rec["deck_pitch"][k] = st.rows["pitch"][:, 0]
-                rec["deck_roll"][k] = st.rows["roll"][:, 0]
         mon = self.monitor
-        touched = weight_on_gear(sim.qpos, self._leg_adr, self.phase, sim.active, self._log_rows,
-                                 cfg.contact_compression, self.touchdown_at, t,
-                                 mon.first_contact)
-        self._log(t)
+        # one compiled call (landing.step): the deck's track recorded, the guard to touchdown
+        touched, nlog = after_step_step(
+            t, k, not sim.recording.lean, self.sc.rolls, st.rows, *self._track, sim.qpos,
+            self._leg_adr, self.phase, sim.active, self._log_rows, self.cfg.contact_compression,
+            self.touchdown_at, mon.first_contact)
+        if nlog:
+            self._log(t)
         if not touched:
             return   # everything below concerns simulations that have touched the deck
         new = mon.touched & np.isnan(self.wod_at_contact[:, 0])
@@ -271,7 +267,7 @@ class ShipLanding(Task):
     def _log(self, t: float) -> None:
         """Phase changes the kernels made this step into phase_log."""
         n = self._log_n
-        if n.any():
+        if np.count_nonzero(n):
             events = self._log_rows["events"]
             for i in np.flatnonzero(n):
                 for ph in events[i, :n[i]]:
