@@ -256,6 +256,7 @@ class BatchSim:
         alloc, fw, aprm, ids = self._alloc, self._wind_force, self.allocator.prm, \
             self._actuator_ids
         warning = self.batch.warning
+        rotor_factor = alloc.rows["rotor_factor"]   # a view: the wind's factors go in each step
         for k in range(nsteps + 1):
             t = k * self.dt
             qpos, qvel = self.qpos.copy(), self.qvel.copy()
@@ -265,17 +266,20 @@ class BatchSim:
                 found = check_state(qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error,
                                cos_tilt, warning if self._flight is None
                                else self._flight.warnings(warning), code)
-                if found & NONFINITE:
-                    qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
-                self._end_failed(found & (NONFINITE | WARNING), code, k - 1)
-                if found and not self.nactive:
-                    break
+                if found:
+                    if found & NONFINITE:
+                        qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
+                    self._end_failed(found & (NONFINITE | WARNING), code, k - 1)
+                    if not self.nactive:
+                        break
             pos, quat, vel = qpos[:, qp], qpos[:, self._quat], qvel[:, qv]
             pos_f, euler_f = self.sensors.measure(t, pos, quat)
             obs = Observation(pos=pos_f, euler=euler_f)
             sp = task.setpoint(t, obs, ends)
-            self.end(ends, k - 1)
-            self._end_failed(found & (FAR | TILT), code, k - 1)
+            if ends.items:
+                self.end(ends, k - 1)
+            if found:
+                self._end_failed(found & (FAR | TILT), code, k - 1)
             ctrl = self.controller
             ctrl.outer(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel)
             over = yield StepView(k, t, obs, sp, ctrl.demand, pos, quat, vel)
@@ -283,7 +287,7 @@ class BatchSim:
             task.shape_command(t, cmd)
             # allocation, wind drag and their writes into MuJoCo (held over the substeps)
             air = self.air = self.wind.velocity(t, pos, vel, quat, self.dt)
-            alloc.rows["rotor_factor"] = self.wind.rotor_factor
+            rotor_factor[...] = self.wind.rotor_factor
             allocate_rows(cmd.u, aprm, alloc.rows)
             if over is not None and over.motors is not None:
                 set_motors(over.motors, over.motor_rows, aprm, alloc.rows)
@@ -318,7 +322,8 @@ class BatchSim:
             if deck is not None:
                 deck.advance(self.dt)
             task.after_step(t + self.dt, physics, ends)
-            self.end(ends, k)
+            if ends.items:
+                self.end(ends, k)
             if self._flight is not None and self._flight.flown.any():
                 deck.drive(self._flight.flown)   # their deck joints were not stepped
                 self._flight.flown[:] = False

@@ -174,8 +174,7 @@ class ShipLanding(Task):
     def plan_step(self, t: float, physics: Physics, k: int) -> StepPlan:
         """Coarse steps in flight and once settled; one physics step at a time from just above
         the deck until settled, so that contact figures are resolved at the physics rate."""
-        self._force[k] = 0.0
-        plan = self._plan
+        plan = self._plan   # (row k of the contact force record is still the zeros it was made)
         ncoarse, nfine, nwatch, nfar = step_plan(
             physics.qpos, physics.qvel, self.deck.truth.rows, physics.active, self.phase,
             self.monitor.first_contact, self.near, plan.rows)
