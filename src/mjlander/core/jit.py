@@ -36,6 +36,19 @@ def kernel(fn):
     return dispatcher
 
 
+def entry(fn, *args):
+    """The kernel fn compiled for the types of args: its entry point, to call with arguments of
+    exactly those types (the same arrays, or arrays made the same way, and scalars of the same
+    kind) and no numba dispatch, which types every argument on every call to find the compiled
+    version (about 0.1 us an argument, 3 us of a 21-argument call for one simulation). Where
+    the types could differ from call to call, call fn. Under NUMBA_DISABLE_JIT=1: fn."""
+    if not hasattr(fn, "compile"):
+        return fn
+    from numba.core.typing.typeof import Purpose
+
+    return fn.compile(tuple(numba.typeof(a, Purpose.argument) for a in args))
+
+
 def _tolerate_stale_index(dispatcher) -> None:
     """Make the dispatcher's cache read an index it cannot unpickle as empty (see the module
     docstring). The cache file object is numba's (``_cache._cache_file``, numba 0.60-0.68);

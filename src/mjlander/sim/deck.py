@@ -20,7 +20,7 @@ import numpy as np
 
 from mjlander.config import ConfigError, Scenario
 from mjlander.core.geometry import lever_velocity1, rotate_zyx1
-from mjlander.core.jit import kernel
+from mjlander.core.jit import entry, kernel
 from mjlander.world.ship.ship import DeckState, Ship, SpectralShip
 
 
@@ -215,17 +215,21 @@ class Deck:
         self._inertia = np.array(p.model.body_inertia[p.deck], dtype=float)
         self._qpos_adr, self._qvel_adr = p.deck_qpos_adr, p.deck_qvel_adr
         self._joints = p.deck_joints
+        self._drive = None
 
     def drive(self, rows: np.ndarray | None = None) -> None:
         """Write the ship's state now into the deck joints of the active simulations (or of
         rows, a mask (nsim,)), and its acceleration as a force."""
-        rows = self._active if rows is None else rows
+        rows = self._active if rows is None else np.ascontiguousarray(rows, dtype=bool)
         if self._joints == 6:
-            _drive_rolling(self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr,
-                           self._mass, self._inertia, self.ship.lever, self.state().rows, rows)
-            return
-        _drive(self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr, self._mass,
-               self.state().rows, rows)
+            args = (self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr,
+                    self._mass, self._inertia, self.ship.lever, self.state().rows, rows)
+        else:
+            args = (self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr,
+                    self._mass, self.state().rows, rows)
+        if self._drive is None:   # the same arrays every call: one entry point (core.jit)
+            self._drive = entry(_drive_rolling if self._joints == 6 else _drive, *args)
+        self._drive(*args)
 
     def advance(self, dt: float) -> None:
         """Move the ship on by dt s."""

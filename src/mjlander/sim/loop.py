@@ -24,6 +24,7 @@ from mujoco import batch as mjbatch
 from mjlander.config import ConfigError, Scenario
 from mjlander.core import interrupt as _interrupt
 from mjlander.core.contract import Ends, ExitStatus, Observation, StepPlan, StepView, Task
+from mjlander.core.jit import entry
 from mjlander.core.limits import check_memory
 from mjlander.sim.checks import FAR, NONFINITE, TILT, WARNING, check_state
 from mjlander.sim.deck import Deck
@@ -122,6 +123,7 @@ class BatchSim:
         self._timestep = b.expand("opt.timestep") \
             if self._flight_substeps or self._locked_substeps else None
         self._groups = (np.zeros((3, n), np.int64), np.zeros(3, np.int64))   # coarse_groups'
+        self._coarse = None   # coarse_groups' entry point for a run's arguments (core.jit)
         # the vehicle alone for the simulations in flight physics (simulation.flight_model)
         self._flight = None
         if sim.flight_model and scenario.ship is not None and self._flight_substeps:
@@ -257,15 +259,22 @@ class BatchSim:
             self._actuator_ids
         warning = self.batch.warning
         rotor_factor = alloc.rows["rotor_factor"]   # a view: the wind's factors go in each step
+        # the loop's kernels' entry points (core.jit.entry), made at their first call: their
+        # arguments are this run's arrays, or made the same way every step
+        checks = allocating = actuating = None
+        self._coarse = None
         for k in range(nsteps + 1):
             t = k * self.dt
             qpos, qvel = self.qpos.copy(), self.qvel.copy()
             # checks of the new state (Check)
             found = 0
             if k > 0:
-                found = check_state(qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error,
-                               cos_tilt, warning if self._flight is None
-                               else self._flight.warnings(warning), code)
+                args = (qpos, qvel, pa.qpos_adr, rec.pos_ref[k - 1], div.max_error, cos_tilt,
+                        warning if self._flight is None else self._flight.warnings(warning),
+                        code)
+                if checks is None:
+                    checks = entry(check_state, *args)
+                found = checks(*args)
                 if found:
                     if found & NONFINITE:
                         qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
@@ -288,15 +297,20 @@ class BatchSim:
             # allocation, wind drag and their writes into MuJoCo (held over the substeps)
             air = self.air = self.wind.velocity(t, pos, vel, quat, self.dt)
             rotor_factor[...] = self.wind.rotor_factor
-            allocate_rows(cmd.u, aprm, alloc.rows)
+            if allocating is None:
+                allocating = entry(allocate_rows, cmd.u, aprm, alloc.rows)
+            allocating(cmd.u, aprm, alloc.rows)
             if over is not None and over.motors is not None:
                 set_motors(over.motors, over.motor_rows, aprm, alloc.rows)
             if self.fault is not None:
                 if phase is not None:   # timed from the task's phase (faults.phase)
                     self.fault.at_phase(task.phase_entered(phase))
                 self.fault.apply(t, cmd.u, alloc)
-            actuate(aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc, ids,
+            args = (aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc, ids,
                     alloc.rows, fw)
+            if actuating is None:
+                actuating = entry(actuate, *args)
+            actuating(*args)
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
             if lean:
@@ -364,9 +378,11 @@ class BatchSim:
         in opt.timestep, timestep for those stepped one physics step at a time)."""
         h, h_flight, h_locked = self._steps
         ids, count = self._groups
-        coarse_groups(plan.rows, plan.flight is not None and self._flight_substeps > 0,
-                      self._locked_substeps > 0, self._timestep, h, h_flight, h_locked, ids,
-                      count)
+        args = (plan.rows, plan.flight is not None and self._flight_substeps > 0,
+                self._locked_substeps > 0, self._timestep, h, h_flight, h_locked, ids, count)
+        if self._coarse is None:   # (episode resets it)
+            self._coarse = entry(coarse_groups, *args)
+        self._coarse(*args)
         for g, nstep in enumerate((self._flight_substeps, self._locked_substeps,
                                    self.substeps)):
             c = count[g]

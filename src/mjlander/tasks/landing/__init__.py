@@ -30,6 +30,7 @@ One job per module:
   contact     the step plan near the deck, weight on gear, levelling on the gear, the lock
   touchdown   the touchdown monitor (contact figures at the physics rate)
   judge       success criteria and the touchdown report
+  step        the hooks' fused bodies: one compiled call each for setpoint and after_step
   task        ShipLanding, the task the loop runs; run_landing
 """
 

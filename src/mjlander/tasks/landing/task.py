@@ -13,6 +13,7 @@ from mjlander.config.landing import PREDICTORS
 from mjlander.core.contract import Ends, ExitStatus, Observation, Setpoint, StepPlan, Task
 from mjlander.core.filters import LowPass
 from mjlander.core.geometry import rownorm
+from mjlander.core.jit import entry
 from mjlander.sim.deck import DeckPose
 from mjlander.sim.loop import BatchSim
 from mjlander.sim.physics import Physics
@@ -23,7 +24,6 @@ from mjlander.tasks.landing.contact import (
     DeckLock,
     level_on_gear,
     step_plan,
-    weight_on_gear,
 )
 from mjlander.tasks.landing.estimator import amplitude_gain, sink_rate_gain
 from mjlander.tasks.landing.guidance import (
@@ -102,6 +102,9 @@ class ShipLanding(Task):
         self._log_rows = np.zeros(n, PHASE_LOG)   # phase changes in kernels, for phase_log
         self._log_n = self._log_rows["n"]         # their count (a view)
         self._guard = (np.zeros(n, bool), np.zeros(n, bool))   # grounded, lock_due: (nsim,)
+        # the hooks' kernels' entry points (core.jit.entry), made at their first call
+        self._setpoint_step = self._after_step_step = None
+        self._level_on_gear = self._step_plan = None
 
     # --- the loop's hooks ------------------------------------------------------------------------
     def allocate(self, physics: Physics, nrec: int) -> None:
@@ -146,11 +149,13 @@ class ShipLanding(Task):
         spot_noise, att_noise = mru.draws()
         # one compiled call (landing.step): the deck measured, the predictor fed, guidance, and
         # what the vehicle should be at, truly: the deck's spot and the planned height (no lag)
-        nabort, nlog = setpoint_step(
-            t, int(round(t / self.physics.dt)), obs.pos, obs.euler, truth.rows, spot_noise,
-            mru.spot_std, att_noise, mru.attitude_std, mru.rows, self.predicts, self.pred_prm,
-            self.pred, self._started, self.prm, self.state, self.phase, self.physics.active,
-            self._log_rows, self._sp.rows, self._target)
+        args = (float(t), int(round(t / self.physics.dt)), obs.pos, obs.euler, truth.rows,
+                spot_noise, mru.spot_std, att_noise, mru.attitude_std, mru.rows, self.predicts,
+                self.pred_prm, self.pred, self._started, self.prm, self.state, self.phase,
+                self.physics.active, self._log_rows, self._sp.rows, self._target)
+        if self._setpoint_step is None:   # the loop's observation arrays keep their types
+            self._setpoint_step = entry(setpoint_step, *args)
+        nabort, nlog = self._setpoint_step(*args)
         self._started = True
         if nlog:
             self._log(t)
@@ -168,16 +173,21 @@ class ShipLanding(Task):
         if not started:
             self._prev_euler = np.empty((self.n, 3))
         g = self._level
-        level_on_gear(t, np.ascontiguousarray(self._euler), self._prev_euler, started,
-                      self.phase, self.touchdown_at, g.kp, g.kd, self.near, cmd.u)
+        args = (float(t), np.ascontiguousarray(self._euler, dtype=float), self._prev_euler,
+                started, self.phase, self.touchdown_at, g.kp, g.kd, self.near, cmd.u)
+        if self._level_on_gear is None:   # cmd: the controller's own Command, every step
+            self._level_on_gear = entry(level_on_gear, *args)
+        self._level_on_gear(*args)
 
     def plan_step(self, t: float, physics: Physics, k: int) -> StepPlan:
         """Coarse steps in flight and once settled; one physics step at a time from just above
         the deck until settled, so that contact figures are resolved at the physics rate."""
         plan = self._plan   # (row k of the contact force record is still the zeros it was made)
-        ncoarse, nfine, nwatch, nfar = step_plan(
-            physics.qpos, physics.qvel, self.deck.truth.rows, physics.active, self.phase,
-            self.monitor.first_contact, self.near, plan.rows)
+        args = (physics.qpos, physics.qvel, self.deck.truth.rows, physics.active, self.phase,
+                self.monitor.first_contact, self.near, plan.rows)
+        if self._step_plan is None:   # the same arrays every step
+            self._step_plan = entry(step_plan, *args)
+        ncoarse, nfine, nwatch, nfar = self._step_plan(*args)
         plan.counts = (ncoarse, nfine, nwatch)
         if self.cull:
             self.culled += nfar
@@ -200,10 +210,12 @@ class ShipLanding(Task):
                                   # ship on; its state is computed anew when next asked for)
         mon = self.monitor
         # one compiled call (landing.step): the deck's track recorded, the guard to touchdown
-        touched, nlog = after_step_step(
-            t, k, not sim.recording.lean, self.sc.rolls, st.rows, *self._track, sim.qpos,
-            self._leg_adr, self.phase, sim.active, self._log_rows, self.cfg.contact_compression,
-            self.touchdown_at, mon.first_contact)
+        args = (float(t), k, not sim.recording.lean, self.sc.rolls, st.rows, *self._track,
+                sim.qpos, self._leg_adr, self.phase, sim.active, self._log_rows,
+                self.cfg.contact_compression, self.touchdown_at, mon.first_contact)
+        if self._after_step_step is None:   # the same arrays every step
+            self._after_step_step = entry(after_step_step, *args)
+        touched, nlog = self._after_step_step(*args)
         if nlog:
             self._log(t)
         if not touched:
