@@ -36,11 +36,15 @@ class BlockStream:
       dim: numbers per draw.
       kind: "normal" (standard normal) or "uniform" (in [-1, 1)).
       block: draws per refill.
+      scale: every draw multiplied by it (a standard deviation: the same numbers as
+        ``scale * next()``, made once per block).
     """
 
-    def __init__(self, seeds, purpose: str, dim: int, *, kind: str = "normal", block: int = 256):
+    def __init__(self, seeds, purpose: str, dim: int, *, kind: str = "normal", block: int = 256,
+                 scale: float | None = None):
         self._gens = [generators(s, purpose) for s in np.asarray(seeds).ravel()]
         self._dim, self._kind, self._block = dim, kind, block
+        self._scale = scale
         self._buf = np.empty((block, len(self._gens), dim))
         self._i = block
 
@@ -50,10 +54,13 @@ class BlockStream:
                 self._buf[:, j, :] = g.standard_normal((self._block, self._dim))
             else:
                 self._buf[:, j, :] = g.uniform(-1.0, 1.0, (self._block, self._dim))
+        if self._scale is not None:
+            np.multiply(self._scale, self._buf, out=self._buf)
         self._i = 0
 
     def next(self) -> np.ndarray:
-        """The next draw of every simulation, shape (nsim, dim)."""
+        """The next draw of every simulation, shape (nsim, dim) (a view of the block: valid
+        until the draw that refills it)."""
         if self._i >= self._block:
             self._refill()
         row = self._buf[self._i]

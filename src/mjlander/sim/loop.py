@@ -124,6 +124,8 @@ class BatchSim:
             if self._flight_substeps or self._locked_substeps else None
         self._groups = (np.zeros((3, n), np.int64), np.zeros(3, np.int64))   # coarse_groups'
         self._coarse = None   # coarse_groups' entry point for a run's arguments (core.jit)
+        self._flight_flags = None   # flight_flags'
+        self._nsteps = (self._flight_substeps, self._locked_substeps, self.substeps)
         # the vehicle alone for the simulations in flight physics (simulation.flight_model)
         self._flight = None
         if sim.flight_model and scenario.ship is not None and self._flight_substeps:
@@ -262,7 +264,7 @@ class BatchSim:
         # the loop's kernels' entry points (core.jit.entry), made at their first call: their
         # arguments are this run's arrays, or made the same way every step
         checks = allocating = actuating = None
-        self._coarse = None
+        self._coarse = self._flight_flags = None
         for k in range(nsteps + 1):
             t = k * self.dt
             qpos, qvel = self.qpos.copy(), self.qvel.copy()
@@ -383,11 +385,9 @@ class BatchSim:
         if self._coarse is None:   # (episode resets it)
             self._coarse = entry(coarse_groups, *args)
         self._coarse(*args)
-        for g, nstep in enumerate((self._flight_substeps, self._locked_substeps,
-                                   self.substeps)):
-            c = count[g]
+        for g, c in enumerate(count.tolist()):
             if c:
-                self.step(self._all if c == self.nsim else ids[g, :c], nstep, k,
+                self.step(self._all if c == self.nsim else ids[g, :c], self._nsteps[g], k,
                           flight=g == 0 and self._flight is not None)
 
     def _advance(self, task: Task, plan: StepPlan | None, t: float, k: int) -> None:
@@ -401,7 +401,10 @@ class BatchSim:
                 self._flags_base = self._flags.copy()
                 self._flags_flight = self._flags_base | FLIGHT_PHYSICS[
                     self.scenario.simulation.flight_physics]
-            flight_flags(self._flags, self._flags_base, self._flags_flight, plan.flight)
+            args = (self._flags, self._flags_base, self._flags_flight, plan.flight)
+            if self._flight_flags is None:   # (episode resets it)
+                self._flight_flags = entry(flight_flags, *args)
+            self._flight_flags(*args)
         ncoarse, nfine, nwatch = plan.counts
         if self._timestep is not None:   # also with none coarse: it sets every step
             self._multirate(plan, k)

@@ -53,16 +53,16 @@ class HeldNoise:
     def __init__(self, seeds, purpose: str, dim: int, variance: float, sample_time: float):
         self.std = math.sqrt(variance)
         self.sample_time = sample_time
-        self._stream = BlockStream(seeds, purpose, dim)
+        # the draws scaled by std as each block is drawn (std * x, as it was per sample)
+        self._stream = BlockStream(seeds, purpose, dim, scale=self.std)
         self._next = 0.0
         self.value = np.zeros((len(np.atleast_1d(seeds)), dim))
 
     def __call__(self, t: float) -> np.ndarray:
-        """The sample held at t, (nsim, dim) (this object's array, overwritten at the next
-        sample)."""
+        """The sample held at t, (nsim, dim) (valid until the next sample)."""
         # a new sample at every multiple of sample_time (tolerant of float drift)
         while t >= self._next - 1e-9:
-            np.multiply(self.std, self._stream.next(), out=self.value)
+            self.value = self._stream.next()
             self._next += self.sample_time
         return self.value
 
