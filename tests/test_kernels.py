@@ -96,3 +96,25 @@ def test_a_cache_index_left_by_another_version_is_a_miss_not_an_error(tmp_path):
         pickle.load(f)
         stamp, overloads = pickle.loads(f.read())
     assert overloads
+
+
+def test_an_entry_point_computes_what_its_kernel_computes():
+    """core.jit.entry: the compiled version for a call's argument types, called directly, gives
+    the dispatcher's results and writes its outputs in place (the loop's state check here)."""
+    from mjlander.core.jit import entry
+    from mjlander.sim.checks import check_state
+
+    rng = np.random.default_rng(2)
+    qpos, qvel = rng.normal(0, 1, (5, 7)), rng.normal(0, 1, (5, 6))
+    qpos[:, 3:7] /= np.linalg.norm(qpos[:, 3:7], axis=1, keepdims=True)
+    qvel[2, 0] = np.nan
+    ref, warning = np.zeros((5, 3)), np.zeros((5, 8, 2), np.int32)
+    warning[4, 1, 1] = 1
+    args = (qpos, qvel, 0, ref, 1.0, np.cos(0.5), warning)
+    want, got = np.zeros(5, np.int64), np.zeros(5, np.int64)
+    found = check_state(*args, want)
+    fast = entry(check_state, *args, got)
+    assert fast(*args, got) == found and found != 0
+    np.testing.assert_array_equal(got, want)
+    if os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        assert fast is check_state
