@@ -2,6 +2,7 @@
 
   .venv/bin/python benchmarks/bench_batch.py [--seconds 5] [--sizes 1 64 1024] [--full]
       [--timestep 0.001] [--flight-timestep 0.001] [--locked-timestep 0.001] [--flight-model]
+      [--workers 2] [--landings 256]
 
 For each nsim, simulated seconds per wall second of the closed loop (sensing, landing logic,
 controller, mixer, wind in compiled kernels between Batch.step calls; recording lean, as a
@@ -10,7 +11,9 @@ model with fixed controls and the loop's flight physics (the physics limit), the
 Batch.step with full contact and limit handling. --full also times one complete
 landing (real-time factor, median of 3) beside Batch.step alone for as many control steps, and
 the time the landing itself spends in Batch.step (the ceiling of one run: its physics with no
-other work).
+other work). --workers N also runs each batch split over N processes of one MuJoCo thread each,
+as the studies run their chunks: one process's Python and kernels then overlap the other's
+physics (the single-process loop leaves a core idle while it computes between steps).
 """
 
 from __future__ import annotations
@@ -48,6 +51,9 @@ def main() -> None:
     ap.add_argument("--flight-model", action="store_true",
                     help="simulation.flight_model: the rows far from the deck on the vehicle "
                          "alone (the physics limit then times the vehicle alone)")
+    ap.add_argument("--workers", type=int, default=0,
+                    help="also run each batch as the studies do: split over this many worker "
+                         "processes of one MuJoCo thread each, started together")
     ap.add_argument("--landings", type=int, default=0,
                     help="also fly this many whole landings in one batch (a Monte Carlo chunk): "
                          "simulated s per wall s and the time inside Batch.step")
@@ -102,6 +108,11 @@ def main() -> None:
         raw = n * args.seconds / (0.5 * (before + after))
         off = n * args.seconds / physics(n, "off")
         print(f"{n:6d} {loop:20.1f} {raw:20.1f} {loop / raw:7.2f} {off:23.1f}")
+        if args.workers > 1 and n >= args.workers:
+            wall = _in_workers(args.workers, short, seeds)
+            print(f"{'':6s} {n * args.seconds / wall:20.1f} {'':20s} "
+                  f"{n * args.seconds / wall / raw:7.2f}   <- the same {n} in {args.workers} "
+                  f"worker processes of one thread each (as studies run chunks)")
     if args.landings:
         seeds = np.arange(args.landings)
         res, _ = landing.run_landing(sc, seeds, lean=True)
@@ -128,6 +139,31 @@ def main() -> None:
         print(f"  the landing's own {len(calls)} Batch.step calls ({sum(c[0] for c in calls)} "
               f"physics steps, its 1 ms steps near the deck included): {s:.2f} s inside the "
               f"loop = {t / s:.1f}x; replayed alone in a tight loop: {p:.2f} s = {t / p:.1f}x")
+
+
+def _in_workers(workers: int, sc, seeds) -> float:
+    """Wall seconds for the closed loop of seeds split into workers chunks, each in its own
+    process with one MuJoCo thread (mjlander.studies.executor's way), from the moment all
+    are ready (their kernels loaded) until the last finishes."""
+    import concurrent.futures as cf
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    chunks = np.array_split(np.asarray(seeds), workers)
+    barrier = ctx.Manager().Barrier(workers + 1)
+    with cf.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+        futures = [pool.submit(_worker, sc, c.tolist(), barrier) for c in chunks]
+        barrier.wait()   # every worker warmed up
+        t0 = time.perf_counter()
+        for f in futures:
+            f.result()
+        return time.perf_counter() - t0
+
+
+def _worker(sc, seeds, barrier) -> None:
+    landing.run_landing(config.override(sc, "simulation.duration", 0.1), seeds[:1], nthread=1)
+    barrier.wait()
+    landing.run_landing(sc, seeds, nthread=1, lean=True)
 
 
 def _batch_steps(run) -> tuple[float, list]:
