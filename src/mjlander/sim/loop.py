@@ -261,6 +261,7 @@ class BatchSim:
             self._actuator_ids
         warning = self.batch.warning
         rotor_factor = alloc.rows["rotor_factor"]   # a view: the wind's factors go in each step
+        rudder = alloc.rudder[:, 0] if self.allocator.rudders else self._no_rudder
         # the loop's kernels' entry points (core.jit.entry), made at their first call: their
         # arguments are this run's arrays, or made the same way every step
         checks = allocating = actuating = None
@@ -315,16 +316,12 @@ class BatchSim:
             actuating(*args)
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
+            mask = None if k == 0 or self.nactive == self.nsim else self.active
             if lean:
-                pairs = ((rec.pos, pos), (rec.pos_ref, sp.pos))
+                rec.write(k, ((rec.pos, pos), (rec.pos_ref, sp.pos)), mask)
             else:
-                pairs = ((rec.qpos, qpos), (rec.qvel, qvel), (rec.pos_meas, pos_f),
-                         (rec.euler_meas, euler_f), (rec.pos_ref, sp.pos), (rec.u, cmd.u),
-                         (rec.motor, alloc.motor), (rec.wind, air), (rec.wind_force, fw),
-                         (rec.psi_ref, sp.psi),
-                         (rec.rudder, alloc.rudder[:, 0] if self.allocator.rudders else
-                          self._no_rudder))
-            rec.write(k, pairs, None if k == 0 or self.nactive == self.nsim else self.active)
+                rec.write_step(k, mask, qpos, qvel, pos_f, euler_f, sp.pos, sp.psi, cmd.u,
+                               alloc.motor, rudder, air, fw)
             if self.nactive == self.nsim:
                 self.end_step[:] = k
             else:

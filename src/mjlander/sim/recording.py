@@ -5,6 +5,7 @@ before a replay or a video uses it)."""
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import mmap
 from pathlib import Path
@@ -12,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from mjlander.config import ConfigError, Scenario
+from mjlander.core.jit import kernel
 
 # records at least this large are mapped rather than allocated (zeros)
 _MAPPED = 1 << 16   # bytes
@@ -95,6 +97,19 @@ class Recording:
                 arr[k] = np.where(active.reshape((-1,) + (1,) * (value.ndim - 1)), value,
                                   arr[k - 1])
 
+    def write_step(self, k: int, active: np.ndarray | None, qpos, qvel, pos_meas, euler_meas,
+                   pos_ref, psi_ref, u, motor, rudder, wind, wind_force) -> None:
+        """Row k of every record of a full (not lean) recording, as write() with these
+        (record, value) pairs, in one compiled call."""
+        _write_step(k, active is not None, self._all if active is None else active,
+                    self.qpos, qpos, self.qvel, qvel, self.pos_meas, pos_meas, self.euler_meas,
+                    euler_meas, self.pos_ref, pos_ref, self.u, u, self.motor, motor, self.wind,
+                    wind, self.wind_force, wind_force, self.psi_ref, psi_ref, self.rudder, rudder)
+
+    @functools.cached_property
+    def _all(self) -> np.ndarray:
+        return np.ones(self.qpos.shape[1], bool)
+
     def vehicle_from_state(self, pos: slice, quat: slice, vel: slice, angvel: slice) -> None:
         """pos, quat, vel, angvel from the recorded qpos and qvel (their slices there)."""
         self.pos[:] = self.qpos[:, :, pos]
@@ -114,6 +129,40 @@ class Recording:
         for k, v in self.arrays().items():
             out[k] = v[: end + 1] if v.ndim == 1 else v[: end + 1, i]
         return out
+
+
+@kernel
+def _row2(k, masked, active, rec, value):
+    """Row k of rec (n, nsim, d) from value (nsim, d): where masked, only the active
+    simulations; the others repeat row k - 1 (Recording.write)."""
+    for i in range(value.shape[0]):
+        keep = masked and not active[i]
+        for j in range(value.shape[1]):
+            rec[k, i, j] = rec[k - 1, i, j] if keep else value[i, j]
+
+
+@kernel
+def _row1(k, masked, active, rec, value):
+    """_row2 for a record of one number per simulation, rec (n, nsim), value (nsim,)."""
+    for i in range(value.shape[0]):
+        rec[k, i] = rec[k - 1, i] if masked and not active[i] else value[i]
+
+
+@kernel
+def _write_step(k, masked, active, r0, v0, r1, v1, r2, v2, r3, v3, r4, v4, r5, v5, r6, v6, r7, v7,
+                r8, v8, r9, v9, r10, v10):
+    """Recording.write_step's rows: nine (nsim, d) records and values, then two (nsim,)."""
+    _row2(k, masked, active, r0, v0)
+    _row2(k, masked, active, r1, v1)
+    _row2(k, masked, active, r2, v2)
+    _row2(k, masked, active, r3, v3)
+    _row2(k, masked, active, r4, v4)
+    _row2(k, masked, active, r5, v5)
+    _row2(k, masked, active, r6, v6)
+    _row2(k, masked, active, r7, v7)
+    _row2(k, masked, active, r8, v8)
+    _row1(k, masked, active, r9, v9)
+    _row1(k, masked, active, r10, v10)
 
 
 @dataclasses.dataclass
