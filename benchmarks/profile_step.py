@@ -74,6 +74,7 @@ def patch(timers: Timers, sim: BatchSim, task) -> list:
     on(controller.CascadePID, "inner", "loop: attitude loops")
     on(type(sim.wind), "velocity", "loop: wind")
     on(recording.Recording, "write", "loop: recording")
+    on(recording.Recording, "write_step", "loop: recording")
     on(deck_mod.Deck, "drive", "loop: deck drive")
     on(deck_mod.Deck, "advance", "loop: ship advance")
     on(BatchSim, "_advance", "loop: stepping glue")
