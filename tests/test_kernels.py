@@ -99,9 +99,10 @@ def test_a_cache_index_left_by_another_version_is_a_miss_not_an_error(tmp_path):
 
 
 def test_an_entry_point_computes_what_its_kernel_computes():
-    """core.jit.entry: the compiled version for a call's argument types, called directly, gives
-    the dispatcher's results and writes its outputs in place (the loop's state check here)."""
-    from mjlander.core.jit import entry
+    """core.jit.entry: after a call, the kernel's one compiled version called directly gives the
+    dispatcher's results and writes its outputs in place (the loop's state check here); a
+    kernel with several compiled versions is left to numba's dispatch."""
+    from mjlander.core.jit import entry, kernel
     from mjlander.sim.checks import check_state
 
     rng = np.random.default_rng(2)
@@ -113,8 +114,17 @@ def test_an_entry_point_computes_what_its_kernel_computes():
     args = (qpos, qvel, 0, ref, 1.0, np.cos(0.5), warning)
     want, got = np.zeros(5, np.int64), np.zeros(5, np.int64)
     found = check_state(*args, want)
-    fast = entry(check_state, *args, got)
-    assert fast(*args, got) == found and found != 0
-    np.testing.assert_array_equal(got, want)
+    fast = entry(check_state)
     if os.environ.get("NUMBA_DISABLE_JIT") == "1":
         assert fast is check_state
+    elif len(check_state.overloads) == 1:
+        assert fast is not check_state
+    assert fast(*args, got) == found and found != 0
+    np.testing.assert_array_equal(got, want)
+
+    @kernel
+    def twice(x):
+        return 2 * x
+
+    twice(1.5), twice(np.ones(2))
+    assert entry(twice) is twice or os.environ.get("NUMBA_DISABLE_JIT") == "1"

@@ -36,17 +36,17 @@ def kernel(fn):
     return dispatcher
 
 
-def entry(fn, *args):
-    """The kernel fn compiled for the types of args: its entry point, to call with arguments of
-    exactly those types (the same arrays, or arrays made the same way, and scalars of the same
-    kind) and no numba dispatch, which types every argument on every call to find the compiled
-    version (about 0.1 us an argument, 3 us of a 21-argument call for one simulation). Where
-    the types could differ from call to call, call fn. Under NUMBA_DISABLE_JIT=1: fn."""
-    if not hasattr(fn, "compile"):
+def entry(fn):
+    """The kernel fn's compiled entry point, to call in place of fn where every call passes
+    arguments of the types of the call just made (the same arrays, or arrays made the same way,
+    and scalars of the same kind): numba's dispatch, which types every argument on every call
+    to find the compiled version, is skipped (about 0.1 us an argument; 3 us of a 21-argument
+    call for one simulation). Made after a call to fn, when fn has one compiled version, the
+    one that call ran; else (several, or NUMBA_DISABLE_JIT=1) fn itself."""
+    overloads = getattr(fn, "overloads", None)
+    if overloads is None or len(overloads) != 1:
         return fn
-    from numba.core.typing.typeof import Purpose
-
-    return fn.compile(tuple(numba.typeof(a, Purpose.argument) for a in args))
+    return next(iter(overloads.values())).entry_point
 
 
 def _tolerate_stale_index(dispatcher) -> None:

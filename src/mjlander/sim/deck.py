@@ -228,8 +228,11 @@ class Deck:
             args = (self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr,
                     self._mass, self.state().rows, rows)
         if self._drive is None:   # the same arrays every call: one entry point (core.jit)
-            self._drive = entry(_drive_rolling if self._joints == 6 else _drive, *args)
-        self._drive(*args)
+            kernel = _drive_rolling if self._joints == 6 else _drive
+            kernel(*args)
+            self._drive = entry(kernel)
+        else:
+            self._drive(*args)
 
     def advance(self, dt: float) -> None:
         """Move the ship on by dt s."""

@@ -276,8 +276,10 @@ class BatchSim:
                         warning if self._flight is None else self._flight.warnings(warning),
                         code)
                 if checks is None:
-                    checks = entry(check_state, *args)
-                found = checks(*args)
+                    found = check_state(*args)
+                    checks = entry(check_state)
+                else:
+                    found = checks(*args)
                 if found:
                     if found & NONFINITE:
                         qpos, qvel = np.nan_to_num(qpos), np.nan_to_num(qvel)
@@ -301,8 +303,10 @@ class BatchSim:
             air = self.air = self.wind.velocity(t, pos, vel, quat, self.dt)
             rotor_factor[...] = self.wind.rotor_factor
             if allocating is None:
-                allocating = entry(allocate_rows, cmd.u, aprm, alloc.rows)
-            allocating(cmd.u, aprm, alloc.rows)
+                allocate_rows(cmd.u, aprm, alloc.rows)
+                allocating = entry(allocate_rows)
+            else:
+                allocating(cmd.u, aprm, alloc.rows)
             if over is not None and over.motors is not None:
                 set_motors(over.motors, over.motor_rows, aprm, alloc.rows)
             if self.fault is not None:
@@ -312,8 +316,10 @@ class BatchSim:
             args = (aprm, self.k_d, vel, air, self.ctrl, self.gear, self.gain, self.xfrc, ids,
                     alloc.rows, fw)
             if actuating is None:
-                actuating = entry(actuate, *args)
-            actuating(*args)
+                actuate(*args)
+                actuating = entry(actuate)
+            else:
+                actuating(*args)
             # record the state at t_k and the commands held over [t_k, t_k+1)
             rec.t[k] = t
             mask = None if k == 0 or self.nactive == self.nsim else self.active
@@ -380,8 +386,10 @@ class BatchSim:
         args = (plan.rows, plan.flight is not None and self._flight_substeps > 0,
                 self._locked_substeps > 0, self._timestep, h, h_flight, h_locked, ids, count)
         if self._coarse is None:   # (episode resets it)
-            self._coarse = entry(coarse_groups, *args)
-        self._coarse(*args)
+            coarse_groups(*args)
+            self._coarse = entry(coarse_groups)
+        else:
+            self._coarse(*args)
         for g, c in enumerate(count.tolist()):
             if c:
                 self.step(self._all if c == self.nsim else ids[g, :c], self._nsteps[g], k,
@@ -400,8 +408,10 @@ class BatchSim:
                     self.scenario.simulation.flight_physics]
             args = (self._flags, self._flags_base, self._flags_flight, plan.flight)
             if self._flight_flags is None:   # (episode resets it)
-                self._flight_flags = entry(flight_flags, *args)
-            self._flight_flags(*args)
+                flight_flags(*args)
+                self._flight_flags = entry(flight_flags)
+            else:
+                self._flight_flags(*args)
         ncoarse, nfine, nwatch = plan.counts
         if self._timestep is not None:   # also with none coarse: it sets every step
             self._multirate(plan, k)

@@ -154,8 +154,10 @@ class ShipLanding(Task):
                 self.pred_prm, self.pred, self._started, self.prm, self.state, self.phase,
                 self.physics.active, self._log_rows, self._sp.rows, self._target)
         if self._setpoint_step is None:   # the loop's observation arrays keep their types
-            self._setpoint_step = entry(setpoint_step, *args)
-        nabort, nlog = self._setpoint_step(*args)
+            nabort, nlog = setpoint_step(*args)
+            self._setpoint_step = entry(setpoint_step)
+        else:
+            nabort, nlog = self._setpoint_step(*args)
         self._started = True
         if nlog:
             self._log(t)
@@ -176,8 +178,10 @@ class ShipLanding(Task):
         args = (float(t), np.ascontiguousarray(self._euler, dtype=float), self._prev_euler,
                 started, self.phase, self.touchdown_at, g.kp, g.kd, self.near, cmd.u)
         if self._level_on_gear is None:   # cmd: the controller's own Command, every step
-            self._level_on_gear = entry(level_on_gear, *args)
-        self._level_on_gear(*args)
+            level_on_gear(*args)
+            self._level_on_gear = entry(level_on_gear)
+        else:
+            self._level_on_gear(*args)
 
     def plan_step(self, t: float, physics: Physics, k: int) -> StepPlan:
         """Coarse steps in flight and once settled; one physics step at a time from just above
@@ -186,8 +190,10 @@ class ShipLanding(Task):
         args = (physics.qpos, physics.qvel, self.deck.truth.rows, physics.active, self.phase,
                 self.monitor.first_contact, self.near, plan.rows)
         if self._step_plan is None:   # the same arrays every step
-            self._step_plan = entry(step_plan, *args)
-        ncoarse, nfine, nwatch, nfar = self._step_plan(*args)
+            ncoarse, nfine, nwatch, nfar = step_plan(*args)
+            self._step_plan = entry(step_plan)
+        else:
+            ncoarse, nfine, nwatch, nfar = self._step_plan(*args)
         plan.counts = (ncoarse, nfine, nwatch)
         if self.cull:
             self.culled += nfar
@@ -214,8 +220,10 @@ class ShipLanding(Task):
                 sim.qpos, self._leg_adr, self.phase, sim.active, self._log_rows,
                 self.cfg.contact_compression, self.touchdown_at, mon.first_contact)
         if self._after_step_step is None:   # the same arrays every step
-            self._after_step_step = entry(after_step_step, *args)
-        touched, nlog = self._after_step_step(*args)
+            touched, nlog = after_step_step(*args)
+            self._after_step_step = entry(after_step_step)
+        else:
+            touched, nlog = self._after_step_step(*args)
         if nlog:
             self._log(t)
         if not touched:
