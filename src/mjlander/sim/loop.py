@@ -290,14 +290,17 @@ class BatchSim:
             pos_f, euler_f = self.sensors.measure(t, pos, quat)
             obs = Observation(pos=pos_f, euler=euler_f)
             sp = task.setpoint(t, obs, ends)
+            if k == 0:   # a task that returns this Setpoint every step: its arrays' types hold
+                sp0 = sp
             if ends.items:
                 self.end(ends, k - 1)
             if found:
                 self._end_failed(found & (FAR | TILT), code, k - 1)
             ctrl = self.controller
-            ctrl.outer(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel)
+            ctrl.outer(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel, same_types=sp is sp0)
             over = yield StepView(k, t, obs, sp, ctrl.demand, pos, quat, vel)
-            cmd = ctrl.inner(euler_f, None if over is None else over.attitude)
+            cmd = ctrl.inner(euler_f, None if over is None else over.attitude,
+                             same_types=over is None)
             task.shape_command(t, cmd)
             # allocation, wind drag and their writes into MuJoCo (held over the substeps)
             air = self.air = self.wind.velocity(t, pos, vel, quat, self.dt)
@@ -327,7 +330,7 @@ class BatchSim:
                 rec.write(k, ((rec.pos, pos), (rec.pos_ref, sp.pos)), mask)
             else:
                 rec.write_step(k, mask, qpos, qvel, pos_f, euler_f, sp.pos, sp.psi, cmd.u,
-                               alloc.motor, rudder, air, fw)
+                               alloc.motor, rudder, air, fw, same_types=sp is sp0)
             if self.nactive == self.nsim:
                 self.end_step[:] = k
             else:

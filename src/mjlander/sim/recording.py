@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from mjlander.config import ConfigError, Scenario
-from mjlander.core.jit import kernel
+from mjlander.core.jit import entry, kernel
 
 # records at least this large are mapped rather than allocated (zeros)
 _MAPPED = 1 << 16   # bytes
@@ -98,13 +98,21 @@ class Recording:
                                   arr[k - 1])
 
     def write_step(self, k: int, active: np.ndarray | None, qpos, qvel, pos_meas, euler_meas,
-                   pos_ref, psi_ref, u, motor, rudder, wind, wind_force) -> None:
+                   pos_ref, psi_ref, u, motor, rudder, wind, wind_force, *,
+                   same_types: bool = False) -> None:
         """Row k of every record of a full (not lean) recording, as write() with these
-        (record, value) pairs, in one compiled call."""
-        _write_step(k, active is not None, self._all if active is None else active,
-                    self.qpos, qpos, self.qvel, qvel, self.pos_meas, pos_meas, self.euler_meas,
-                    euler_meas, self.pos_ref, pos_ref, self.u, u, self.motor, motor, self.wind,
-                    wind, self.wind_force, wind_force, self.psi_ref, psi_ref, self.rudder, rudder)
+        (record, value) pairs, in one compiled call. same_types: the values have the types of
+        the last such call (its compiled version is called directly: core.jit.entry)."""
+        args = (k, active is not None, self._all if active is None else active,
+                self.qpos, qpos, self.qvel, qvel, self.pos_meas, pos_meas, self.euler_meas,
+                euler_meas, self.pos_ref, pos_ref, self.u, u, self.motor, motor, self.wind,
+                wind, self.wind_force, wind_force, self.psi_ref, psi_ref, self.rudder, rudder)
+        fast = self.__dict__.get("_entry")
+        if same_types and fast is not None:
+            fast(*args)
+            return
+        _write_step(*args)
+        self.__dict__["_entry"] = entry(_write_step) if same_types else None
 
     @functools.cached_property
     def _all(self) -> np.ndarray:

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from mjlander.config import Controller, Vehicle
-from mjlander.core.jit import clip1, kernel, layout, max1, wrap1
+from mjlander.core.jit import clip1, entry, kernel, layout, max1, wrap1
 from mjlander.vehicle import frame
 from mjlander.vehicle.observer import (
     DisturbanceObserver,
@@ -195,6 +195,7 @@ class CascadePID:
             setattr(self, name if name in _PUBLIC_STATE else "_" + name, self.state[name])
         self.started = False
         self._cmd = Command(nsim)   # inner's outputs
+        self._outer_entry = self._inner_entry = None   # kernels' entries (same_types)
         self.dom = cfg.derivative_on_measurement
         # filter_reference: the reference position and velocity through LowPass(omega_c)
         wc = 13.0 if translation_cutoff is None else translation_cutoff
@@ -255,28 +256,43 @@ class CascadePID:
         return self.inner(euler)
 
     def outer(self, pos: np.ndarray, euler: np.ndarray, pos_d: np.ndarray, psi_d: np.ndarray,
-              acc_d: np.ndarray | None = None, vel_d: np.ndarray | None = None) -> None:
+              acc_d: np.ndarray | None = None, vel_d: np.ndarray | None = None, *,
+              same_types: bool = False) -> None:
         """The position loops, eqs. (24)-(29) (arguments as __call__): their demand for the
-        attitude loops goes into ``self.demand`` (nsim, 4): u_z N, theta_d, phi_d, psi_d rad."""
+        attitude loops goes into ``self.demand`` (nsim, 4): u_z N, theta_d, phi_d, psi_d rad.
+        same_types: the arguments have the types of the last such call (the loop's, with a
+        task's Setpoint of the same arrays): its compiled version is called directly
+        (core.jit.entry)."""
         n = len(pos)
         has_acc, has_vel = acc_d is not None, vel_d is not None
         z3 = self._zero3
         c = np.asarray
         psi_d = psi_d if np.shape(psi_d) == (n,) else np.broadcast_to(psi_d, (n,))
-        _outer(c(pos, float), c(euler, float), c(pos_d, float), c(psi_d, float),
-               c(acc_d, float) if has_acc else z3, c(vel_d, float) if has_vel else z3,
-               has_acc, has_vel, self.state, self.prm, self.started)
+        args = (c(pos, float), c(euler, float), c(pos_d, float), c(psi_d, float),
+                c(acc_d, float) if has_acc else z3, c(vel_d, float) if has_vel else z3,
+                has_acc, has_vel, self.state, self.prm, self.started)
+        if same_types and self._outer_entry is not None:
+            self._outer_entry(*args)
+            return
+        _outer(*args)
+        self._outer_entry = entry(_outer) if same_types else None
 
-    def inner(self, euler: np.ndarray, demand: np.ndarray | None = None) -> Command:
+    def inner(self, euler: np.ndarray, demand: np.ndarray | None = None, *,
+              same_types: bool = False) -> Command:
         """The attitude loops, eqs. (30)-(34), on demand (nsim, 4: u_z N, theta_d, phi_d,
         psi_d rad; default the position loops' ``self.demand``; an outside driver such as
         mjlander.envs passes its own). u_z is clipped to [0, uz_max], the angles to the tilt
         limit, as the position loops' are. The Command returned is the controller's own,
         overwritten by the next call (a new one cost a tenth of the Python of a control step
-        for one simulation)."""
+        for one simulation). same_types: as outer's."""
         cmd = self._cmd   # every field of every row written by _inner
         d = self.demand if demand is None else np.asarray(demand, float)
-        _inner(np.asarray(euler, float), d, self.state, self.prm, self.started, cmd.rows)
+        args = (np.asarray(euler, float), d, self.state, self.prm, self.started, cmd.rows)
+        if same_types and self._inner_entry is not None:
+            self._inner_entry(*args)
+        else:
+            _inner(*args)
+            self._inner_entry = entry(_inner) if same_types else None
         self.started = True
         return cmd
 
