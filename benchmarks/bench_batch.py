@@ -143,27 +143,28 @@ def main() -> None:
 
 def _in_workers(workers: int, sc, seeds) -> float:
     """Wall seconds for the closed loop of seeds split into workers chunks, each in its own
-    process with one MuJoCo thread (mjlander.studies.executor's way), from the moment all
-    are ready (their kernels loaded) until the last finishes."""
+    process with one MuJoCo thread (mjlander.studies.executor's way), started together once
+    all are warmed up: the longest of their runs' wall times (as the single batch's, from
+    the loop's start: building the batch is not in it)."""
     import concurrent.futures as cf
     import multiprocessing as mp
 
     ctx = mp.get_context("spawn")
     chunks = np.array_split(np.asarray(seeds), workers)
-    barrier = ctx.Manager().Barrier(workers + 1)
-    with cf.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+    with ctx.Manager() as manager, cf.ProcessPoolExecutor(workers, mp_context=ctx) as pool:
+        barrier = manager.Barrier(workers + 1)
         futures = [pool.submit(_worker, sc, c.tolist(), barrier) for c in chunks]
-        barrier.wait()   # every worker warmed up
-        t0 = time.perf_counter()
-        for f in futures:
-            f.result()
-        return time.perf_counter() - t0
+        barrier.wait(timeout=600)   # every worker warmed up
+        return max(f.result() for f in futures)
 
 
-def _worker(sc, seeds, barrier) -> None:
-    landing.run_landing(config.override(sc, "simulation.duration", 0.1), seeds[:1], nthread=1)
-    barrier.wait()
-    landing.run_landing(sc, seeds, nthread=1, lean=True)
+def _worker(sc, seeds, barrier) -> float:
+    # two simulations: the kernels' versions for a batch (their record views' layout), which a
+    # batch of one does not load
+    landing.run_landing(config.override(sc, "simulation.duration", 0.1), seeds[:2], nthread=1)
+    barrier.wait(timeout=600)
+    res, _ = landing.run_landing(sc, seeds, nthread=1, lean=True)
+    return res.wall_time
 
 
 def _batch_steps(run) -> tuple[float, list]:

@@ -57,8 +57,9 @@ def child(nsim: int, parallel: bool, iters: int) -> dict:
     sim.run(task, lean=True)   # a batch in flight, its landing state live
     kernel = chunked if parallel else guidance_step
     pos, euler = sim.pos.copy(), np.zeros((nsim, 3))
-    args = (2.0, pos, euler, task.mru.rows, True, task.prm, task.state, task.phase,
-            sim.active, task._log_rows, task._sp.rows, task.pred)
+    active = np.ones(nsim, bool)   # (the run above ended every row)
+    args = (2.0, pos, euler, task.mru.rows, True, task.prm, task.state, task.phase.copy(),
+            active, task._log_rows, task._sp.rows, task.pred)
     kernel(*args)
     # the rows fly at the flight step (the plan of the last control step left it set): a
     # control period's worth of it, as the loop steps them
@@ -95,8 +96,10 @@ def main() -> None:
             out = subprocess.run(
                 [sys.executable, __file__, "--nsim", str(args.nsim), "--iters", str(args.iters),
                  "--child", "serial" if not env else "parallel"],
-                env=dict(os.environ, MUJOCO_GL="osmesa", **env), capture_output=True, text=True,
-                check=True)
+                env=dict(os.environ, MUJOCO_GL="osmesa", **env), capture_output=True, text=True)
+            if out.returncode:
+                print(f"{name:24s} failed: {out.stderr.strip().splitlines()[-1:]}")
+                continue
             r = json.loads(out.stdout.strip().splitlines()[-1])
             print(f"{name:24s} {r['step_ms']:14.3f} {r['kernel_ms']:12.3f} "
                   f"{r['step_ms'] + r['kernel_ms']:8.3f}")

@@ -7,7 +7,10 @@ batch's first seconds, lean recording as a Monte Carlo chunk) with every part of
 control step timed: the hooks of the task, the loop's sensing, controller, allocation, wind and
 recording, MuJoCo's Batch.step, and what is left, the loop's own Python. Each part's time is its
 own (what it calls that is timed too is charged to that); the timers' own cost, measured on an
-empty call, is taken off the calls' owner and shown apart. An untimed run before gives the real
+empty call, is taken off the calls' owner and shown apart. The loop's state check, allocation
+and actuation, wrapped by a timer, go through numba's dispatch (their entry points,
+core.jit.entry, are not made for a wrapper): a few tenths of a microsecond dearer each than
+in the real loop. An untimed run before gives the real
 wall time per control step beside the sum.
 """
 

@@ -290,17 +290,21 @@ class BatchSim:
             pos_f, euler_f = self.sensors.measure(t, pos, quat)
             obs = Observation(pos=pos_f, euler=euler_f)
             sp = task.setpoint(t, obs, ends)
-            if k == 0:   # a task that returns this Setpoint every step: its arrays' types hold
-                sp0 = sp
+            # the same Setpoint holding the same arrays as at the episode's first step: their
+            # types hold, and the calls given them may skip numba's dispatch (same_types)
+            if k == 0:
+                held = (sp, sp.pos, sp.vel, sp.acc, sp.psi)
+            same = (k > 0 and sp is held[0] and sp.pos is held[1] and sp.vel is held[2]
+                    and sp.acc is held[3] and sp.psi is held[4])
             if ends.items:
                 self.end(ends, k - 1)
             if found:
                 self._end_failed(found & (FAR | TILT), code, k - 1)
             ctrl = self.controller
-            ctrl.outer(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel, same_types=sp is sp0)
+            ctrl.outer(pos_f, euler_f, sp.pos, sp.psi, sp.acc, sp.vel, same_types=same)
             over = yield StepView(k, t, obs, sp, ctrl.demand, pos, quat, vel)
             cmd = ctrl.inner(euler_f, None if over is None else over.attitude,
-                             same_types=over is None)
+                             same_types=over is None and k > 0)
             task.shape_command(t, cmd)
             # allocation, wind drag and their writes into MuJoCo (held over the substeps)
             air = self.air = self.wind.velocity(t, pos, vel, quat, self.dt)
@@ -330,7 +334,7 @@ class BatchSim:
                 rec.write(k, ((rec.pos, pos), (rec.pos_ref, sp.pos)), mask)
             else:
                 rec.write_step(k, mask, qpos, qvel, pos_f, euler_f, sp.pos, sp.psi, cmd.u,
-                               alloc.motor, rudder, air, fw, same_types=sp is sp0)
+                               alloc.motor, rudder, air, fw, same_types=same)
             if self.nactive == self.nsim:
                 self.end_step[:] = k
             else:

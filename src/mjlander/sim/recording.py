@@ -101,8 +101,10 @@ class Recording:
                    pos_ref, psi_ref, u, motor, rudder, wind, wind_force, *,
                    same_types: bool = False) -> None:
         """Row k of every record of a full (not lean) recording, as write() with these
-        (record, value) pairs, in one compiled call. same_types: the values have the types of
-        the last such call (its compiled version is called directly: core.jit.entry)."""
+        (record, value) pairs, in one compiled call (values of another shape than a record's
+        row, which numpy broadcasts: write() itself). same_types: the values are the arrays, or
+        have the types, of the last such call (its compiled version is called directly:
+        core.jit.entry)."""
         args = (k, active is not None, self._all if active is None else active,
                 self.qpos, qpos, self.qvel, qvel, self.pos_meas, pos_meas, self.euler_meas,
                 euler_meas, self.pos_ref, pos_ref, self.u, u, self.motor, motor, self.wind,
@@ -111,8 +113,20 @@ class Recording:
         if same_types and fast is not None:
             fast(*args)
             return
+        self.__dict__["_entry"] = None
+        pairs = tuple(zip(args[3::2], args[4::2]))
+        if any(np.shape(v) != r.shape[1:] or not isinstance(v, np.ndarray)
+               or v.dtype != r.dtype for r, v in pairs):
+            self.write(k, pairs, active)
+            return
         _write_step(*args)
-        self.__dict__["_entry"] = entry(_write_step) if same_types else None
+        if same_types:
+            self.__dict__["_entry"] = entry(_write_step)
+
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state.pop("_entry", None)   # a compiled function: made again after a first call
+        return state
 
     @functools.cached_property
     def _all(self) -> np.ndarray:
