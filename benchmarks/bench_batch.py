@@ -9,7 +9,8 @@ controller, mixer, wind in compiled kernels between Batch.step calls; recording 
 Monte Carlo or sweep chunk does) beside Batch.step alone on the same
 model with fixed controls and the loop's flight physics (the physics limit), their ratio, and
 Batch.step with full contact and limit handling. --full also times one complete
-landing (real-time factor, median of 3) beside Batch.step alone for as many control steps, and
+landing (real-time factor, median of 3, in a process of its own as `mjlander land` flies it)
+beside Batch.step alone for as many control steps, and
 the time the landing itself spends in Batch.step (the ceiling of one run: its physics with no
 other work). --workers N also runs each batch split over N processes of one MuJoCo thread each,
 as the studies run their chunks: one process's Python and kernels then overlap the other's
@@ -123,22 +124,52 @@ def main() -> None:
               f"({sum(s.name == 'LANDED' for s in res.status)} landed); an instrumented rerun "
               f"spent {spent:.1f} s in {len(calls)} Batch.step calls")
     if args.full:
-        walls, raws, inside, replays = [], [], [], []
-        for _ in range(3):
-            res, task = landing.run_landing(sc, [3])
-            t = res.recording.t[res.end_step[0]]
-            walls.append(res.wall_time)
-            raws.append(physics(1, "full", int(round(t / sc.simulation.control_period))))
-            spent, calls = _batch_steps(lambda: landing.run_landing(sc, [3]))
-            inside.append(spent)
-            replays.append(_replay(plant.model, calls))
-        w, r, s, p = (statistics.median(x) for x in (walls, raws, inside, replays))
-        print(f"one full landing (seed 3, median of 3): {t:.1f} s simulated in {w:.2f} s = "
-              f"{t / w:.1f}x real time ({res.status[0].name.lower()}); Batch.step alone for "
-              f"as many control steps in flight physics: {t / r:.1f}x")
-        print(f"  the landing's own {len(calls)} Batch.step calls ({sum(c[0] for c in calls)} "
-              f"physics steps, its 1 ms steps near the deck included): {s:.2f} s inside the "
-              f"loop = {t / s:.1f}x; replayed alone in a tight loop: {p:.2f} s = {t / p:.1f}x")
+        # in a process of its own, as `mjlander land` flies it: after the batches above its
+        # kernels would have a second compiled version each (a batch's record views are laid
+        # out otherwise than one simulation's), and the loop would call them through numba's
+        # dispatch instead of their entry points (mjlander.core.jit.entry)
+        import concurrent.futures as cf
+        import multiprocessing as mp
+
+        with cf.ProcessPoolExecutor(1, mp_context=mp.get_context("spawn")) as pool:
+            for line in pool.submit(_full_landing, sc, flight_dt, flight_n).result():
+                print(line)
+
+
+def _full_landing(sc, flight_dt: float, flight_n: int) -> list[str]:
+    """--full's figures: one whole Table 5 landing (seed 3), three times, beside Batch.step
+    alone and its own Batch.step calls replayed."""
+    plant = model.load(sc.vehicle, with_deck=True, timestep=flight_dt)
+    physics_model = (model.flight_model(sc, model.for_scenario(sc))
+                     if sc.simulation.flight_model else plant.model)
+
+    def physics(nctrl):
+        """Batch.step alone of one simulation, hover controls: wall seconds."""
+        b = mjbatch.Batch(physics_model, 1, 1)
+        b.reset(keyframe=np.zeros(1, np.int32))
+        b.expand("opt.disableflags")[:] |= FLIGHT_PHYSICS["full"]
+        t0 = time.perf_counter()
+        for _ in range(nctrl):
+            b.step(nstep=flight_n)
+        return time.perf_counter() - t0
+
+    landing.run_landing(config.override(sc, "simulation.duration", 0.1), [0])  # load kernels
+    walls, raws, inside, replays = [], [], [], []
+    for _ in range(3):
+        res, task = landing.run_landing(sc, [3])
+        t = res.recording.t[res.end_step[0]]
+        walls.append(res.wall_time)
+        raws.append(physics(int(round(t / sc.simulation.control_period))))
+        spent, calls = _batch_steps(lambda: landing.run_landing(sc, [3]))
+        inside.append(spent)
+        replays.append(_replay(plant.model, calls))
+    w, r, s, p = (statistics.median(x) for x in (walls, raws, inside, replays))
+    return [f"one full landing (seed 3, median of 3, a process of its own): {t:.1f} s simulated "
+            f"in {w:.2f} s = {t / w:.1f}x real time ({res.status[0].name.lower()}); Batch.step "
+            f"alone for as many control steps in flight physics: {t / r:.1f}x",
+            f"  the landing's own {len(calls)} Batch.step calls ({sum(c[0] for c in calls)} "
+            f"physics steps, its 1 ms steps near the deck included): {s:.2f} s inside the "
+            f"loop = {t / s:.1f}x; replayed alone in a tight loop: {p:.2f} s = {t / p:.1f}x"]
 
 
 def _in_workers(workers: int, sc, seeds) -> float:
