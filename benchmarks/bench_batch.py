@@ -87,15 +87,8 @@ def main() -> None:
                      else plant.model)
     nctrl = int(round(args.seconds / sc.simulation.control_period))
 
-    def physics(n, cull, nctrl=nctrl):
-        """Batch.step alone, fixed controls from the hover keyframe: wall seconds."""
-        b = mjbatch.Batch(physics_model, n, min(n, cores))
-        b.reset(keyframe=np.zeros(n, np.int32))
-        b.expand("opt.disableflags")[:] |= FLIGHT_PHYSICS[cull]
-        t0 = time.perf_counter()
-        for _ in range(nctrl):
-            b.step(nstep=flight_n)
-        return time.perf_counter() - t0
+    def physics(n, cull):
+        return _physics(physics_model, n, cull, nctrl, flight_n)
 
     landing.run_landing(config.override(short, "simulation.duration", 0.1), [0])  # load kernels
     for n in args.sizes:
@@ -143,23 +136,14 @@ def _full_landing(sc, flight_dt: float, flight_n: int) -> list[str]:
     physics_model = (model.flight_model(sc, model.for_scenario(sc))
                      if sc.simulation.flight_model else plant.model)
 
-    def physics(nctrl):
-        """Batch.step alone of one simulation, hover controls: wall seconds."""
-        b = mjbatch.Batch(physics_model, 1, 1)
-        b.reset(keyframe=np.zeros(1, np.int32))
-        b.expand("opt.disableflags")[:] |= FLIGHT_PHYSICS["full"]
-        t0 = time.perf_counter()
-        for _ in range(nctrl):
-            b.step(nstep=flight_n)
-        return time.perf_counter() - t0
-
     landing.run_landing(config.override(sc, "simulation.duration", 0.1), [0])  # load kernels
     walls, raws, inside, replays = [], [], [], []
     for _ in range(3):
         res, task = landing.run_landing(sc, [3])
         t = res.recording.t[res.end_step[0]]
         walls.append(res.wall_time)
-        raws.append(physics(int(round(t / sc.simulation.control_period))))
+        raws.append(_physics(physics_model, 1, "full",
+                             int(round(t / sc.simulation.control_period)), flight_n))
         spent, calls = _batch_steps(lambda: landing.run_landing(sc, [3]))
         inside.append(spent)
         replays.append(_replay(plant.model, calls))
@@ -170,6 +154,19 @@ def _full_landing(sc, flight_dt: float, flight_n: int) -> list[str]:
             f"  the landing's own {len(calls)} Batch.step calls ({sum(c[0] for c in calls)} "
             f"physics steps, its 1 ms steps near the deck included): {s:.2f} s inside the "
             f"loop = {t / s:.1f}x; replayed alone in a tight loop: {p:.2f} s = {t / p:.1f}x"]
+
+
+def _physics(m, n: int, cull: str, nctrl: int, nstep: int) -> float:
+    """Wall seconds of Batch.step alone for n simulations of model m (min(n, cores) threads),
+    fixed controls from the hover keyframe, flight physics cull: nctrl control steps of nstep
+    physics steps."""
+    b = mjbatch.Batch(m, n, min(n, os.cpu_count()))
+    b.reset(keyframe=np.zeros(n, np.int32))
+    b.expand("opt.disableflags")[:] |= FLIGHT_PHYSICS[cull]
+    t0 = time.perf_counter()
+    for _ in range(nctrl):
+        b.step(nstep=nstep)
+    return time.perf_counter() - t0
 
 
 def _in_workers(workers: int, sc, seeds) -> float:

@@ -228,9 +228,9 @@ class Deck:
             args = (self._qpos, self._qvel, self._qfrc, self._qpos_adr, self._qvel_adr,
                     self._mass, self.state().rows, rows)
         if self._drive is None:   # the same arrays every call: one entry point (core.jit)
-            kernel = _drive_rolling if self._joints == 6 else _drive
-            kernel(*args)
-            self._drive = entry(kernel)
+            fn = _drive_rolling if self._joints == 6 else _drive
+            fn(*args)
+            self._drive = entry(fn)
         else:
             self._drive(*args)
 
