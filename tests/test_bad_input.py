@@ -144,6 +144,8 @@ CASES = [
      "simulation.locked_timestep [s]"),
     (["land", "ship_landing", "--set", "simulation.locked_timestep=0"],
      "simulation.locked_timestep [s]"),
+    (["land", "ship_landing", "--set", "simulation.fine_height=0"],
+     "simulation.fine_height [m]"),
     (SHIP + ["--set", "randomize.ship_speed=[-10,-5]"], "randomize.ship_speed [m/s]"),
     (SHIP + ["--set", "randomize.wave_frequency=[0,0]"], "randomize.wave_frequency"),
     (["tune", "hover", "--bandwidth", "z=-3"], "--bandwidth 'z=-3'"),

@@ -483,3 +483,55 @@ def test_the_locked_step_changes_nothing_before_the_lock(near_start):
     rel_ref = (q_ref[lock:, pa.qpos_adr:pa.qpos_adr + 3]
                - q_ref[lock:, pa.deck_qpos_adr:pa.deck_qpos_adr + 3])
     assert np.abs(rel - rel_ref).max() < 1e-3
+
+
+def test_the_fine_height_bounds_where_the_loop_steps_one_physics_step_at_a_time():
+    """step_plan: a simulation in flight whose feet are below simulation.fine_height above the
+    deck (or that has touched it) is stepped finely; above, coarsely; once landed, coarsely and
+    watched. The feet are the vehicle's origin less the clearance."""
+    from mjlander.core.contract import STEP_PLAN
+    from mjlander.tasks.landing.contact import NEAR_DECK_PARAMS, step_plan
+    from mjlander.tasks.landing.phases import HOLD, LANDED
+    from mjlander.world.ship.ship import DECK_STATE
+
+    n, clearance, fine = 5, 0.6, 3.0
+    deck = np.zeros(n, DECK_STATE)
+    deck["pos"][:, 2] = 1.5
+    feet = np.array([fine + 0.01, fine - 0.01, 0.5, 10.0, 0.2])   # feet above the deck, m
+    qpos, qvel = np.zeros((n, 7)), np.zeros((n, 6))
+    qpos[:, 2] = deck["pos"][:, 2] + clearance + feet
+    phase = np.array([HOLD, HOLD, HOLD, HOLD, LANDED], dtype=np.int64)
+    active = np.ones(n, dtype=bool)
+    first_contact = np.full(n, np.nan)
+    first_contact[3] = 40.0     # touched once, bounced up: fine until landed
+    near = np.zeros(1, NEAR_DECK_PARAMS)
+    near["z_adr"], near["vz_adr"], near["clearance"] = 2, 2, clearance
+    near["reach"], near["dt"], near["fine_height"] = 1.2, 0.01, fine
+    plan = np.zeros(n, STEP_PLAN)
+    counts = step_plan(qpos, qvel, deck, active, phase, first_contact, near, plan)
+    assert plan["fine"].tolist() == [False, True, True, True, False]
+    assert plan["coarse"].tolist() == [True, False, False, False, True]
+    assert plan["watch"].tolist() == [False, False, False, False, True]
+    assert counts[:3] == (2, 3, 1)
+    near["fine_height"] = 1.0
+    step_plan(qpos, qvel, deck, active, phase, first_contact, near, plan)
+    assert plan["fine"].tolist() == [False, False, True, True, False]
+
+
+@pytest.mark.slow
+def test_the_fine_height_changes_nothing_at_the_reference_physics(near_start):
+    """At the reference physics (every step at simulation.timestep) fine and coarse stepping
+    take the same steps: the landing is the same bit for bit whatever the fine height, so the
+    paper's path does not depend on it. As configured (10 ms in flight) it does."""
+    ref = config.override(near_start, "simulation.flight_timestep", 0.001)
+    ref = config.override(ref, "simulation.locked_timestep", 0.001)
+    out = {}
+    for name, sc in (("reference", ref), ("configured", near_start)):
+        for h in (1.0, 3.0):
+            res, task = landing.run_landing(config.override(sc, "simulation.fine_height", h), [0])
+            out[name, h] = (res.recording.qpos[:, 0], task.report(0, res.status[0],
+                                                                  res.reason[0]))
+    (q1, r1), (q3, r3) = out["reference", 1.0], out["reference", 3.0]
+    assert np.array_equal(q1, q3) and r1["position_error"] == r3["position_error"]
+    assert r1["status"] == "landed"
+    assert not np.array_equal(out["configured", 1.0][0], out["configured", 3.0][0])

@@ -159,6 +159,13 @@ class Simulation:
             "below timestep), a whole number of timesteps that divides control_period; at most "
             "half the feet's contact time constant (5 ms), which MuJoCo would otherwise soften; "
             "the reference: timestep (docs/speed.md)")
+    fine_height: float = param(
+        3.0, "m", positive,
+        doc="landings: the feet's height above the deck below which the loop steps one "
+            "timestep at a time (and after a first contact until landed), so that the last "
+            "metres of the descent and the contact are flown at the physics rate; 3 m keeps "
+            "sea state 5's and the envelope's touchdown medians within 1 mm and 1 mm/s of the "
+            "reference (docs/speed.md; 1 m moved them 2.1 mm and 5.4 mm/s)")
 
     @property
     def substeps(self) -> int:

@@ -2,8 +2,9 @@
 vehicle's attitude on its gear after touchdown, and the deck lock.
 
 Step plan (what the landing asks of the loop each control step):
-  fine     within NEAR_DECK of the deck or touched, not yet landed: one physics step at a time,
-           so that contact figures are resolved at the physics rate;
+  fine     feet within simulation.fine_height of the deck or touched, not yet landed: one
+           physics step (simulation.timestep) at a time, so that contact figures are resolved at
+           the physics rate and the last metres of the descent are flown at it;
   coarse   the rest: control_period / timestep steps at once;
   flight   (simulation.flight_physics not "off") every foot more than CULL_MARGIN above the
            deck's top after this control period, whatever the attitude: no contact is possible,
@@ -22,9 +23,6 @@ from mjlander.core.jit import clip1, kernel, layout, max1
 from mjlander.tasks.landing.phases import LANDED, LOCKED, TOUCHDOWN, enter
 from mjlander.tasks.landing.touchdown import elapsed1
 
-# m between the legs' feet (extended) and the deck under which the loop steps one physics step at
-# a time: covers a 20 deg tilt of the 1 m foot circle and 10 ms of closing at 6 m/s
-NEAR_DECK = 1.0
 # m of vertical room, beyond the vehicle's bounding sphere and its closing over one control
 # period, above which no foot can reach the deck before the next control step
 CULL_MARGIN = 0.1
@@ -36,6 +34,7 @@ NEAR_DECK_PARAMS = layout(
     ("clearance", "f8"),      # m, from the vehicle's origin down to its soles
     ("reach", "f8"),          # m, the radius about its origin that holds every foot
     ("dt", "f8"),             # s, the control period
+    ("fine_height", "f8"),    # m, feet to deck below which one physics step at a time
     ("thrust_cut", "f8"),     # s, over which thrust ramps to zero after touchdown
     ("level_limit", "f8"),    # N m, the bound on the levelling torques (the controller's)
 )
@@ -51,13 +50,14 @@ def step_plan(qpos, qvel, deck, active, phase, first_contact, params, plan):
     const = params[0]
     z_adr, vz_adr, clearance, reach, dt = const.z_adr, const.vz_adr, const.clearance, \
         const.reach, const.dt
+    fine_height = const.fine_height
     ncoarse, nfine, nwatch, nfar = 0, 0, 0, 0
     for i in range(qpos.shape[0]):
         p, d = plan[i], deck[i]
         touched = math.isfinite(first_contact[i])
         landed = phase[i] >= LANDED
         dz = qpos[i, z_adr] - d.pos[2]
-        near = active[i] and not landed and (dz - clearance < NEAR_DECK or touched)
+        near = active[i] and not landed and (dz - clearance < fine_height or touched)
         p.fine = near
         p.coarse = active[i] and not near
         p.watch = p.coarse and landed

@@ -137,6 +137,7 @@ class ShipLanding(Task):
         near["z_adr"], near["vz_adr"] = p.qpos_adr + 2, p.qvel_adr + 2
         near["clearance"], near["reach"], near["dt"] = self.clearance, self.reach, physics.dt
         near["thrust_cut"] = self.cfg.thrust_cut_time
+        near["fine_height"] = self.sc.simulation.fine_height
         # levelling on the gear flies the controller's own pitch and roll gains
         self._level = physics.attitude_gains()
         near["level_limit"] = self._level.limit
