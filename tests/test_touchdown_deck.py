@@ -86,3 +86,69 @@ def test_sink_rate_counts_the_rolling_decks_point_velocity():
     point = np.cross(w, pos - spot)
     assert mon.sink_normal[0] == pytest.approx(1.0 + point[2], abs=1e-12)
     assert mon.sink_normal[0] == pytest.approx(1.3, abs=1e-12)
+
+
+@pytest.mark.parametrize("rolling", [False, True])
+def test_the_fused_observe_step_feeds_the_monitor_as_its_update_does(rolling):
+    """landing.step.observe_step (ShipLanding.observe_contact in one compiled call) reads the
+    feet's touch sensors, the vehicle's free joint and the deck's joints out of MuJoCo's rows
+    itself: the same monitor state, bit for bit, as TouchdownMonitor.update fed rows gathered
+    here, the deck's spot turned by the lever with rotation matrices; and the contact force
+    record raised to the feet's sum. Five simulations, three of them observed, for 40 steps."""
+    from mjlander.tasks.landing.step import CONTACT_VIEW, observe_step
+
+    rng = np.random.default_rng(7)
+    nsim, nq, nv, ids = 5, 17, 16, np.array([0, 2, 3], np.int64)
+    qa, va, da, dv = 6, 5, 0, 0        # vehicle's free joint, the deck's joints first
+    lever = np.array([-40.0, 1.5, 6.0])
+    view = np.zeros(1, CONTACT_VIEW)
+    view["qpos_adr"], view["qvel_adr"], view["deck_qpos_adr"], view["deck_qvel_adr"] = \
+        qa, va, da, dv
+    view["rolling"], view["lever"] = rolling, lever
+    touch = np.array([1, 3, 4, 6], np.int64)
+    fused, ref = _monitor_n(nsim), _monitor_n(nsim)
+    force = np.zeros((3, nsim))
+    force_ref = np.zeros((3, nsim))
+    for s in range(40):
+        t, k = 10.0 + 0.001 * s, s // 20
+        qpos, qvel = rng.normal(size=(nsim, nq)), rng.normal(size=(nsim, nv))
+        qpos[:, da + 4:da + 6] *= 0.1 if rolling else 0.0      # pitch, roll hinges, rad
+        qpos[:, qa + 2] = qpos[:, da + 2] + 0.6 + 0.05 * rng.normal(size=nsim)
+        qpos[:, qa + 3:qa + 7] /= np.linalg.norm(qpos[:, qa + 3:qa + 7], axis=1)[:, None]
+        sensors = np.abs(rng.normal(size=(nsim, 8))) * 300 * (s > 5)
+        observe_step(ids, t, 0.001, k, sensors, qpos, qvel, touch, view, force, fused.prm,
+                     fused.state)
+        q, qd, f = qpos[ids], qvel[ids], sensors[ids][:, touch]
+        force_ref[k, ids] = np.maximum(force_ref[k, ids], f.sum(axis=1))
+        yaw, pitch, roll = q[:, da + 3], q[:, da + 4], q[:, da + 5]
+        spot = q[:, da:da + 3].copy()
+        spot_vel = qd[:, dv:dv + 3].copy()
+        if rolling:
+            for r in range(len(ids)):
+                R = _rz(yaw[r]) @ _ry(pitch[r]) @ _rx(roll[r])
+                w = R @ np.array([qd[r, dv + 5], 0, 0]) + _rz(yaw[r]) @ np.array(
+                    [0, qd[r, dv + 4], 0]) + np.array([0, 0, qd[r, dv + 3]])
+                spot[r] += R @ lever - lever
+                spot_vel[r] += np.cross(w, R @ lever)
+        else:
+            pitch, roll = np.zeros(len(ids)), np.zeros(len(ids))
+        att = DeckAttitude(pitch.copy(), roll.copy(), *(
+            (qd[:, dv + 4].copy(), qd[:, dv + 5].copy()) if rolling else
+            (np.zeros(len(ids)), np.zeros(len(ids)))))
+        ref.update(ids, t, 0.001, f,
+                   Body(q[:, qa:qa + 3], qd[:, va:va + 3], q[:, qa + 3:qa + 7]),
+                   DeckPose(spot, spot_vel, yaw.copy(), qd[:, dv + 3].copy()), att)
+    assert np.isfinite(fused.first_contact[ids]).all()
+    assert np.isnan(fused.first_contact[[1, 4]]).all()
+    np.testing.assert_array_equal(force, force_ref)
+    for name in fused.state.dtype.names:
+        a, b = fused.state[name], ref.state[name]
+        if rolling and a.dtype.kind == "f":   # the spot by matrices here, by rotate_zyx1 there
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12, err_msg=name)
+        else:
+            np.testing.assert_array_equal(a, b, err_msg=name)
+
+
+def _monitor_n(n):
+    return TouchdownMonitor(n, 981.0, deck_center=[0.0, 0.0], deck_half=[10.0, 7.0],
+                            settle_speed=0.2, settle_time=1.0)

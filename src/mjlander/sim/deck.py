@@ -238,30 +238,27 @@ class Deck:
         """Move the ship on by dt s."""
         self.ship.advance(dt)
 
-    def spot_from_joints(self, q: np.ndarray, qd: np.ndarray):
-        """The landing spot's world position m, velocity m/s, the deck's yaw rad and yaw rate
-        rad/s from MuJoCo's state rows q (k, nq), qd (k, nv): the deck's joints as they are at a
-        physics step. A flat deck's slides are the spot; a rolling deck's carry the centre of
-        motion plus the unrotated lever, and the spot is the centre plus the rotated one."""
-        a, v = self._qpos_adr, self._qvel_adr
-        pos, vel = q[:, a:a + 3], qd[:, v:v + 3]
-        yaw, yaw_rate = q[:, a + 3], qd[:, v + 3]
-        if self._joints != 6:
-            return pos, vel, yaw, yaw_rate
-        spot, spot_vel = np.empty_like(pos), np.empty_like(vel)
-        _spot_from_joints(q, qd, a, v, self.ship.lever, spot, spot_vel)
-        return spot, spot_vel, yaw, yaw_rate
 
-    def attitude_from_joints(self, q: np.ndarray, qd: np.ndarray) -> DeckAttitude:
-        """The deck's pitch and roll, rad, and their rates, rad/s, from MuJoCo's state rows q (k,
-        nq), qd (k, nv): a rolling deck's hinges, zeros on a flat deck."""
-        a, v = self._qpos_adr, self._qvel_adr
-        if self._joints != 6:
-            z = np.zeros(len(q))
-            return DeckAttitude(z, z, z, z)
-        return DeckAttitude(np.ascontiguousarray(q[:, a + 4]), np.ascontiguousarray(q[:, a + 5]),
-                            np.ascontiguousarray(qd[:, v + 4]),
-                            np.ascontiguousarray(qd[:, v + 5]))
+@kernel
+def deck_from_joints(q, qd, a, v, rolling, lever):
+    """The landing spot's world position m and velocity m/s, the deck's yaw rad and yaw rate
+    rad/s (DeckPose), and its pitch and roll rad and their rates rad/s (DeckAttitude; zeros on
+    a flat deck) from rows of MuJoCo's state q (k, nq), qd (k, nv): the deck's joints (at
+    qpos[a:], qvel[v:]) as they are at a physics step. A flat deck's slides are the spot; a
+    rolling deck's (rolling: six joints) carry the centre of motion plus the unrotated lever
+    (m, ship axes), and the spot is the centre plus the rotated one."""
+    n = q.shape[0]
+    yaw, yaw_rate = q[:, a + 3].copy(), qd[:, v + 3].copy()
+    if rolling:
+        spot, spot_vel = np.empty((n, 3)), np.empty((n, 3))
+        _spot_from_joints(q, qd, a, v, lever, spot, spot_vel)
+        att = DeckAttitude(q[:, a + 4].copy(), q[:, a + 5].copy(), qd[:, v + 4].copy(),
+                           qd[:, v + 5].copy())
+    else:
+        spot, spot_vel = q[:, a:a + 3].copy(), qd[:, v:v + 3].copy()
+        z = np.zeros(n)
+        att = DeckAttitude(z, z, z, z)
+    return DeckPose(spot, spot_vel, yaw, yaw_rate), att
 
 
 @kernel

@@ -4,19 +4,37 @@ decision: the Task contract stays; a hook's body may be one fused kernel).
 setpoint_step is ShipLanding.setpoint's work: the deck measured (mru), the deck-motion predictor
 fed (predictor), the landing controller's step (guidance) and the true target recorded.
 after_step_step is ShipLanding.after_step's: the deck's track recorded and the guard to
-touchdown (contact.weight_on_gear). Each calls the kernels of those modules in the order the
-hooks called them one by one, so every number is the same bit for bit; what is fused away is
-numba's dispatch and the hooks' Python between the calls. Both return how many phase changes
-the kernels logged, so that the phase log (Python) is read only on the steps that made one.
+touchdown (contact.weight_on_gear). observe_step is ShipLanding.observe_contact's, after each
+fine physics step: the contact force record and the touchdown monitor fed from MuJoCo's rows.
+Each calls the kernels of those modules in the order the hooks called them one by one, so every
+number is the same bit for bit; what is fused away is numba's dispatch and the hooks' Python
+between the calls. The first two return how many phase changes the kernels logged, so that the
+phase log (Python) is read only on the steps that made one.
 """
 
 from __future__ import annotations
 
-from mjlander.core.jit import kernel
+import numpy as np
+
+from mjlander.core.jit import kernel, layout
+from mjlander.sim.deck import deck_from_joints
 from mjlander.tasks.landing.contact import weight_on_gear
 from mjlander.tasks.landing.guidance import guidance_step
 from mjlander.tasks.landing.mru import _measure as mru_measure
 from mjlander.tasks.landing.predictor import predictor_update
+from mjlander.tasks.landing.touchdown import Body
+from mjlander.tasks.landing.touchdown import _update as monitor_update
+from mjlander.tasks.landing.touchdown import _update_deck_frame as monitor_deck_frame
+
+# where observe_step reads MuJoCo's rows (one record; ShipLanding.allocate fills it)
+CONTACT_VIEW = layout(
+    ("qpos_adr", "i8"),        # the vehicle's free joint in qpos (x, y, z, w, x, y, z)
+    ("qvel_adr", "i8"),        # and in qvel
+    ("deck_qpos_adr", "i8"),   # the deck's joints (x, y, z, yaw; a rolling deck's pitch, roll)
+    ("deck_qvel_adr", "i8"),
+    ("rolling", "?"),          # six deck joints (the spot turned by the lever) or four
+    ("lever", "f8", (3,)),     # m, the spot from the ship's centre of motion, ship axes
+)
 
 
 @kernel
@@ -77,3 +95,40 @@ def after_step_step(t, k, record, rolls, deck, rec_phase, rec_pos, rec_vel, rec_
     touched = weight_on_gear(qpos, leg_adr, phase, active, log, compression, touchdown_at, t,
                              first_contact)
     return touched, logged(log)
+
+
+@kernel
+def observe_step(ids, t, dt, k, sensordata, qpos, qvel, touch_adr, view, force, params,
+                 state):
+    """ShipLanding.observe_contact after a fine physics step of dt s ending at t s (control
+    step k), simulations ids: row k of the contact force record force (nrec, nsim), N, raised
+    to the sum of the feet's touch sensors (sensordata at touch_adr), and the touchdown monitor
+    (params, state: MONITOR_PARAMS, MONITOR_STATE) fed the vehicle's and the deck's rows of
+    qpos, qvel (the deck's as sim.deck.deck_from_joints reads them) (view: CONTACT_VIEW
+    (1,)). The same kernels, in the same order, as TouchdownMonitor.update."""
+    v = view[0]
+    n, nfeet = ids.shape[0], touch_adr.shape[0]
+    forces = np.empty((n, nfeet))
+    vpos, vvel, vquat = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4))
+    q, qd = np.empty((n, qpos.shape[1])), np.empty((n, qvel.shape[1]))
+    for r in range(n):
+        i = ids[r]
+        total = 0.0
+        for j in range(nfeet):
+            forces[r, j] = sensordata[i, touch_adr[j]]
+            total += forces[r, j]
+        if total > force[k, i]:
+            force[k, i] = total
+        for j in range(qpos.shape[1]):
+            q[r, j] = qpos[i, j]
+        for j in range(qvel.shape[1]):
+            qd[r, j] = qvel[i, j]
+        for j in range(3):
+            vpos[r, j] = q[r, v.qpos_adr + j]
+            vvel[r, j] = qd[r, v.qvel_adr + j]
+        for j in range(4):
+            vquat[r, j] = q[r, v.qpos_adr + 3 + j]
+    deck, att = deck_from_joints(q, qd, v.deck_qpos_adr, v.deck_qvel_adr, v.rolling, v.lever)
+    vehicle = Body(vpos, vvel, vquat)
+    monitor_update(ids, t, dt, forces, vehicle, deck, att, params, state)
+    monitor_deck_frame(ids, forces, vehicle, deck, att, state)

@@ -14,7 +14,6 @@ from mjlander.core.contract import Ends, ExitStatus, Observation, Setpoint, Step
 from mjlander.core.filters import LowPass
 from mjlander.core.geometry import rownorm
 from mjlander.core.jit import entry
-from mjlander.sim.deck import DeckPose
 from mjlander.sim.loop import BatchSim
 from mjlander.sim.physics import Physics
 from mjlander.sim.recording import zeros
@@ -47,8 +46,8 @@ from mjlander.tasks.landing.phases import (
 )
 from mjlander.tasks.landing.predictor import initial_state as predictor_state
 from mjlander.tasks.landing.predictor import predictor_params
-from mjlander.tasks.landing.step import after_step_step, setpoint_step
-from mjlander.tasks.landing.touchdown import Body, TouchdownMonitor, deck_frame
+from mjlander.tasks.landing.step import CONTACT_VIEW, after_step_step, observe_step, setpoint_step
+from mjlander.tasks.landing.touchdown import TouchdownMonitor, deck_frame
 
 
 class ShipLanding(Task):
@@ -103,7 +102,7 @@ class ShipLanding(Task):
         self._log_n = self._log_rows["n"]         # their count (a view)
         self._guard = (np.zeros(n, bool), np.zeros(n, bool))   # grounded, lock_due: (nsim,)
         # the hooks' kernels' entry points (core.jit.entry), made at their first call
-        self._setpoint_step = self._after_step_step = None
+        self._setpoint_step = self._after_step_step = self._observe_step = None
         self._level_on_gear = self._step_plan = None
 
     # --- the loop's hooks ------------------------------------------------------------------------
@@ -142,6 +141,13 @@ class ShipLanding(Task):
         self._level = physics.attitude_gains()
         near["level_limit"] = self._level.limit
         self._force = rec.extra["contact_force"]
+        view = self._contact_view = np.zeros(1, CONTACT_VIEW)
+        view["qpos_adr"], view["qvel_adr"] = p.qpos_adr, p.qvel_adr
+        view["deck_qpos_adr"], view["deck_qvel_adr"] = p.deck_qpos_adr, p.deck_qvel_adr
+        view["rolling"] = p.deck_joints == 6
+        if p.deck_joints == 6:
+            view["lever"] = self.deck.ship.lever
+        self._touch_adr = np.asarray(p.touch_adr, dtype=np.int64)
         self.monitor = TouchdownMonitor.of(p, self.n, p.vehicle.mass, self.cfg)
 
     def setpoint(self, t: float, obs: Observation, ends: Ends) -> Setpoint:
@@ -201,15 +207,17 @@ class ShipLanding(Task):
         return plan
 
     def observe_contact(self, ids: np.ndarray, t: float, dt: float, k: int) -> None:
-        """Feed the touchdown monitor and the contact force record."""
-        sim, p = self.physics, self.physics.plant
-        f = sim.sensordata[ids][:, p.touch_adr]
-        self._force[k, ids] = np.maximum(self._force[k, ids], f.sum(axis=1))
-        q, qd = sim.qpos[ids], sim.qvel[ids]
-        vehicle = Body(pos=q[:, p.qpos_adr:p.qpos_adr + 3], vel=qd[:, p.qvel_adr:p.qvel_adr + 3],
-                       quat=q[:, p.qpos_adr + 3:p.qpos_adr + 7])
-        deck = DeckPose(*self.deck.spot_from_joints(q, qd))
-        self.monitor.update(ids, t, dt, f, vehicle, deck, self.deck.attitude_from_joints(q, qd))
+        """Feed the touchdown monitor and the contact force record (one compiled call,
+        landing.step.observe_step)."""
+        sim, mon = self.physics, self.monitor
+        args = (np.ascontiguousarray(ids, np.int64), float(t), float(dt), int(k), sim.sensordata,
+                sim.qpos, sim.qvel, self._touch_adr, self._contact_view, self._force,
+                mon.prm, mon.state)
+        if self._observe_step is None:   # the loop's state arrays keep their types
+            observe_step(*args)
+            self._observe_step = entry(observe_step)
+        else:
+            self._observe_step(*args)
 
     def after_step(self, t: float, sim: Physics, ends: Ends) -> None:
         k = int(round(t / sim.dt)) - 1    # the control step just taken
