@@ -31,8 +31,8 @@ def _quat_of(R):
                      (R[1, 0] - R[0, 1]) / (4 * w)])
 
 
-def _monitor():
-    return TouchdownMonitor(1, 981.0, deck_center=[0.0, 0.0], deck_half=[10.0, 7.0],
+def _monitor(n=1):
+    return TouchdownMonitor(n, 981.0, deck_center=[0.0, 0.0], deck_half=[10.0, 7.0],
                             settle_speed=0.2, settle_time=1.0)
 
 
@@ -106,7 +106,7 @@ def test_the_fused_observe_step_feeds_the_monitor_as_its_update_does(rolling):
         qa, va, da, dv
     view["rolling"], view["lever"] = rolling, lever
     touch = np.array([1, 3, 4, 6], np.int64)
-    fused, ref = _monitor_n(nsim), _monitor_n(nsim)
+    fused, ref = _monitor(nsim), _monitor(nsim)
     force = np.zeros((3, nsim))
     force_ref = np.zeros((3, nsim))
     for s in range(40):
@@ -147,8 +147,3 @@ def test_the_fused_observe_step_feeds_the_monitor_as_its_update_does(rolling):
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12, err_msg=name)
         else:
             np.testing.assert_array_equal(a, b, err_msg=name)
-
-
-def _monitor_n(n):
-    return TouchdownMonitor(n, 981.0, deck_center=[0.0, 0.0], deck_half=[10.0, 7.0],
-                            settle_speed=0.2, settle_time=1.0)

@@ -109,7 +109,6 @@ def observe_step(ids, t, dt, k, sensordata, qpos, qvel, touch_adr, view, force, 
     v = view[0]
     n, nfeet = ids.shape[0], touch_adr.shape[0]
     forces = np.empty((n, nfeet))
-    vpos, vvel, vquat = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 4))
     q, qd = np.empty((n, qpos.shape[1])), np.empty((n, qvel.shape[1]))
     for r in range(n):
         i = ids[r]
@@ -123,12 +122,8 @@ def observe_step(ids, t, dt, k, sensordata, qpos, qvel, touch_adr, view, force, 
             q[r, j] = qpos[i, j]
         for j in range(qvel.shape[1]):
             qd[r, j] = qvel[i, j]
-        for j in range(3):
-            vpos[r, j] = q[r, v.qpos_adr + j]
-            vvel[r, j] = qd[r, v.qvel_adr + j]
-        for j in range(4):
-            vquat[r, j] = q[r, v.qpos_adr + 3 + j]
+    a, b = v.qpos_adr, v.qvel_adr
+    vehicle = Body(q[:, a:a + 3], qd[:, b:b + 3], q[:, a + 3:a + 7])
     deck, att = deck_from_joints(q, qd, v.deck_qpos_adr, v.deck_qvel_adr, v.rolling, v.lever)
-    vehicle = Body(vpos, vvel, vquat)
     monitor_update(ids, t, dt, forces, vehicle, deck, att, params, state)
     monitor_deck_frame(ids, forces, vehicle, deck, att, state)

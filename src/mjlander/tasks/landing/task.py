@@ -144,8 +144,8 @@ class ShipLanding(Task):
         view = self._contact_view = np.zeros(1, CONTACT_VIEW)
         view["qpos_adr"], view["qvel_adr"] = p.qpos_adr, p.qvel_adr
         view["deck_qpos_adr"], view["deck_qvel_adr"] = p.deck_qpos_adr, p.deck_qvel_adr
-        view["rolling"] = p.deck_joints == 6
-        if p.deck_joints == 6:
+        view["rolling"] = rolling = p.deck_joints == 6
+        if rolling:
             view["lever"] = self.deck.ship.lever
         self._touch_adr = np.asarray(p.touch_adr, dtype=np.int64)
         self.monitor = TouchdownMonitor.of(p, self.n, p.vehicle.mass, self.cfg)
